@@ -1,0 +1,226 @@
+"""Frozen data types of a rotor model. All quantities SI (m, kg, s, N, Pa, rad).
+
+Nodes are numbered from 1 (compressor end) to N along +z, as in the dissertation and
+Friswell et al.; DOFs per node are (x, y, alpha, beta): x horizontal, y vertical up,
+alpha = rotation about x (= -dy/dz), beta = rotation about y (= +dx/dz).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Material:
+    name: str
+    density_kg_m3: float
+    youngs_modulus_pa: float
+    shear_modulus_pa: float
+
+    @property
+    def poisson_ratio(self) -> float:
+        return self.youngs_modulus_pa / (2.0 * self.shear_modulus_pa) - 1.0
+
+
+@dataclass(frozen=True)
+class ShaftSection:
+    """A uniform stretch of shaft, meshed into `elements` equal Timoshenko elements."""
+
+    length_m: float
+    outer_diameter_m: float
+    inner_diameter_m: float
+    material: Material
+    elements: int = 1
+
+
+@dataclass(frozen=True)
+class Disk:
+    """Rigid disk lumped at a node."""
+
+    name: str
+    node: int
+    mass_kg: float
+    polar_inertia_kg_m2: float
+    transverse_inertia_kg_m2: float
+
+
+@dataclass(frozen=True)
+class PointMass:
+    name: str
+    node: int
+    mass_kg: float
+
+
+@dataclass(frozen=True)
+class LinearBearing:
+    """Linear bearing/support between a node and ground: F = -K q - C qdot on (x, y).
+
+    Coefficients are either constant (arrays of shape (2, 2)) or tabulated against rotor
+    speed (`speeds_rad_s` of shape (n,), coefficient arrays of shape (n, 2, 2), linearly
+    interpolated, held constant outside the table).
+    """
+
+    name: str
+    node: int
+    stiffness_n_m: np.ndarray  # (2,2) or (n,2,2): [[kxx, kxy], [kyx, kyy]]
+    damping_n_s_m: np.ndarray  # (2,2) or (n,2,2)
+    speeds_rad_s: np.ndarray | None = None
+    type: Literal["linear"] = "linear"
+
+    def coefficients(self, speed_rad_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """(K, C) as 2x2 arrays at a rotor speed [rad/s]."""
+        if self.speeds_rad_s is None:
+            return np.asarray(self.stiffness_n_m), np.asarray(self.damping_n_s_m)
+        s = np.asarray(self.speeds_rad_s)
+        k = np.empty((2, 2))
+        c = np.empty((2, 2))
+        for i in range(2):
+            for j in range(2):
+                k[i, j] = np.interp(speed_rad_s, s, self.stiffness_n_m[:, i, j])
+                c[i, j] = np.interp(speed_rad_s, s, self.damping_n_s_m[:, i, j])
+        return k, c
+
+    def __eq__(self, other):  # arrays: compare by value
+        if not isinstance(other, LinearBearing):
+            return NotImplemented
+        same_s = (self.speeds_rad_s is None and other.speeds_rad_s is None) or (
+            self.speeds_rad_s is not None and other.speeds_rad_s is not None
+            and np.array_equal(self.speeds_rad_s, other.speeds_rad_s))
+        return (self.name == other.name and self.node == other.node and same_s
+                and np.array_equal(self.stiffness_n_m, other.stiffness_n_m)
+                and np.array_equal(self.damping_n_s_m, other.damping_n_s_m))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True)
+class Film:
+    """One short-bearing oil film: radial clearance, axial length, dynamic viscosity."""
+
+    clearance_m: float
+    length_m: float
+    viscosity_pa_s: float
+
+
+@dataclass(frozen=True)
+class FloatingRingBearing:
+    """Floating ring bearing: journal | inner film | ring | outer film | housing.
+
+    kind = "full_floating": the ring spins, its speed follows from the torque balance;
+    kind = "semi_floating": the ring is pinned against rotation (outer film = squeeze-film
+    damper). The ring has 2 lateral DOFs (x, y) in the linear model.
+    """
+
+    name: str
+    node: int
+    journal_radius_m: float
+    ring_outer_radius_m: float
+    inner: Film
+    outer: Film
+    ring_mass_kg: float
+    ring_polar_inertia_kg_m2: float
+    kind: Literal["full_floating", "semi_floating"] = "full_floating"
+    type: Literal["floating_ring"] = "floating_ring"
+
+    @property
+    def ring_inner_radius_m(self) -> float:
+        return self.journal_radius_m + self.inner.clearance_m
+
+    @property
+    def geometric_ring_polar_inertia_kg_m2(self) -> float:
+        """m (Ri^2 + Ro^2) / 2 of a thick-walled ring (see PHYSICS_NOTES section 1)."""
+        return 0.5 * self.ring_mass_kg * (self.ring_inner_radius_m**2 + self.ring_outer_radius_m**2)
+
+
+@dataclass(frozen=True)
+class PlainJournalBearing:
+    """Plain short journal bearing fixed to the housing (no ring)."""
+
+    name: str
+    node: int
+    journal_radius_m: float
+    film: Film
+    type: Literal["plain"] = "plain"
+
+
+Bearing = LinearBearing | FloatingRingBearing | PlainJournalBearing
+
+
+@dataclass(frozen=True)
+class Unbalance:
+    """Unbalance at a disk: magnitude m*e [kg m] and phase angle [rad] in the rotor frame."""
+
+    name: str
+    disk: str
+    magnitude_kg_m: float
+    phase_rad: float = 0.0
+
+
+@dataclass(frozen=True)
+class Gravity:
+    enabled: bool = True
+    acceleration_m_s2: float = 9.80665
+    direction: tuple[float, float] = (0.0, -1.0)  # unit vector in the (x, y) plane
+
+    @property
+    def vector_m_s2(self) -> np.ndarray:
+        if not self.enabled:
+            return np.zeros(2)
+        d = np.asarray(self.direction, dtype=float)
+        return self.acceleration_m_s2 * d / np.linalg.norm(d)
+
+
+@dataclass(frozen=True)
+class Oil:
+    """Lubricant defaults; films may override the viscosity."""
+
+    name: str = "oil"
+    viscosity_pa_s: float = 6.4e-3
+    density_kg_m3: float = 850.0
+
+
+@dataclass(frozen=True)
+class Model:
+    """A whole rotor-bearing model. Pure data: analyses are functions that take it."""
+
+    name: str
+    sections: tuple[ShaftSection, ...]
+    disks: tuple[Disk, ...] = ()
+    point_masses: tuple[PointMass, ...] = ()
+    bearings: tuple[Bearing, ...] = ()
+    unbalances: tuple[Unbalance, ...] = ()
+    gravity: Gravity = field(default_factory=Gravity)
+    oil: Oil = field(default_factory=Oil)
+    shear_coefficient: Literal["cowper"] | float = "cowper"  # Cowper (1966) or a number
+    description: str = ""
+    source_text: str = field(default="", compare=False, repr=False)  # TOML text it came from
+
+    @property
+    def n_nodes(self) -> int:
+        return 1 + sum(s.elements for s in self.sections)
+
+    @property
+    def node_positions_m(self) -> np.ndarray:
+        z = [0.0]
+        for s in self.sections:
+            for _ in range(s.elements):
+                z.append(z[-1] + s.length_m / s.elements)
+        return np.asarray(z)
+
+    @property
+    def floating_ring_bearings(self) -> tuple[FloatingRingBearing, ...]:
+        return tuple(b for b in self.bearings if isinstance(b, FloatingRingBearing))
+
+    def disk(self, name: str) -> Disk:
+        for d in self.disks:
+            if d.name == name:
+                return d
+        raise KeyError(name)
+
+    def bearing(self, name: str) -> Bearing:
+        for b in self.bearings:
+            if b.name == name:
+                return b
+        raise KeyError(name)
