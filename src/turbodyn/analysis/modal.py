@@ -1,0 +1,367 @@
+"""Complex modal analysis of the linear(ised) rotor-bearing system at one speed.
+
+The second-order system M q'' + C q' + K q = 0 (C = C_bearings + Omega G) is solved in its
+first-order form
+
+    d/dt [q, q'] = A [q, q'],   A = [[0, I], [-M^-1 K, -M^-1 C]],
+
+whose eigenvalues lambda = Re + i Im come in complex-conjugate pairs for the oscillating modes.
+One of each pair is kept (Im > 0), sorted by the damped frequency Im / 2 pi. Real eigenvalues
+(overdamped motions, e.g. the very stiff, strongly damped ring modes of floating-ring bearings)
+are not modes: `modes` reports them in a separate variable `overdamped_eigenvalue_1_s`.
+
+The module also holds the batched machinery used by `campbell` and `unbalance`: the system
+matrices at many speeds (`linear_systems`, stacked, with the rotor assembled once) and a
+batched eigen solve.
+"""
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+import xarray as xr
+
+from ..errors import AnalysisInputError
+from ..fe.assemble import DOFS_PER_NODE, DofMap, RotorMatrices, assemble_rotor
+from ..model.components import FloatingRingBearing, LinearBearing, Model, PlainJournalBearing
+from .linear_system import BearingCoefficients, dof_map, needs_film_coefficients
+from .whirl import mode_whirl_sense, orbit_ellipse, sense_to_label, whirl_sense
+
+log = logging.getLogger(__name__)
+
+RPM_PER_RAD_S = 60.0 / (2.0 * np.pi)
+DIRECTIONS = ("x", "y")
+ROTATIONS = ("alpha", "beta")
+#: an eigenvalue counts as unstable when Re > STABILITY_RTOL |lambda| (undamped noise is ~1e-13)
+STABILITY_RTOL = 1e-8
+
+
+# --------------------------------------------------------------------------- input checks
+def check_speeds(speeds, name: str = "speeds_rad_s", *, increasing: bool = False) -> np.ndarray:
+    """Validate rotor speeds [rad/s]: a non-empty 1-D array of finite values >= 0."""
+    try:
+        s = np.atleast_1d(np.asarray(speeds, dtype=float))
+    except (TypeError, ValueError):
+        raise AnalysisInputError(f"{name}: must be numbers in rad/s (got {speeds!r})") from None
+    if s.ndim != 1 or s.size == 0:
+        raise AnalysisInputError(f"{name}: must be a non-empty 1-D sequence of speeds in rad/s "
+                                 f"(got shape {s.shape})")
+    bad = ~np.isfinite(s) | (s < 0)
+    if np.any(bad):
+        raise AnalysisInputError(f"{name}: speeds must be finite and >= 0 rad/s "
+                                 f"(got {s[bad][0]!r})")
+    if increasing and s.size > 1 and np.any(np.diff(s) <= 0):
+        i = int(np.argmax(np.diff(s) <= 0))
+        raise AnalysisInputError(f"{name}: speeds must be strictly increasing "
+                                 f"(got {s[i]!r} then {s[i + 1]!r})")
+    return s
+
+
+def check_speed(speed, name: str = "speed_rad_s") -> float:
+    """Validate one rotor speed [rad/s]."""
+    if np.ndim(speed) != 0:
+        raise AnalysisInputError(f"{name}: must be one speed in rad/s (got {speed!r})")
+    return float(check_speeds([speed], name)[0])
+
+
+def check_n_modes(n_modes, name: str = "n_modes") -> int:
+    """Validate a mode count: an integer >= 1."""
+    if isinstance(n_modes, bool) or not float(n_modes).is_integer() or n_modes < 1:
+        raise AnalysisInputError(f"{name}: must be an integer >= 1 (got {n_modes!r})")
+    return int(n_modes)
+
+
+def check_film_speeds(model: Model, speeds: np.ndarray, name: str) -> None:
+    """Film bearings carry no load at standstill: their linearisation needs speed > 0."""
+    if needs_film_coefficients(model) and np.any(speeds <= 0):
+        raise AnalysisInputError(
+            f"{name}: model {model.name!r} has film bearings, which need a rotor speed > 0 "
+            f"rad/s to be linearised (got {float(np.min(speeds))!r})")
+
+
+# --------------------------------------------------------------------------- stacked systems
+@dataclass(frozen=True)
+class StackedSystems:
+    """System matrices at S speeds: M (n, n) speed-independent, C and K of shape (S, n, n)."""
+
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    dofs: DofMap
+    speeds_rad_s: np.ndarray
+
+
+def film_coefficients(model: Model, speeds: np.ndarray) -> list[Mapping[str, BearingCoefficients]]:
+    """Film bearing coefficients at every speed (one mapping name -> coefficients per speed).
+
+    Uses `turbodyn.bearings.linearize.bearing_coefficients_sweep` when available (equilibria
+    continued from speed to speed), else `bearing_coefficients` speed by speed.
+    """
+    from ..bearings import linearize  # film physics, imported only when needed
+
+    speeds = np.asarray(speeds, dtype=float)
+    if hasattr(linearize, "bearing_coefficients_sweep"):
+        out = linearize.bearing_coefficients_sweep(model, speeds)
+        if isinstance(out, Mapping):  # name -> per-speed sequence
+            out = [{k: v[i] for k, v in out.items()} for i in range(speeds.size)]
+        return list(out)
+    return [linearize.bearing_coefficients(model, float(s)) for s in speeds]
+
+
+def _tabulated(b: LinearBearing, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(K, C) of a linear bearing at every speed, each (S, 2, 2)."""
+    S = speeds.size
+    if b.speeds_rad_s is None:
+        k = np.broadcast_to(np.asarray(b.stiffness_n_m, dtype=float), (S, 2, 2))
+        c = np.broadcast_to(np.asarray(b.damping_n_s_m, dtype=float), (S, 2, 2))
+        return k, c
+    tab = np.asarray(b.speeds_rad_s, dtype=float)
+    kt = np.asarray(b.stiffness_n_m, dtype=float).reshape(-1, 4)
+    ct = np.asarray(b.damping_n_s_m, dtype=float).reshape(-1, 4)
+    k = np.stack([np.interp(speeds, tab, kt[:, i]) for i in range(4)], axis=-1)
+    c = np.stack([np.interp(speeds, tab, ct[:, i]) for i in range(4)], axis=-1)
+    return k.reshape(S, 2, 2), c.reshape(S, 2, 2)
+
+
+def _stack_film(coefs: Sequence[Mapping[str, BearingCoefficients]], name: str, film: str,
+                ) -> tuple[np.ndarray, np.ndarray]:
+    k = np.stack([np.asarray(getattr(c[name], film).stiffness_n_m, dtype=float) for c in coefs])
+    d = np.stack([np.asarray(getattr(c[name], film).damping_n_s_m, dtype=float) for c in coefs])
+    return k, d
+
+
+def linear_systems(model: Model, speeds_rad_s, *, rotor: RotorMatrices | None = None,
+                   coefficients: Sequence[Mapping[str, BearingCoefficients]] | None = None,
+                   ) -> StackedSystems:
+    """M, C(Omega), K(Omega) at many speeds, vectorised over the speeds.
+
+    Same assembly as `turbodyn.analysis.linear_system.linear_system` (tested equal), but the
+    rotor is assembled once and the bearing blocks are added to all speeds at once.
+
+    Parameters
+    ----------
+    model : Model
+    speeds_rad_s : array_like, shape (S,)
+    rotor : RotorMatrices, optional
+        From `assemble_rotor(model)`; assembled here when not given.
+    coefficients : sequence of mappings, optional
+        Film bearing coefficients per speed (name -> BearingCoefficients); computed with
+        `film_coefficients` when the model has film bearings and none are given.
+    """
+    speeds = np.atleast_1d(np.asarray(speeds_rad_s, dtype=float))
+    rotor = rotor if rotor is not None else assemble_rotor(model)
+    dofs = dof_map(model)
+    S, n, nr = speeds.size, dofs.n_dof, dofs.n_rotor
+    M = np.zeros((n, n))
+    M[:nr, :nr] = rotor.M
+    K = np.zeros((S, n, n))
+    C = np.zeros((S, n, n))
+    K[:, :nr, :nr] = rotor.K
+    C[:, :nr, :nr] = speeds[:, None, None] * rotor.G
+    if coefficients is None and needs_film_coefficients(model):
+        coefficients = film_coefficients(model, speeds)
+    for b in model.bearings:
+        j = slice(DOFS_PER_NODE * (b.node - 1), DOFS_PER_NODE * (b.node - 1) + 2)
+        if isinstance(b, LinearBearing):
+            kb, cb = _tabulated(b, speeds)
+            K[:, j, j] += kb
+            C[:, j, j] += cb
+        elif isinstance(b, PlainJournalBearing):
+            kb, cb = _stack_film(coefficients, b.name, "inner")
+            K[:, j, j] += kb
+            C[:, j, j] += cb
+        elif isinstance(b, FloatingRingBearing):
+            r0 = dofs.ring_dof(b.name, "x")
+            r = slice(r0, r0 + 2)
+            M[r, r] += b.ring_mass_kg * np.eye(2)
+            ki, ci = _stack_film(coefficients, b.name, "inner")
+            ko, co = _stack_film(coefficients, b.name, "outer")
+            for mat, fi, fo in ((K, ki, ko), (C, ci, co)):
+                mat[:, j, j] += fi
+                mat[:, j, r] -= fi
+                mat[:, r, j] -= fi
+                mat[:, r, r] += fi + fo
+        else:  # pragma: no cover - the schema admits no other type
+            raise TypeError(f"unknown bearing type {type(b).__name__}")
+    return StackedSystems(M, C, K, dofs, speeds)
+
+
+# --------------------------------------------------------------------------- eigen solve
+def translation_indices(dofs: DofMap) -> tuple[np.ndarray, np.ndarray]:
+    """Global indices of (x, y) of every node, shape (N, 2), and of every ring, shape (R, 2)."""
+    nodes = DOFS_PER_NODE * np.arange(dofs.n_nodes)[:, None] + np.array([0, 1])
+    rings = dofs.n_rotor + 2 * np.arange(len(dofs.ring_names))[:, None] + np.array([0, 1])
+    return nodes, rings.reshape(-1, 2)
+
+
+def eigen_stack(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues (S, 2n) and displacement parts of the eigenvectors (S, n, 2n).
+
+    Batched `numpy.linalg.eig` of the first-order matrices A (one LAPACK call per speed, no
+    Python loop).
+    """
+    n = M.shape[0]
+    C = np.asarray(C).reshape(-1, n, n)
+    K = np.asarray(K).reshape(-1, n, n)
+    minv = np.linalg.inv(M)
+    A = np.zeros((K.shape[0], 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -(minv @ K)
+    A[:, n:, n:] = -(minv @ C)
+    lam, vec = np.linalg.eig(A)
+    return lam, vec[:, :n, :]
+
+
+def select_modes(lam: np.ndarray, vec: np.ndarray, count: int
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The `count` oscillating modes (Im > 0) of lowest damped frequency at every speed.
+
+    Returns eigenvalues (S, count), shapes (S, n, count) and a validity mask (S, count): a
+    speed with fewer oscillating modes than `count` pads with NaN eigenvalues and zero shapes.
+    """
+    key = np.where(lam.imag > 0, lam.imag, np.inf)
+    order = np.argsort(key, axis=-1, kind="stable")[:, :count]
+    valid = np.isfinite(np.take_along_axis(key, order, axis=-1))
+    lam_s = np.where(valid, np.take_along_axis(lam, order, axis=-1), np.nan + 0j)
+    vec_s = np.take_along_axis(vec, order[:, None, :], axis=-1)
+    vec_s = np.where(valid[:, None, :], vec_s, 0.0)
+    return lam_s, vec_s, valid
+
+
+def normalise_shapes(vec: np.ndarray, trans: np.ndarray) -> np.ndarray:
+    """Scale each shape (axis -2) so its largest translation is 1 with phase 0 (axis -1 = modes)."""
+    t = vec[..., trans, :]
+    i = np.argmax(np.abs(t), axis=-2)
+    ref = np.take_along_axis(t, i[..., None, :], axis=-2)
+    ref = np.where(np.abs(ref) > 0, ref, 1.0)
+    return vec / ref
+
+
+def stable_mask(lam: np.ndarray) -> np.ndarray:
+    """True where Re(lambda) <= STABILITY_RTOL |lambda| (marginal = undamped counts as stable)."""
+    return lam.real <= STABILITY_RTOL * np.abs(lam)
+
+
+def modal_quantities(lam: np.ndarray) -> dict[str, np.ndarray]:
+    """frequency_hz, natural_frequency_hz, damping_ratio, log_decrement of eigenvalues."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a = np.abs(lam)
+        return {
+            "frequency_hz": lam.imag / (2 * np.pi),
+            "natural_frequency_hz": a / (2 * np.pi),
+            "damping_ratio": -lam.real / a,
+            "log_decrement": -2 * np.pi * lam.real / lam.imag,
+        }
+
+
+# --------------------------------------------------------------------------- modes
+def modes(model: Model, speed_rad_s: float, n_modes: int | None = None) -> xr.Dataset:
+    """Complex modes of the rotor-bearing system at one rotor speed.
+
+    Parameters
+    ----------
+    model : Model
+    speed_rad_s : float
+        Rotor speed [rad/s], >= 0 (> 0 for models with film bearings).
+    n_modes : int, optional
+        Keep the lowest `n_modes` modes by damped frequency (all oscillating modes if None).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims mode, node, direction (x, y), rotation (alpha, beta) [, ring, overdamped]; see
+        docs/datasets.md. Shapes are normalised so that the largest translation of each mode
+        (over nodes and rings) is 1 with phase 0.
+    """
+    speed = check_speed(speed_rad_s)
+    if n_modes is not None:
+        n_modes = check_n_modes(n_modes)
+    check_film_speeds(model, np.array([speed]), "speed_rad_s")
+    sysm = linear_systems(model, [speed])
+    lam, vec = eigen_stack(sysm.M, sysm.C, sysm.K)
+    lam, vec = lam[0], vec[0]
+    osc = lam.imag > 0
+    overdamped = np.sort(lam.real[lam.imag == 0])
+    n_osc = int(np.count_nonzero(osc))
+    count = n_osc if n_modes is None else min(n_modes, n_osc)
+    if n_modes is not None and n_modes > n_osc:
+        log.warning("n_modes=%d requested but the system has %d oscillating modes", n_modes, n_osc)
+    lam_s, vec_s, _ = select_modes(lam[None], vec[None], count)
+    lam_s, vec_s = lam_s[0], vec_s[0]
+    return _modes_dataset(model, sysm.dofs, speed, lam_s, vec_s, overdamped)
+
+
+def _modes_dataset(model: Model, dofs: DofMap, speed: float, lam: np.ndarray, vec: np.ndarray,
+                   overdamped: np.ndarray) -> xr.Dataset:
+    nodes_i, rings_i = translation_indices(dofs)
+    trans = np.concatenate([nodes_i.ravel(), rings_i.ravel()])
+    vec = normalise_shapes(vec, trans)  # (n, m)
+    shape = np.moveaxis(vec[nodes_i], -1, 0)  # (m, N, 2)
+    rot_i = nodes_i + 2
+    rot = np.moveaxis(vec[rot_i], -1, 0)
+    ring = np.moveaxis(vec[rings_i], -1, 0)  # (m, R, 2)
+    allx = np.concatenate([shape[..., 0], ring[..., 0]], axis=-1)
+    ally = np.concatenate([shape[..., 1], ring[..., 1]], axis=-1)
+    whirl = sense_to_label(mode_whirl_sense(allx, ally))
+    smaj, smin, incl, _, _ = orbit_ellipse(shape[..., 0], shape[..., 1])
+    q = modal_quantities(lam)
+    m = lam.size
+    ds = xr.Dataset(
+        {
+            "frequency_hz": ("mode", q["frequency_hz"], {"units": "Hz",
+                             "long_name": "damped natural frequency Im(lambda)/2pi"}),
+            "natural_frequency_hz": ("mode", q["natural_frequency_hz"], {"units": "Hz",
+                                     "long_name": "undamped natural frequency |lambda|/2pi"}),
+            "damping_ratio": ("mode", q["damping_ratio"], {"units": "1",
+                              "long_name": "-Re(lambda)/|lambda|"}),
+            "log_decrement": ("mode", q["log_decrement"], {"units": "1",
+                              "long_name": "-2 pi Re(lambda)/Im(lambda)"}),
+            "stable": ("mode", stable_mask(lam), {"units": "1",
+                       "long_name": f"Re(lambda) <= {STABILITY_RTOL:g} |lambda|"}),
+            "whirl": ("mode", whirl, {"units": "1",
+                      "long_name": "forward | backward | mixed (nodes disagree)"}),
+            "eigenvalue_real_1_s": ("mode", lam.real, {"units": "1/s"}),
+            "eigenvalue_imag_rad_s": ("mode", lam.imag, {"units": "rad/s"}),
+            "shape": (("mode", "node", "direction"), shape, {"units": "1",
+                      "long_name": "complex mode shape, translations (normalised)"}),
+            "rotation_shape": (("mode", "node", "rotation"), rot, {"units": "1/m",
+                               "long_name": "complex mode shape, rotations per unit translation"}),
+            "semi_major": (("mode", "node"), smaj, {"units": "1",
+                           "long_name": "orbit semi-major axis (normalised)"}),
+            "semi_minor": (("mode", "node"), smin, {"units": "1",
+                           "long_name": "orbit semi-minor axis (normalised)"}),
+            "inclination_rad": (("mode", "node"), incl, {"units": "rad",
+                                "long_name": "major axis angle from +x towards +y"}),
+            "node_whirl": (("mode", "node"),
+                           sense_to_label(whirl_sense(shape[..., 0], shape[..., 1])),
+                           {"units": "1", "long_name": "forward | backward orbit of each node"}),
+            "overdamped_eigenvalue_1_s": ("overdamped", overdamped, {"units": "1/s",
+                                          "long_name": "real eigenvalues (overdamped motions)"}),
+        },
+        coords={
+            "mode": ("mode", np.arange(1, m + 1), {"units": "1"}),
+            "node": ("node", np.arange(1, dofs.n_nodes + 1), {"units": "1"}),
+            "direction": ("direction", list(DIRECTIONS)),
+            "rotation": ("rotation", list(ROTATIONS)),
+            "z_m": ("node", model.node_positions_m, {"units": "m"}),
+        },
+        attrs=_base_attrs(model, "modes") | {"speed_rad_s": speed,
+                                              "speed_rpm": speed * RPM_PER_RAD_S},
+    )
+    if dofs.ring_names:
+        rsmaj, rsmin, rincl, _, _ = orbit_ellipse(ring[..., 0], ring[..., 1])
+        ds = ds.assign_coords(ring=("ring", list(dofs.ring_names)))
+        ds["ring_shape"] = (("mode", "ring", "direction"), ring,
+                            {"units": "1", "long_name": "complex ring translations (normalised)"})
+        ds["ring_semi_major"] = (("mode", "ring"), rsmaj, {"units": "1"})
+        ds["ring_semi_minor"] = (("mode", "ring"), rsmin, {"units": "1"})
+        ds["ring_whirl"] = (("mode", "ring"),
+                            sense_to_label(whirl_sense(ring[..., 0], ring[..., 1])), {"units": "1"})
+    return ds
+
+
+def _base_attrs(model: Model, analysis: str) -> dict:
+    return {"analysis": analysis, "model_name": model.name,
+            "model_description": model.description}

@@ -1,0 +1,63 @@
+"""The `turbodyn` command. Thin: parse, load, call one API function, write files, exit code.
+
+Each subcommand lives in `cli/cmd_<name>.py` and provides `register(subparsers)`, which adds
+its parser and sets `func=run`; `run(args) -> int` returns the exit status.
+Exit status: 0 ok, 2 invalid input (model or arguments), 3 analysis failed, 130 interrupted.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import sys
+
+from .. import __version__
+from ..errors import ModelError, TurbodynError
+
+COMMANDS = ("check", "modes", "campbell", "unbalance", "static", "critical_map",
+            "equilibrium", "study", "runup")
+
+log = logging.getLogger("turbodyn")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="turbodyn",
+        description="Rotordynamics of turbocharger rotors on floating ring bearings.")
+    p.add_argument("--version", action="version", version=f"turbodyn {__version__}")
+    p.add_argument("-v", "--verbose", action="count", default=0, help="more log output")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            mod = importlib.import_module(f".cmd_{name}", __package__)
+        except ModuleNotFoundError as exc:  # a subcommand not built yet
+            if exc.name and exc.name.endswith(f"cmd_{name}"):
+                continue
+            raise
+        mod.register(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING - 10 * min(args.verbose, 2),
+                        format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except ModelError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    except TurbodynError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2 if isinstance(exc, ValueError) else 3
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

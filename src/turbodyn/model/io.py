@@ -1,0 +1,451 @@
+"""Model files: load a TOML model (a file, a built-in name or a string), dump it back.
+
+The file format and its validation are described in `turbodyn.model.schema`. Round trip:
+``loads_model(dump_model(m)) == m`` for every model that was loaded from a file: numbers are
+written with the shortest decimal that converts back to exactly the same SI float.
+
+Examples
+--------
+>>> from turbodyn.model.io import load_model, loads_model, dump_model
+>>> m = load_model("seed", overrides=["bearings.FRB1.inner.viscosity_pa_s=4.9e-3"])
+>>> m.bearing("FRB1").inner.viscosity_pa_s
+0.0049
+>>> loads_model(dump_model(m)) == m
+True
+"""
+from __future__ import annotations
+
+import dataclasses
+import logging
+import math
+import os
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import numpy as np
+
+from ..errors import ModelError, Problem
+from .components import (FloatingRingBearing, LinearBearing, Material, Model, PlainJournalBearing)
+from .schema import UNITS, apply_overrides, model_from_dict as _model_from_dict, quote_key
+
+__all__ = ["load_model", "loads_model", "model_from_dict", "dump_model", "save_model",
+           "builtin_models", "read_builtin_text"]
+
+log = logging.getLogger(__name__)
+
+BUILTIN_ALIASES = {"seed": "seed_turbocharger"}
+"""Short names of built-in models (name -> file stem in ``turbodyn/data``)."""
+
+
+def _data_dir():
+    return resources.files("turbodyn") / "data"
+
+
+def builtin_models() -> tuple[str, ...]:
+    """Names of the built-in models: the ``.toml`` files of ``turbodyn/data`` and the aliases.
+
+    Returns
+    -------
+    tuple of str
+        Sorted; e.g. ``('friswell_5_9_1', ..., 'seed', 'seed_turbocharger')``.
+    """
+    stems = {p.name[:-5] for p in _data_dir().iterdir() if p.name.endswith(".toml")}
+    return tuple(sorted(stems | {a for a, s in BUILTIN_ALIASES.items() if s in stems}))
+
+
+def read_builtin_text(name: str) -> str:
+    """The TOML text of a built-in model (`builtin_models` lists the names).
+
+    Raises
+    ------
+    KeyError
+        If there is no such built-in model.
+    """
+    stem = BUILTIN_ALIASES.get(name, name)
+    f = _data_dir() / f"{stem}.toml"
+    if not f.is_file():
+        raise KeyError(name)
+    return f.read_text(encoding="utf-8")
+
+
+def _read_source(source: str | os.PathLike) -> tuple[str, str]:
+    """(TOML text, label for messages) of a file path or a built-in model name."""
+    label = os.fspath(source)
+    path = Path(label)
+    if path.is_file():
+        try:
+            return path.read_text(encoding="utf-8"), label
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ModelError([Problem(label, f"cannot read the file ({exc})")]) from None
+    if isinstance(source, os.PathLike) or label not in builtin_models():
+        raise ModelError([Problem(label, "no such model file, and not a built-in model "
+                                         f"(built-in: {', '.join(builtin_models())})")])
+    return read_builtin_text(label), label
+
+
+def load_model(source: str | os.PathLike, overrides: Iterable[str] = ()) -> Model:
+    """Load and validate a model from a TOML file or a built-in model name.
+
+    Parameters
+    ----------
+    source
+        A path to a ``.toml`` file, or a built-in name (see `builtin_models`; ``'seed'``,
+        ``'friswell_5_9_1'``...). An existing file wins over a built-in name.
+    overrides
+        ``PATH=VALUE`` strings (the CLI's ``--set``), applied to the file's data before
+        validation, e.g. ``bearings.FRB1.inner.viscosity_pa_s=4.9e-3``; see
+        `turbodyn.model.schema.apply_overrides`.
+
+    Returns
+    -------
+    Model
+        SI values. ``source_text`` is the file's text, or, with overrides, the dumped model.
+
+    Raises
+    ------
+    ModelError
+        For a missing file, invalid TOML, bad overrides or an invalid model: all problems at once.
+    """
+    text, label = _read_source(source)
+    return loads_model(text, overrides, source=label)
+
+
+def loads_model(text: str, overrides: Iterable[str] = (), *, source: str | None = None) -> Model:
+    """Load and validate a model from TOML text.
+
+    Parameters
+    ----------
+    text
+        The TOML document.
+    overrides
+        ``PATH=VALUE`` strings, as for `load_model`.
+    source
+        A label (file name) for the error message.
+
+    Returns
+    -------
+    Model
+        ``source_text`` is `text`, or, with overrides, ``dump_model`` of the result.
+
+    Raises
+    ------
+    ModelError
+        Invalid TOML syntax, bad overrides, or every problem of the model.
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError([Problem(source or "<toml>", f"invalid TOML: {exc}")], source) from None
+    overrides = list(overrides)
+    data, problems = apply_overrides(data, overrides)
+    try:
+        model = _model_from_dict(data, source=source)
+    except ModelError as exc:
+        raise ModelError(problems + exc.problems, source) from None
+    if problems:
+        raise ModelError(problems, source)
+    model = _replace_source(model, dump_model(model) if overrides else text)
+    log.debug("loaded model %r from %s", model.name, source or "text")
+    return model
+
+
+def model_from_dict(data: dict[str, Any], overrides: Iterable[str] = ()) -> Model:
+    """Validate a raw model dict (the TOML layout) and build the `Model`.
+
+    Parameters
+    ----------
+    data
+        Nested dicts as `tomllib` returns them; not modified.
+    overrides
+        ``PATH=VALUE`` strings, as for `load_model`.
+
+    Returns
+    -------
+    Model
+        With ``source_text`` = ``dump_model`` of itself.
+
+    Raises
+    ------
+    ModelError
+        Every problem found.
+    """
+    data, problems = apply_overrides(data, overrides)
+    try:
+        model = _model_from_dict(data)
+    except ModelError as exc:
+        raise ModelError(problems + exc.problems) from None
+    if problems:
+        raise ModelError(problems)
+    return _replace_source(model, dump_model(model))
+
+
+def _replace_source(model: Model, text: str) -> Model:
+    return dataclasses.replace(model, source_text=text)
+
+
+# ---- dumping ---------------------------------------------------------------------------------
+def _exact(si: float, to_si: Callable[[float], float], guess: float) -> float:
+    """The shortest decimal v near `guess` with ``to_si(v) == si`` exactly (else `guess`).
+
+    Tries `guess` rounded to 1..17 significant digits, then up to 64 neighbouring floats on
+    either side (enough whenever `si` came from a file value through `to_si`).
+    """
+    si = float(si)
+    if not math.isfinite(si) or not math.isfinite(guess):
+        return guess
+    for p in range(1, 18):
+        v = float(f"{guess:.{p}g}")
+        if to_si(v) == si:
+            return v
+    lo = hi = guess
+    for _ in range(64):
+        lo, hi = math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)
+        for v in (lo, hi):
+            if to_si(v) == si:
+                return v
+    log.warning("no exact file value for %r; the round trip may change its last digit", si)
+    return guess
+
+
+def _in(si: float, unit: str) -> float:
+    """An SI value in the file unit `unit` (a key of `schema.UNITS`), exactly invertible."""
+    u = UNITS[unit]
+    return _exact(si, u.to_si, u.from_si(float(si)))
+
+
+def _str(s: str) -> str:
+    out = []
+    for ch in s:
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif ch == "\n":
+            out.append("\\n")
+        elif ch == "\t":
+            out.append("\\t")
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04x}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def _value(v: Any) -> str:
+    if isinstance(v, (bool, np.bool_)):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, str):
+        return _str(v)
+    if isinstance(v, (list, tuple)):
+        items = [_value(x) for x in v]
+        if len(items) <= 6:
+            return "[" + ", ".join(items) + "]"
+        rows = [", ".join(items[i:i + 6]) for i in range(0, len(items), 6)]
+        return "[\n" + "".join(f"    {r},\n" for r in rows) + "]"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+class _Writer:
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+
+    def header(self, *keys: str, array: bool = False) -> None:
+        if self.lines and self.lines[-1] != "":
+            self.lines.append("")
+        name = ".".join(quote_key(k) for k in keys)
+        self.lines.append(f"[[{name}]]" if array else f"[{name}]")
+
+    def kv(self, key: str, value: Any, comment: str = "") -> None:
+        line = f"{quote_key(key)} = {_value(value)}"
+        self.lines.append(f"{line}  # {comment}" if comment else line)
+
+    def comment(self, text: str) -> None:
+        self.lines.append(f"# {text}")
+
+    def text(self) -> str:
+        return "\n".join(self.lines).rstrip() + "\n"
+
+
+def _materials(model: Model) -> dict[int, str]:
+    """Name of each distinct material (by section index); clashing names get a suffix."""
+    names: dict[str, Material] = {}
+    of_section: dict[int, str] = {}
+    for i, s in enumerate(model.sections):
+        base, k = s.material.name, 1
+        name = base
+        while name in names and names[name] != s.material:
+            k += 1
+            name = f"{base}_{k}"
+        names[name] = s.material
+        of_section[i] = name
+    return of_section
+
+
+def _write_material(w: _Writer, name: str, mat: Material) -> None:
+    w.header("materials", name)
+    w.kv("density_kg_m3", float(mat.density_kg_m3))
+    e_gpa = _in(mat.youngs_modulus_pa, "gpa")
+    w.kv("youngs_modulus_gpa", e_gpa)
+    e = UNITS["gpa"].to_si(e_gpa)
+    g = float(mat.shear_modulus_pa)
+    g_gpa = _in(g, "gpa")
+    nu = _exact(g, lambda nu: e / (2.0 * (1.0 + nu)), e / (2.0 * g) - 1.0)
+    g_ok = UNITS["gpa"].to_si(g_gpa) == g
+    nu_ok = e / (2.0 * (1.0 + nu)) == g
+    if nu_ok and (not g_ok or len(repr(nu)) < len(repr(g_gpa))):
+        w.kv("poisson_ratio", nu)
+    else:
+        w.kv("shear_modulus_gpa", g_gpa)
+
+
+def _write_linear(w: _Writer, b: LinearBearing) -> None:
+    k = np.asarray(b.stiffness_n_m, dtype=float)
+    c = np.asarray(b.damping_n_s_m, dtype=float)
+    keys = {"kxx_n_m": (k, 0, 0), "kxy_n_m": (k, 0, 1), "kyx_n_m": (k, 1, 0), "kyy_n_m": (k, 1, 1),
+            "cxx_n_s_m": (c, 0, 0), "cxy_n_s_m": (c, 0, 1), "cyx_n_s_m": (c, 1, 0),
+            "cyy_n_s_m": (c, 1, 1)}
+    if b.speeds_rad_s is None:
+        for key, (a, i, j) in keys.items():
+            w.kv(key, float(a[i, j]))
+        return
+    w.kv("speeds_rpm", [_in(s, "rpm") for s in np.asarray(b.speeds_rad_s, dtype=float)])
+    for key, (a, i, j) in keys.items():
+        col = [float(x) for x in a[:, i, j]]
+        w.kv(key, col[0] if all(x == col[0] for x in col) else col)
+
+
+def _write_film(w: _Writer, bearing: str, key: str, film) -> None:
+    w.header("bearings", bearing, key)
+    w.kv("clearance_um", _in(film.clearance_m, "um"))
+    w.kv("length_mm", _in(film.length_m, "mm"))
+    w.kv("viscosity_pa_s", float(film.viscosity_pa_s))
+
+
+def dump_model(model: Model) -> str:
+    """The model as TOML text in the file format of `turbodyn.model.schema`.
+
+    Units go back into the field names (mm, um, GPa, g mm, rpm, deg). Every number is the
+    shortest decimal that loads back to exactly the same SI float, so
+    ``loads_model(dump_model(m)) == m``. Disks are written by node, mass and inertias (a disk
+    given by geometry or by position is written by its computed values); the ring polar inertia
+    of a floating ring bearing is omitted when it equals the geometric default.
+
+    Parameters
+    ----------
+    model
+        Any `Model`.
+
+    Returns
+    -------
+    str
+        A TOML document that `loads_model` accepts.
+    """
+    w = _Writer()
+    w.comment(f"turbodyn model {_str(model.name)}, written by turbodyn.model.io.dump_model.")
+    w.comment("Units are part of every field name. Nodes are numbered 1..N from the node-1 end.")
+    w.header("model")
+    w.kv("name", model.name)
+    w.kv("description", model.description)
+    sc = model.shear_coefficient
+    w.kv("shear_coefficient", sc if isinstance(sc, str) else float(sc))
+
+    mat_names = _materials(model)
+    written: set[str] = set()
+    for i, s in enumerate(model.sections):
+        if mat_names[i] not in written:
+            written.add(mat_names[i])
+            _write_material(w, mat_names[i], s.material)
+
+    z = model.node_positions_m
+    w.lines.append("")
+    w.comment(f"{model.n_nodes} nodes at z = "
+              + ", ".join(f"{x * 1e3:.6g}" for x in z[:12]) + (", ..." if len(z) > 12 else "")
+              + " mm")
+    for i, s in enumerate(model.sections):
+        w.header("shaft", "sections", array=True)
+        w.kv("length_mm", _in(s.length_m, "mm"))
+        w.kv("outer_diameter_mm", _in(s.outer_diameter_m, "mm"))
+        w.kv("inner_diameter_mm", _in(s.inner_diameter_m, "mm"))
+        w.kv("material", mat_names[i])
+        w.kv("elements", int(s.elements))
+
+    for d in model.disks:
+        w.header("disks", d.name)
+        w.kv("node", int(d.node))
+        w.kv("mass_kg", float(d.mass_kg))
+        w.kv("polar_inertia_kg_m2", float(d.polar_inertia_kg_m2))
+        w.kv("transverse_inertia_kg_m2", float(d.transverse_inertia_kg_m2))
+
+    for p in model.point_masses:
+        w.header("point_masses", p.name)
+        w.kv("node", int(p.node))
+        w.kv("mass_kg", float(p.mass_kg))
+
+    for b in model.bearings:
+        w.header("bearings", b.name)
+        w.kv("type", b.type)
+        if isinstance(b, LinearBearing):
+            w.kv("node", int(b.node))
+            _write_linear(w, b)
+        elif isinstance(b, FloatingRingBearing):
+            w.kv("kind", b.kind)
+            w.kv("node", int(b.node))
+            w.kv("journal_radius_mm", _in(b.journal_radius_m, "mm"))
+            w.kv("ring_outer_radius_mm", _in(b.ring_outer_radius_m, "mm"))
+            w.kv("ring_mass_kg", float(b.ring_mass_kg))
+            if b.ring_polar_inertia_kg_m2 == b.geometric_ring_polar_inertia_kg_m2:
+                w.comment("ring_polar_inertia_kg_m2: the geometric default m (Ri^2 + Ro^2) / 2 = "
+                          f"{b.ring_polar_inertia_kg_m2:.6g}")
+            else:
+                w.kv("ring_polar_inertia_kg_m2", float(b.ring_polar_inertia_kg_m2))
+            _write_film(w, b.name, "inner", b.inner)
+            _write_film(w, b.name, "outer", b.outer)
+        elif isinstance(b, PlainJournalBearing):
+            w.kv("node", int(b.node))
+            w.kv("journal_radius_mm", _in(b.journal_radius_m, "mm"))
+            _write_film(w, b.name, "film", b.film)
+        else:
+            raise TypeError(f"cannot write a bearing of type {type(b).__name__}")
+
+    for u in model.unbalances:
+        w.header("unbalances", u.name)
+        w.kv("disk", u.disk)
+        w.kv("magnitude_g_mm", _in(u.magnitude_kg_m, "g_mm"))
+        w.kv("phase_deg", _in(u.phase_rad, "deg"))
+
+    g = model.gravity
+    w.header("gravity")
+    w.kv("enabled", bool(g.enabled))
+    w.kv("acceleration_m_s2", float(g.acceleration_m_s2))
+    w.kv("direction", [float(x) for x in g.direction])
+
+    o = model.oil
+    w.header("oil")
+    w.kv("name", o.name)
+    w.kv("viscosity_pa_s", float(o.viscosity_pa_s))
+    w.kv("density_kg_m3", float(o.density_kg_m3))
+    return w.text()
+
+
+def save_model(model: Model, path: str | os.PathLike) -> Path:
+    """Write ``dump_model(model)`` to `path` (UTF-8) and return the path.
+
+    Parameters
+    ----------
+    model
+        The model to write.
+    path
+        The file to (over)write.
+
+    Returns
+    -------
+    Path
+    """
+    path = Path(path)
+    path.write_text(dump_model(model), encoding="utf-8")
+    return path
+

@@ -1,0 +1,999 @@
+"""The TOML model schema: a raw dict (as `tomllib` reads it) -> a validated, frozen `Model` (SI).
+
+Every field name carries its unit (``length_mm``, ``clearance_um``, ``youngs_modulus_gpa``,
+``speeds_rpm``, ``phase_deg``...); values are converted to SI once, here, by the functions in
+`UNITS`. Validation collects *every* problem of a file and raises them together as one
+`~turbodyn.errors.ModelError`; each `~turbodyn.errors.Problem` names
+
+* the path of the field in TOML notation: tables joined by dots, array entries indexed from
+  **0** in file order (``shaft.sections[0]`` is the first ``[[shaft.sections]]``), names that are
+  not bare TOML keys quoted (``disks."my disk".mass_kg``);
+* the rule that was broken, and the value given: ``must be > 0 (got -1)``.
+
+Tables and fields
+-----------------
+``[model]``
+    ``name`` (required), ``description`` (default ""), ``shear_coefficient`` ("cowper" or a
+    number > 0; default "cowper").
+``[materials.NAME]``
+    ``density_kg_m3``, ``youngs_modulus_gpa`` and exactly one of ``shear_modulus_gpa`` or
+    ``poisson_ratio`` (then G = E / (2 (1 + nu))).
+``[[shaft.sections]]`` (at least one)
+    ``length_mm``, ``outer_diameter_mm``, ``inner_diameter_mm`` (default 0), ``material``,
+    ``elements`` (equal elements per section, default 1). Nodes are numbered 1..N from the
+    start of the first section, N = 1 + total number of elements.
+``[disks.NAME]``
+    ``node`` or ``position_mm`` (axial position from node 1; must lie on a node within
+    `POSITION_TOLERANCE_M`), and either ``mass_kg``, ``polar_inertia_kg_m2``,
+    ``transverse_inertia_kg_m2`` or the geometry ``width_mm``, ``outer_diameter_mm``,
+    ``inner_diameter_mm`` (default 0), ``material`` (see `disk_from_geometry`).
+``[point_masses.NAME]``
+    ``node`` or ``position_mm``, ``mass_kg``.
+``[bearings.NAME]`` with ``type`` one of
+    ``"linear"``: ``node``, ``kxx_n_m``, ``kyy_n_m``, ``cxx_n_s_m``, ``cyy_n_s_m`` (required),
+    ``kxy_n_m``, ``kyx_n_m``, ``cxy_n_s_m``, ``cyx_n_s_m`` (default 0); optionally
+    ``speeds_rpm`` (strictly increasing), and then each coefficient may be an array of the
+    same length (a number is held constant over speed).
+    ``"floating_ring"``: ``kind`` ("full_floating" | "semi_floating"), ``node``,
+    ``journal_radius_mm``, ``ring_outer_radius_mm``, ``ring_mass_kg``, optional
+    ``ring_polar_inertia_kg_m2`` (default: the geometric m (Ri^2 + Ro^2) / 2 with
+    Ri = journal radius + inner clearance), films ``[bearings.NAME.inner]`` and
+    ``[bearings.NAME.outer]``.
+    ``"plain"``: ``node``, ``journal_radius_mm``, film ``[bearings.NAME.film]``.
+    A film has ``clearance_um``, ``length_mm`` and ``viscosity_pa_s`` (default: the oil's).
+``[unbalances.NAME]``
+    ``disk`` (a disk name), exactly one of ``offset_um`` (magnitude = disk mass * offset) or
+    ``magnitude_g_mm``, ``phase_deg`` (default 0).
+``[gravity]``
+    ``enabled`` (default true), ``acceleration_m_s2`` (default 9.80665), ``direction``
+    (default [0, -1]).
+``[oil]``
+    ``name``, ``viscosity_pa_s``, ``density_kg_m3`` (defaults of `~turbodyn.model.components.Oil`).
+
+Disks, point masses, bearings and unbalances keep their file order.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import difflib
+import json
+import math
+import re
+import tomllib
+from dataclasses import dataclass
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from ..errors import ModelError, Problem
+from .components import (Disk, Film, FloatingRingBearing, Gravity, LinearBearing, Material, Model,
+                         Oil, PlainJournalBearing, PointMass, ShaftSection, Unbalance)
+
+__all__ = ["POSITION_TOLERANCE_M", "UNITS", "BUILTIN_TYPES", "model_from_dict", "apply_overrides",
+           "parse_override", "disk_from_geometry", "format_value", "join_path"]
+
+POSITION_TOLERANCE_M = 1e-6
+"""How close [m] a ``position_mm`` must be to a node."""
+
+
+@dataclass(frozen=True)
+class Unit:
+    """A unit suffix of TOML field names: ``to_si`` is the one conversion the loader applies;
+    ``from_si`` is its (approximate) inverse, refined by `turbodyn.model.io` to an exact one."""
+
+    suffix: str
+    to_si: Callable[[float], float]
+    from_si: Callable[[float], float]
+
+
+# Divisions by exact powers of ten: every SI float then has a file value that maps onto it.
+UNITS: dict[str, Unit] = {
+    "mm": Unit("mm", lambda v: v / 1e3, lambda s: s * 1e3),
+    "um": Unit("um", lambda v: v / 1e6, lambda s: s * 1e6),
+    "gpa": Unit("gpa", lambda v: v * 1e9, lambda s: s / 1e9),
+    "g_mm": Unit("g_mm", lambda v: v / 1e6, lambda s: s * 1e6),
+    "rpm": Unit("rpm", lambda v: v * (math.pi / 30.0), lambda s: s * (30.0 / math.pi)),
+    "deg": Unit("deg", lambda v: v * (math.pi / 180.0), lambda s: s * (180.0 / math.pi)),
+}
+_MM, _UM, _GPA, _G_MM, _RPM, _DEG = (UNITS[k].to_si for k in ("mm", "um", "gpa", "g_mm", "rpm",
+                                                              "deg"))
+
+BUILTIN_TYPES = ("linear", "floating_ring", "plain")
+RING_KINDS = ("full_floating", "semi_floating")
+
+# ---- known fields of each table (also the schema that overrides are checked against) ---------
+TOP_KEYS = ("model", "materials", "shaft", "disks", "point_masses", "bearings", "unbalances",
+            "gravity", "oil")
+MODEL_KEYS = ("name", "description", "shear_coefficient")
+MATERIAL_KEYS = ("density_kg_m3", "youngs_modulus_gpa", "shear_modulus_gpa", "poisson_ratio")
+SHAFT_KEYS = ("sections",)
+SECTION_KEYS = ("length_mm", "outer_diameter_mm", "inner_diameter_mm", "material", "elements")
+DISK_MASS_KEYS = ("mass_kg", "polar_inertia_kg_m2", "transverse_inertia_kg_m2")
+DISK_GEOMETRY_KEYS = ("width_mm", "outer_diameter_mm", "inner_diameter_mm", "material")
+DISK_KEYS = ("node", "position_mm") + DISK_MASS_KEYS + DISK_GEOMETRY_KEYS
+POINT_MASS_KEYS = ("node", "position_mm", "mass_kg")
+STIFFNESS_KEYS = ("kxx_n_m", "kxy_n_m", "kyx_n_m", "kyy_n_m")
+DAMPING_KEYS = ("cxx_n_s_m", "cxy_n_s_m", "cyx_n_s_m", "cyy_n_s_m")
+LINEAR_KEYS = ("type", "node", "speeds_rpm") + STIFFNESS_KEYS + DAMPING_KEYS
+FILM_KEYS = ("clearance_um", "length_mm", "viscosity_pa_s")
+FLOATING_RING_KEYS = ("type", "kind", "node", "journal_radius_mm", "ring_outer_radius_mm",
+                      "ring_mass_kg", "ring_polar_inertia_kg_m2", "inner", "outer")
+PLAIN_KEYS = ("type", "node", "journal_radius_mm", "film")
+UNBALANCE_KEYS = ("disk", "offset_um", "magnitude_g_mm", "phase_deg")
+GRAVITY_KEYS = ("enabled", "acceleration_m_s2", "direction")
+OIL_KEYS = ("name", "viscosity_pa_s", "density_kg_m3")
+
+# ---- messages ---------------------------------------------------------------------------------
+MISSING_FIELD = "required field is missing"
+MISSING_TABLE = "required table is missing"
+
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+\Z")
+
+
+def quote_key(key: str) -> str:
+    """`key` as a TOML key: bare if it can be, else a quoted basic string."""
+    if _BARE_KEY.match(key):
+        return key
+    out = []
+    for ch in key:
+        if ch in '"\\':
+            out.append("\\" + ch)
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04x}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def join_path(path: str, key: str | int) -> str:
+    """Extend a problem path by a table key (``a.b``) or an array index (``a[0]``)."""
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    return f"{path}.{quote_key(key)}" if path else quote_key(key)
+
+
+def format_value(v: Any) -> str:
+    """A value as the ``got ...`` part of a message: TOML-like, integral floats without '.0'."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isfinite(v) and v.is_integer() and abs(v) < 1e15:
+            return str(int(v))
+        return repr(v)
+    if isinstance(v, str):
+        return quote_key(v) if not _BARE_KEY.match(v) else f'"{v}"'
+    if isinstance(v, list):
+        items = [format_value(x) for x in v[:8]]
+        return "[" + ", ".join(items + (["..."] if len(v) > 8 else [])) + "]"
+    if isinstance(v, dict):
+        return "a table"
+    return str(v)
+
+
+def _num(x: float) -> str:
+    """A computed number in a message (12 significant digits)."""
+    return f"{x:.12g}"
+
+
+def _unknown(key: str, known: Sequence[str]) -> str:
+    close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
+    if close:
+        return f'unknown field (did you mean "{close[0]}"?)'
+    return "unknown field (known fields: " + ", ".join(known) + ")"
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+# ---- range checks: each returns the rule it broke, or None -----------------------------------
+def _gt(bound: float) -> Callable[[float], str | None]:
+    return lambda x: None if x > bound else f"must be > {format_value(bound)}"
+
+
+def _ge(bound: float) -> Callable[[float], str | None]:
+    return lambda x: None if x >= bound else f"must be >= {format_value(bound)}"
+
+
+def _open(lo: float, hi: float) -> Callable[[float], str | None]:
+    return lambda x: (None if lo < x < hi
+                      else f"must be in the open interval ({format_value(lo)}, {format_value(hi)})")
+
+
+_MISSING = object()
+
+
+class _Problems(list):
+    def add(self, path: str, message: str) -> None:
+        self.append(Problem(path, message))
+
+
+class _Table:
+    """One TOML table being read: typed getters that record problems and return None."""
+
+    def __init__(self, problems: _Problems, path: str, data: Mapping[str, Any],
+                 known: Sequence[str]):
+        self.problems = problems
+        self.path = path
+        self.data = data
+        for key in data:
+            if key not in known:
+                problems.add(join_path(path, key), _unknown(key, known))
+
+    def at(self, key: str | int) -> str:
+        return join_path(self.path, key)
+
+    def has(self, key: str) -> bool:
+        return key in self.data
+
+    def raw(self, key: str) -> Any:
+        return self.data.get(key)
+
+    def _get(self, key: str, default: Any) -> Any:
+        v = self.data.get(key, _MISSING)
+        if v is _MISSING and default is _MISSING:
+            self.problems.add(self.at(key), MISSING_FIELD)
+        return v
+
+    def number(self, key: str, *, default: Any = _MISSING,
+               check: Callable[[float], str | None] | None = None) -> float | None:
+        """A float (ints accepted, booleans not), finite and passing `check`."""
+        v = self._get(key, default)
+        if v is _MISSING:
+            return None if default is _MISSING else default
+        return _check_number(self.problems, self.at(key), v, check)
+
+    def integer(self, key: str, *, default: Any = _MISSING,
+                check: Callable[[int], str | None] | None = None) -> int | None:
+        v = self._get(key, default)
+        if v is _MISSING:
+            return None if default is _MISSING else default
+        if not isinstance(v, int) or isinstance(v, bool):
+            self.problems.add(self.at(key), f"must be an integer (got {format_value(v)})")
+            return None
+        msg = check(v) if check else None
+        if msg:
+            self.problems.add(self.at(key), f"{msg} (got {format_value(v)})")
+            return None
+        return v
+
+    def string(self, key: str, *, default: Any = _MISSING,
+               choices: Sequence[str] | None = None) -> str | None:
+        v = self._get(key, default)
+        if v is _MISSING:
+            return None if default is _MISSING else default
+        if not isinstance(v, str):
+            self.problems.add(self.at(key), f"must be a string (got {format_value(v)})")
+            return None
+        if choices is not None and v not in choices:
+            opts = ", ".join(f'"{c}"' for c in choices)
+            self.problems.add(self.at(key), f"must be one of {opts} (got {format_value(v)})")
+            return None
+        return v
+
+    def boolean(self, key: str, *, default: Any = _MISSING) -> bool | None:
+        v = self._get(key, default)
+        if v is _MISSING:
+            return None if default is _MISSING else default
+        if not isinstance(v, bool):
+            self.problems.add(self.at(key), f"must be true or false (got {format_value(v)})")
+            return None
+        return v
+
+    def table(self, key: str, known: Sequence[str], *, required: bool = True) -> _Table | None:
+        v = self.data.get(key, _MISSING)
+        if v is _MISSING:
+            if required:
+                self.problems.add(self.at(key), MISSING_TABLE)
+                return None
+            v = {}
+        if not isinstance(v, dict):
+            self.problems.add(self.at(key), f"must be a table (got {format_value(v)})")
+            return None
+        return _Table(self.problems, self.at(key), v, known)
+
+    def named(self, key: str) -> list[tuple[str, Mapping[str, Any]]]:
+        """Entries of a table of named tables (``[disks.NAME]``), in file order."""
+        v = self.data.get(key, _MISSING)
+        if v is _MISSING:
+            return []
+        if not isinstance(v, dict):
+            self.problems.add(self.at(key), f"must be a table of named tables (got {format_value(v)})")
+            return []
+        out = []
+        for name, entry in v.items():
+            if not isinstance(entry, dict):
+                self.problems.add(join_path(self.at(key), name),
+                                  f"must be a table (got {format_value(entry)})")
+                continue
+            out.append((name, entry))
+        return out
+
+
+def _check_number(problems: _Problems, path: str, v: Any,
+                  check: Callable[[float], str | None] | None) -> float | None:
+    if not _is_number(v):
+        problems.add(path, f"must be a number (got {format_value(v)})")
+        return None
+    x = float(v)
+    if not math.isfinite(x):
+        problems.add(path, f"must be a finite number (got {format_value(v)})")
+        return None
+    msg = check(x) if check else None
+    if msg:
+        problems.add(path, f"{msg} (got {format_value(v)})")
+        return None
+    return x
+
+
+def _number_list(problems: _Problems, path: str, v: Any) -> list[float] | None:
+    """A non-empty array of finite numbers (every bad entry reported)."""
+    if not isinstance(v, list):
+        problems.add(path, f"must be an array of numbers (got {format_value(v)})")
+        return None
+    if not v:
+        problems.add(path, "must have at least one value (got [])")
+        return None
+    out = [_check_number(problems, join_path(path, i), x, None) for i, x in enumerate(v)]
+    return None if any(x is None for x in out) else out
+
+
+# ---- geometry helpers ------------------------------------------------------------------------
+def disk_from_geometry(name: str, node: int, width_m: float, outer_diameter_m: float,
+                       inner_diameter_m: float, density_kg_m3: float) -> Disk:
+    """A rigid disk from its geometry: a uniform annular cylinder.
+
+    Parameters
+    ----------
+    name, node
+        Disk name and the node it sits on.
+    width_m, outer_diameter_m, inner_diameter_m
+        Axial width w, outer diameter Do and bore Di [m].
+    density_kg_m3
+        Density rho of the disk material.
+
+    Returns
+    -------
+    Disk
+        With m = rho pi w (Do^2 - Di^2) / 4, Ip = m (Do^2 + Di^2) / 8 and
+        It = Ip / 2 + m w^2 / 12 (transverse inertia about a diameter through the centre).
+    """
+    do2, di2 = outer_diameter_m**2, inner_diameter_m**2
+    m = density_kg_m3 * math.pi * width_m * (do2 - di2) / 4.0
+    ip = m * (do2 + di2) / 8.0
+    it = ip / 2.0 + m * width_m**2 / 12.0
+    return Disk(name, node, m, ip, it)
+
+
+def _node_of(tbl: _Table, n_nodes: int | None, z_nodes: np.ndarray | None,
+             allow_position: bool) -> int | None:
+    """The node of a disk, point mass or bearing: ``node`` or (if allowed) ``position_mm``."""
+    has_node, has_pos = tbl.has("node"), allow_position and tbl.has("position_mm")
+    if has_node and has_pos:
+        tbl.problems.add(tbl.path, "must give exactly one of node or position_mm (got both)")
+        return None
+    if not has_node and not has_pos:
+        if allow_position:
+            tbl.problems.add(tbl.path, "must give exactly one of node or position_mm (got neither)")
+        else:
+            tbl.problems.add(tbl.at("node"), MISSING_FIELD)
+        return None
+    if has_node:
+        def in_mesh(n: int) -> str | None:
+            return None if n_nodes is None or 1 <= n <= n_nodes else f"must be a node in 1..{n_nodes}"
+        return tbl.integer("node", check=in_mesh)
+    p_mm = tbl.number("position_mm")
+    if p_mm is None or z_nodes is None:
+        return None
+    p = _MM(p_mm)
+    dist = np.abs(z_nodes - p)
+    k = int(np.argmin(dist))
+    if dist[k] <= POSITION_TOLERANCE_M:
+        return k + 1
+    below = np.nonzero(z_nodes < p)[0]
+    above = np.nonzero(z_nodes > p)[0]
+    near = ([int(below[-1])] if below.size else []) + ([int(above[0])] if above.size else [])
+    where = ", ".join(f"{i + 1} at {_num(_m_to_mm(z_nodes[i]))} mm" for i in near)
+    tbl.problems.add(tbl.at("position_mm"),
+                     f"must coincide with a node (within {_num(_m_to_mm(POSITION_TOLERANCE_M))} mm); "
+                     f"nearest node{'s' if len(near) > 1 else ''}: {where} "
+                     f"(got {format_value(tbl.raw('position_mm'))})")
+    return None
+
+
+def _m_to_mm(x: float) -> float:
+    return float(x) * 1e3
+
+
+def _diameters(tbl: _Table) -> tuple[float | None, float | None]:
+    """(outer, inner) diameters [m]: outer > 0, 0 <= inner < outer."""
+    do = tbl.number("outer_diameter_mm", check=_gt(0))
+    di = tbl.number("inner_diameter_mm", default=0.0, check=_ge(0))
+    if do is not None and di is not None and di >= do:
+        tbl.problems.add(tbl.at("inner_diameter_mm"),
+                         "must be smaller than outer_diameter_mm (got "
+                         f"{format_value(tbl.data.get('inner_diameter_mm', 0.0))} >= "
+                         f"{format_value(tbl.raw('outer_diameter_mm'))})")
+        return None, None
+    return (None if do is None else _MM(do)), (None if di is None else _MM(di))
+
+
+def _material_ref(tbl: _Table, key: str, materials: Mapping[str, Material | None]) -> Material | None:
+    name = tbl.string(key)
+    if name is None:
+        return None
+    if name not in materials:
+        known = ", ".join(materials) or "none"
+        close = difflib.get_close_matches(name, list(materials), n=1, cutoff=0.6)
+        hint = f'; did you mean "{close[0]}"?' if close else ""
+        tbl.problems.add(tbl.at(key), f"must name a material of [materials] (known: {known}){hint} "
+                                      f"(got {format_value(name)})")
+        return None
+    return materials[name]
+
+
+# ---- the tables ------------------------------------------------------------------------------
+def _material(tbl: _Table, name: str) -> Material | None:
+    rho = tbl.number("density_kg_m3", check=_gt(0))
+    e_gpa = tbl.number("youngs_modulus_gpa", check=_gt(0))
+    has_g, has_nu = tbl.has("shear_modulus_gpa"), tbl.has("poisson_ratio")
+    g = None
+    if has_g == has_nu:
+        tbl.problems.add(tbl.path, "must give exactly one of shear_modulus_gpa or poisson_ratio "
+                                   f"(got {'both' if has_g else 'neither'})")
+    elif has_nu:
+        nu = tbl.number("poisson_ratio", check=_open(0.0, 0.5))
+        if nu is not None and e_gpa is not None:
+            g = _GPA(e_gpa) / (2.0 * (1.0 + nu))
+    else:
+        g_gpa = tbl.number("shear_modulus_gpa", check=_gt(0))
+        if g_gpa is not None and e_gpa is not None:
+            g = _GPA(g_gpa)
+            nu = _GPA(e_gpa) / (2.0 * g) - 1.0
+            if not 0.0 < nu < 0.5:
+                tbl.problems.add(tbl.at("shear_modulus_gpa"),
+                                 "must give a Poisson ratio E/(2G) - 1 in the open interval (0, 0.5) "
+                                 f"(got {format_value(tbl.raw('shear_modulus_gpa'))}, "
+                                 f"Poisson ratio {_num(nu)})")
+                g = None
+    if rho is None or e_gpa is None or g is None:
+        return None
+    return Material(name, rho, _GPA(e_gpa), g)
+
+
+def _section(tbl: _Table, materials: Mapping[str, Material | None]) -> ShaftSection | None:
+    length = tbl.number("length_mm", check=_gt(0))
+    do, di = _diameters(tbl)
+    mat = _material_ref(tbl, "material", materials)
+    n = tbl.integer("elements", default=1, check=lambda k: None if k >= 1 else "must be >= 1")
+    if None in (length, do, di, mat, n):
+        return None
+    return ShaftSection(_MM(length), do, di, mat, n)
+
+
+def _disk(tbl: _Table, name: str, mesh: tuple, materials: Mapping[str, Material | None]
+          ) -> Disk | None:
+    node = _node_of(tbl, *mesh, allow_position=True)
+    by_mass = [k for k in DISK_MASS_KEYS if tbl.has(k)]
+    by_geometry = [k for k in DISK_GEOMETRY_KEYS if tbl.has(k)]
+    if by_mass and by_geometry:
+        tbl.problems.add(tbl.path, "must give either mass_kg, polar_inertia_kg_m2 and "
+                                   "transverse_inertia_kg_m2, or width_mm, outer_diameter_mm and "
+                                   "material (got both: " + ", ".join(by_mass + by_geometry) + ")")
+        return None
+    if not by_mass and not by_geometry:
+        tbl.problems.add(tbl.path, "must give either mass_kg, polar_inertia_kg_m2 and "
+                                   "transverse_inertia_kg_m2, or width_mm, outer_diameter_mm and "
+                                   "material (got neither)")
+        return None
+    if by_mass:
+        m = tbl.number("mass_kg", check=_ge(0))
+        ip = tbl.number("polar_inertia_kg_m2", check=_ge(0))
+        it = tbl.number("transverse_inertia_kg_m2", check=_ge(0))
+        if None in (node, m, ip, it):
+            return None
+        return Disk(name, node, m, ip, it)
+    w = tbl.number("width_mm", check=_gt(0))
+    do, di = _diameters(tbl)
+    mat = _material_ref(tbl, "material", materials)
+    if None in (node, w, do, di, mat):
+        return None
+    return disk_from_geometry(name, node, _MM(w), do, di, mat.density_kg_m3)
+
+
+def _point_mass(tbl: _Table, name: str, mesh: tuple) -> PointMass | None:
+    node = _node_of(tbl, *mesh, allow_position=True)
+    m = tbl.number("mass_kg", check=_ge(0))
+    return None if node is None or m is None else PointMass(name, node, m)
+
+
+def _film(parent: _Table, key: str, oil_viscosity: float | None) -> Film | None:
+    tbl = parent.table(key, FILM_KEYS)
+    if tbl is None:
+        return None
+    c = tbl.number("clearance_um", check=_gt(0))
+    length = tbl.number("length_mm", check=_gt(0))
+    # default: the oil's viscosity (None if that is invalid: the oil's problem is reported)
+    mu = (tbl.number("viscosity_pa_s", check=_gt(0)) if tbl.has("viscosity_pa_s")
+          else oil_viscosity)
+    if None in (c, length, mu):
+        return None
+    return Film(_UM(c), _MM(length), mu)
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a
+
+
+def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None:
+    node = _node_of(tbl, *mesh, allow_position=False)
+    ok = node is not None
+    speeds = None
+    if tbl.has("speeds_rpm"):
+        speeds = _number_list(tbl.problems, tbl.at("speeds_rpm"), tbl.raw("speeds_rpm"))
+        if speeds is not None:
+            if any(s < 0 for s in speeds):
+                tbl.problems.add(tbl.at("speeds_rpm"),
+                                 f"must be >= 0 (got {format_value(tbl.raw('speeds_rpm'))})")
+                speeds = None
+            elif any(b <= a for a, b in zip(speeds, speeds[1:])):
+                tbl.problems.add(tbl.at("speeds_rpm"),
+                                 f"must be strictly increasing (got {format_value(tbl.raw('speeds_rpm'))})")
+                speeds = None
+        ok = ok and speeds is not None
+    values = {}
+    for key in STIFFNESS_KEYS + DAMPING_KEYS:
+        direct = key[1] == key[2]
+        v = tbl.raw(key) if tbl.has(key) else _MISSING
+        if v is _MISSING:
+            if direct:
+                tbl.problems.add(tbl.at(key), MISSING_FIELD)
+                ok = False
+            values[key] = 0.0
+        elif isinstance(v, list):
+            if not tbl.has("speeds_rpm"):
+                tbl.problems.add(tbl.at(key), "an array needs speeds_rpm to tabulate against "
+                                              f"(got {format_value(v)})")
+                ok = False
+                continue
+            arr = _number_list(tbl.problems, tbl.at(key), v)
+            if arr is not None and speeds is not None and len(arr) != len(speeds):
+                tbl.problems.add(tbl.at(key), f"must have the same length as speeds_rpm "
+                                              f"({len(speeds)} values) (got {len(arr)} values)")
+                arr = None
+            ok = ok and arr is not None
+            values[key] = arr
+        else:
+            x = _check_number(tbl.problems, tbl.at(key), v, None)
+            ok = ok and x is not None
+            values[key] = x
+    if not ok:
+        return None
+
+    def stack(keys: Sequence[str]) -> np.ndarray:
+        n = None if speeds is None else len(speeds)
+        cols = [np.full(n, values[k], dtype=float) if n is not None and not isinstance(values[k], list)
+                else np.asarray(values[k], dtype=float) for k in keys]
+        return _read_only(np.stack(cols, axis=-1).reshape(cols[0].shape + (2, 2)))
+
+    s = None if speeds is None else _read_only(np.array([_RPM(x) for x in speeds], dtype=float))
+    return LinearBearing(name, node, stack(STIFFNESS_KEYS), stack(DAMPING_KEYS), s)
+
+
+def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: float | None
+                           ) -> FloatingRingBearing | None:
+    kind = tbl.string("kind", choices=RING_KINDS)
+    node = _node_of(tbl, *mesh, allow_position=False)
+    rj = tbl.number("journal_radius_mm", check=_gt(0))
+    ro = tbl.number("ring_outer_radius_mm", check=_gt(0))
+    m = tbl.number("ring_mass_kg", check=_gt(0))
+    j = (tbl.number("ring_polar_inertia_kg_m2", check=_gt(0))
+         if tbl.has("ring_polar_inertia_kg_m2") else None)
+    bad_j = tbl.has("ring_polar_inertia_kg_m2") and j is None
+    inner = _film(tbl, "inner", oil_viscosity)
+    outer = _film(tbl, "outer", oil_viscosity)
+    if rj is not None and ro is not None and inner is not None:
+        ri_m = _MM(rj) + inner.clearance_m
+        if not _MM(ro) > ri_m:
+            tbl.problems.add(tbl.at("ring_outer_radius_mm"),
+                             "must be larger than the ring inner radius journal_radius_mm + "
+                             f"inner.clearance_um/1000 (got {format_value(tbl.raw('ring_outer_radius_mm'))}"
+                             f" <= {_num(_m_to_mm(ri_m))})")
+            ro = None
+    if None in (kind, node, rj, ro, m, inner, outer) or bad_j:
+        return None
+    b = FloatingRingBearing(name, node, _MM(rj), _MM(ro), inner, outer, m, math.nan, kind)
+    return dataclasses.replace(
+        b, ring_polar_inertia_kg_m2=b.geometric_ring_polar_inertia_kg_m2 if j is None else j)
+
+
+def _plain_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: float | None
+                   ) -> PlainJournalBearing | None:
+    node = _node_of(tbl, *mesh, allow_position=False)
+    rj = tbl.number("journal_radius_mm", check=_gt(0))
+    film = _film(tbl, "film", oil_viscosity)
+    if None in (node, rj, film):
+        return None
+    return PlainJournalBearing(name, node, _MM(rj), film)
+
+
+_BEARING_KEYS = {"linear": LINEAR_KEYS, "floating_ring": FLOATING_RING_KEYS, "plain": PLAIN_KEYS}
+
+
+def _bearing(problems: _Problems, path: str, name: str, data: Mapping[str, Any], mesh: tuple,
+             oil_viscosity: float | None):
+    t = data.get("type", _MISSING)
+    if t is _MISSING:
+        problems.add(join_path(path, "type"), MISSING_FIELD)
+        return None
+    if t not in BUILTIN_TYPES:
+        opts = ", ".join(f'"{c}"' for c in BUILTIN_TYPES)
+        problems.add(join_path(path, "type"), f"must be one of {opts} (got {format_value(t)})")
+        return None
+    tbl = _Table(problems, path, data, _BEARING_KEYS[t])
+    if t == "linear":
+        return _linear_bearing(tbl, name, mesh)
+    if t == "floating_ring":
+        return _floating_ring_bearing(tbl, name, mesh, oil_viscosity)
+    return _plain_bearing(tbl, name, mesh, oil_viscosity)
+
+
+def _unbalance(tbl: _Table, name: str, disk_names: Sequence[str],
+               disks: Mapping[str, Disk]) -> Unbalance | None:
+    disk = tbl.string("disk")
+    if disk is not None and disk not in disk_names:
+        close = difflib.get_close_matches(disk, list(disk_names), n=1, cutoff=0.6)
+        hint = f'; did you mean "{close[0]}"?' if close else ""
+        tbl.problems.add(tbl.at("disk"), "must name a disk of [disks] (known: "
+                                         f"{', '.join(disk_names) or 'none'}){hint} "
+                                         f"(got {format_value(disk)})")
+        disk = None
+    has_e, has_u = tbl.has("offset_um"), tbl.has("magnitude_g_mm")
+    magnitude = None
+    if has_e == has_u:
+        tbl.problems.add(tbl.path, "must give exactly one of offset_um or magnitude_g_mm "
+                                   f"(got {'both' if has_e else 'neither'})")
+    elif has_u:
+        u = tbl.number("magnitude_g_mm", check=_ge(0))
+        magnitude = None if u is None else _G_MM(u)
+    else:
+        e = tbl.number("offset_um", check=_ge(0))
+        if e is not None and disk in disks:
+            magnitude = disks[disk].mass_kg * _UM(e)
+    phase = tbl.number("phase_deg", default=0.0)
+    if None in (disk, magnitude, phase):
+        return None
+    return Unbalance(name, disk, magnitude, _DEG(phase))
+
+
+def _gravity(tbl: _Table) -> Gravity | None:
+    d = Gravity()
+    enabled = tbl.boolean("enabled", default=d.enabled)
+    g = tbl.number("acceleration_m_s2", default=d.acceleration_m_s2, check=_ge(0))
+    direction = d.direction
+    if tbl.has("direction"):
+        v = tbl.raw("direction")
+        if (isinstance(v, list) and len(v) == 2 and all(_is_number(x) and math.isfinite(x)
+                                                       for x in v) and any(x != 0 for x in v)):
+            direction = (float(v[0]), float(v[1]))
+        else:
+            tbl.problems.add(tbl.at("direction"),
+                             f"must be a nonzero 2-vector [dx, dy] (got {format_value(v)})")
+            direction = None
+    if None in (enabled, g, direction):
+        return None
+    return Gravity(enabled, g, direction)
+
+
+def _oil(tbl: _Table) -> tuple[Oil | None, float | None]:
+    d = Oil()
+    name = tbl.string("name", default=d.name)
+    mu = tbl.number("viscosity_pa_s", default=d.viscosity_pa_s, check=_gt(0))
+    rho = tbl.number("density_kg_m3", default=d.density_kg_m3, check=_gt(0))
+    if None in (name, mu, rho):
+        return None, mu
+    return Oil(name, mu, rho), mu
+
+
+def _shear_coefficient(tbl: _Table) -> str | float | None:
+    v = tbl.data.get("shear_coefficient", "cowper")
+    if v == "cowper":
+        return "cowper"
+    if _is_number(v) and math.isfinite(v) and v > 0:
+        return float(v)
+    tbl.problems.add(tbl.at("shear_coefficient"),
+                     f'must be "cowper" or a number > 0 (got {format_value(v)})')
+    return None
+
+
+def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Model:
+    """Validate a raw model dict (as read from TOML) and build the frozen `Model` in SI units.
+
+    Parameters
+    ----------
+    data
+        Nested dicts/lists/scalars in the TOML layout of this module's docstring. Not modified.
+    source
+        Where the data came from (a file name); only used in the error message.
+
+    Returns
+    -------
+    Model
+        Its ``source_text`` is empty; `turbodyn.model.io` fills it in.
+
+    Raises
+    ------
+    ModelError
+        Listing every problem found, each with its path, rule and value.
+    """
+    problems = _Problems()
+    if not isinstance(data, Mapping):
+        raise ModelError([Problem("model", f"must be a table (got {format_value(data)})")], source)
+    root = _Table(problems, "", data, TOP_KEYS)
+
+    head = root.table("model", MODEL_KEYS)
+    name = description = shear = None
+    if head is not None:
+        name = head.string("name")
+        description = head.string("description", default="")
+        shear = _shear_coefficient(head)
+
+    oil_tbl = root.table("oil", OIL_KEYS, required=False)
+    oil, oil_mu = _oil(oil_tbl) if oil_tbl is not None else (None, None)
+
+    materials: dict[str, Material | None] = {}
+    for mname, mdata in root.named("materials"):
+        materials[mname] = _material(_Table(problems, join_path("materials", mname), mdata,
+                                            MATERIAL_KEYS), mname)
+
+    sections: list[ShaftSection | None] = []
+    shaft = root.table("shaft", SHAFT_KEYS)
+    if shaft is not None:
+        raw = shaft.data.get("sections", _MISSING)
+        if raw is _MISSING:
+            problems.add(shaft.at("sections"), MISSING_FIELD)
+        elif not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
+            bad = raw if not isinstance(raw, list) else next(s for s in raw if not isinstance(s, dict))
+            problems.add(shaft.at("sections"), f"must be an array of tables [[shaft.sections]] "
+                                               f"(got {format_value(bad)})")
+        elif not raw:
+            problems.add(shaft.at("sections"), "must have at least one section (got [])")
+        else:
+            for i, sdata in enumerate(raw):
+                sections.append(_section(_Table(problems, shaft.at("sections") + f"[{i}]", sdata,
+                                                SECTION_KEYS), materials))
+    mesh: tuple = (None, None)  # (number of nodes, node positions [m]) once the shaft is valid
+    if sections and all(s is not None for s in sections):
+        probe = Model("probe", tuple(sections))
+        mesh = (probe.n_nodes, probe.node_positions_m)
+
+    disks: list[Disk | None] = []
+    disk_names: list[str] = []
+    for dname, ddata in root.named("disks"):
+        disk_names.append(dname)
+        disks.append(_disk(_Table(problems, join_path("disks", dname), ddata, DISK_KEYS), dname,
+                           mesh, materials))
+    point_masses = [_point_mass(_Table(problems, join_path("point_masses", n), d, POINT_MASS_KEYS),
+                                n, mesh) for n, d in root.named("point_masses")]
+    bearings = [_bearing(problems, join_path("bearings", n), n, d, mesh, oil_mu)
+                for n, d in root.named("bearings")]
+    valid_disks = {d.name: d for d in disks if d is not None}
+    unbalances = [_unbalance(_Table(problems, join_path("unbalances", n), d, UNBALANCE_KEYS), n,
+                             disk_names, valid_disks) for n, d in root.named("unbalances")]
+    grav_tbl = root.table("gravity", GRAVITY_KEYS, required=False)
+    gravity = _gravity(grav_tbl) if grav_tbl is not None else None
+
+    if problems:
+        raise ModelError(list(problems), source)
+    return Model(name=name, sections=tuple(sections), disks=tuple(disks),
+                 point_masses=tuple(point_masses), bearings=tuple(bearings),
+                 unbalances=tuple(unbalances), gravity=gravity, oil=oil, shear_coefficient=shear,
+                 description=description)
+
+
+# ---- overrides -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class _Fixed:
+    """A table with a fixed set of keys; a key maps to None (a value) or a nested spec."""
+
+    fields: Mapping[str, Any]
+
+
+@dataclass(frozen=True)
+class _Named:
+    """A table of named entries (``[disks.NAME]``); only existing names can be overridden."""
+
+    item: Callable[[Any], _Fixed]
+
+
+@dataclass(frozen=True)
+class _Array:
+    """An array of tables (``[[shaft.sections]]``); only existing indices can be overridden."""
+
+    item: _Fixed
+
+
+def _fixed(keys: Iterable[str], **nested: Any) -> _Fixed:
+    return _Fixed({k: nested.get(k) for k in keys})
+
+
+_FILM = _fixed(FILM_KEYS)
+_BEARING_SPECS = {"linear": _fixed(LINEAR_KEYS),
+                  "floating_ring": _fixed(FLOATING_RING_KEYS, inner=_FILM, outer=_FILM),
+                  "plain": _fixed(PLAIN_KEYS, film=_FILM)}
+
+
+def _bearing_spec(entry: Any) -> _Fixed:
+    t = entry.get("type") if isinstance(entry, dict) else None
+    if t in _BEARING_SPECS:
+        return _BEARING_SPECS[t]
+    merged: dict[str, Any] = {}
+    for spec in _BEARING_SPECS.values():
+        merged.update(spec.fields)
+    return _Fixed(merged)
+
+
+_SCHEMA = _fixed(
+    TOP_KEYS,
+    model=_fixed(MODEL_KEYS),
+    materials=_Named(lambda e: _fixed(MATERIAL_KEYS)),
+    shaft=_fixed(SHAFT_KEYS, sections=_Array(_fixed(SECTION_KEYS))),
+    disks=_Named(lambda e: _fixed(DISK_KEYS)),
+    point_masses=_Named(lambda e: _fixed(POINT_MASS_KEYS)),
+    bearings=_Named(_bearing_spec),
+    unbalances=_Named(lambda e: _fixed(UNBALANCE_KEYS)),
+    gravity=_fixed(GRAVITY_KEYS),
+    oil=_fixed(OIL_KEYS),
+)
+
+_PATH_TOKEN = re.compile(r'\s*(?:(?P<bare>[A-Za-z0-9_-]+)|"(?P<quoted>(?:[^"\\]|\\.)*)")\s*'
+                         r'(?P<index>(?:\[\s*\d+\s*\]\s*)*)')
+
+
+class OverrideError(ValueError):
+    """A ``--set`` string that cannot be parsed (internal; reported as a Problem)."""
+
+
+def _parse_path(text: str) -> list[str | int]:
+    tokens: list[str | int] = []
+    pos = 0
+    while True:
+        m = _PATH_TOKEN.match(text, pos)
+        if not m or m.end() == pos:
+            raise OverrideError(f"malformed path at character {pos + 1}")
+        if m.group("bare") is not None:
+            tokens.append(m.group("bare"))
+        else:
+            try:
+                tokens.append(json.loads('"' + m.group("quoted") + '"'))
+            except ValueError:
+                raise OverrideError(f"malformed quoted key at character {pos + 1}") from None
+        tokens += [int(i) for i in re.findall(r"\d+", m.group("index"))]
+        pos = m.end()
+        if pos == len(text):
+            return tokens
+        if text[pos] != ".":
+            raise OverrideError(f"malformed path at character {pos + 1}")
+        pos += 1
+
+
+def parse_override(text: str) -> tuple[str, list[str | int], Any]:
+    """Split ``PATH=VALUE`` into (path text, path tokens, value).
+
+    The value is read as a TOML value (numbers, booleans, quoted strings, arrays, inline
+    tables); anything that is not valid TOML is taken as a bare string (``kind=semi_floating``).
+
+    Raises
+    ------
+    OverrideError
+        Without '=', or with an empty or malformed path.
+    """
+    if "=" not in text:
+        raise OverrideError("expected PATH=VALUE")
+    path, value_text = text.split("=", 1)
+    path = path.strip()
+    if not path:
+        raise OverrideError("expected PATH=VALUE, the path is empty")
+    tokens = _parse_path(path)
+    try:
+        value = tomllib.loads("v = " + value_text.strip())["v"]
+    except tomllib.TOMLDecodeError:
+        value = value_text.strip()
+    return path, tokens, value
+
+
+def _where(tokens: Sequence[str | int]) -> str:
+    out = ""
+    for t in tokens:
+        out = join_path(out, t)
+    return out or "the top level"
+
+
+def _apply_one(data: dict, tokens: list[str | int], value: Any) -> str | None:
+    """Set one value in `data` along `tokens`, checked against the schema; a message on error."""
+    spec: Any = _SCHEMA
+    node: Any = data
+    for i, tok in enumerate(tokens):
+        last = i == len(tokens) - 1
+        here = _where(tokens[:i])
+        if isinstance(spec, _Array):
+            if not isinstance(tok, int):
+                return f"{here} is an array: expected an index [0..] (got {format_value(tok)})"
+            n = len(node) if isinstance(node, list) else 0
+            if not 0 <= tok < n:
+                valid = f"valid indices 0..{n - 1}" if n else "it has no entries"
+                return f"index {tok} is out of range for {here} ({valid})"
+            if last:
+                node[tok] = value
+                return None
+            spec, node = spec.item, node[tok]
+            continue
+        if isinstance(tok, int):
+            return f"{here} is not an array (got index [{tok}])"
+        if not isinstance(node, dict):
+            return f"{here} is not a table in the model (got {format_value(node)})"
+        if isinstance(spec, _Named):
+            if tok not in node:
+                valid = ", ".join(quote_key(k) for k in node) or "none"
+                return f'{here} has no entry "{tok}" (valid keys: {valid})'
+            if last:
+                node[tok] = value
+                return None
+            spec, node = spec.item(node[tok]), node[tok]
+            continue
+        if tok not in spec.fields:
+            close = difflib.get_close_matches(tok, list(spec.fields), n=1, cutoff=0.6)
+            hint = f'did you mean "{close[0]}"? ' if close else ""
+            return (f'unknown key "{tok}" in {here} ({hint}valid keys: '
+                    + ", ".join(spec.fields) + ")")
+        child = spec.fields[tok]
+        if last:
+            node[tok] = value
+            return None
+        if child is None:
+            return f"{_where(tokens[:i + 1])} is a value, not a table"
+        if tok not in node:
+            if isinstance(child, (_Fixed, _Named)):
+                node[tok] = {}
+            else:
+                node[tok] = []
+        spec, node = child, node[tok]
+    return None  # pragma: no cover - the loop always returns
+
+
+def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str] = ()
+                    ) -> tuple[dict, list[Problem]]:
+    """Apply ``PATH=VALUE`` overrides to a copy of a raw model dict.
+
+    Parameters
+    ----------
+    data
+        The raw dict (not modified).
+    overrides
+        Strings such as ``bearings.FRB1.inner.viscosity_pa_s=4.9e-3`` or
+        ``shaft.sections[1].length_mm=40`` (0-based index). The path must exist in the schema;
+        named entries (a bearing, a disk...) and array entries must exist in the model.
+
+    Returns
+    -------
+    (dict, list of Problem)
+        The modified copy, and one problem per override that could not be applied, with path
+        ``--set PATH``. Values are not checked here: the result is validated like a file.
+    """
+    out = copy.deepcopy(dict(data))
+    problems: list[Problem] = []
+    for text in overrides:
+        try:
+            path, tokens, value = parse_override(text)
+        except OverrideError as exc:
+            head = text.split("=", 1)[0].strip() if "=" in text else text
+            problems.append(Problem(f"--set {head}", f"{exc} (got {format_value(text)})"))
+            continue
+        msg = _apply_one(out, tokens, value)
+        if msg:
+            problems.append(Problem(f"--set {path}", msg))
+    return out, problems

@@ -1,0 +1,161 @@
+"""3-D mode shapes along the rotor.
+
+Input: the dataset of `turbodyn.analysis.modal` (docs/datasets.md): dims (mode, node,
+direction), complex `shape` (mode, node, direction) with direction 'x', 'y' (and optionally
+'alpha', 'beta'), `frequency_hz`, `whirl`, `log_decrement` (mode), `node_whirl` (mode, node),
+coordinate `z_m` (node). A node moves as x(t) = Re(X e^{i w t}), y(t) = Re(Y e^{i w t}), w > 0
+(the convention of `turbodyn.analysis.whirl`), so the orbit at phase phi = w t is
+(Re(X e^{i phi}), Re(Y e^{i phi})).
+
+Shapes are drawn normalised: each mode is divided by its largest orbit radius (presentation
+only). Between nodes the deflection is drawn as a cubic Hermite curve through the nodal
+displacements and slopes when the shape has rotations (dx/dz = beta, dy/dz = -alpha), otherwise
+as a natural cubic spline through the nodal displacements (a drawing aid, not the FE shape
+function).
+"""
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from scipy.interpolate import CubicHermiteSpline, CubicSpline
+
+from ._style import fmt_speed, new_figure, styled, whirl_color, whirl_handles
+
+N_ORBIT = 97  # samples per whirl cycle
+
+
+def node_positions_m(ds) -> np.ndarray:
+    for name in ("z_m", "node_z_m"):
+        if name in ds.coords or name in ds:
+            return np.asarray(ds[name].values, float)
+    return np.arange(ds.sizes["node"], dtype=float)
+
+
+def select_modes(ds, modes, default: int) -> list[int]:
+    """Positions along `mode`: None = the first `default`, int = the first n, else labels."""
+    n = ds.sizes["mode"]
+    if modes is None:
+        return list(range(min(default, n)))
+    if np.ndim(modes) == 0:
+        return list(range(min(int(modes), n)))
+    labels = list(ds["mode"].values) if "mode" in ds.coords else list(range(n))
+    return [labels.index(m) for m in modes]
+
+
+def mode_label(ds, k: int) -> str:
+    return str(ds["mode"].values[k]) if "mode" in ds.coords else str(k + 1)
+
+
+def normalised_shape(ds, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray | None,
+                                          np.ndarray | None]:
+    """Complex X, Y (node) of mode position k scaled to a largest orbit radius of 1, and the
+    slopes dX/dz, dY/dz [1/m] (same scaling) when the shape has rotations, else None."""
+    sh = ds["shape"].isel(mode=k)
+    dirs = [str(d) for d in ds["direction"].values]
+    X = np.asarray(sh.sel(direction="x").values, complex)
+    Y = np.asarray(sh.sel(direction="y").values, complex)
+    ph = np.exp(1j * np.linspace(0.0, 2 * np.pi, N_ORBIT))
+    r = np.hypot(np.real(X[:, None] * ph), np.real(Y[:, None] * ph))
+    scale = float(np.max(r)) or 1.0
+    dX = dY = None
+    if "alpha" in dirs and "beta" in dirs:
+        dX = np.asarray(sh.sel(direction="beta").values, complex) / scale
+        dY = -np.asarray(sh.sel(direction="alpha").values, complex) / scale
+    return X / scale, Y / scale, dX, dY
+
+
+def _curve(z, v, dv, zz):
+    if dv is not None:
+        return CubicHermiteSpline(z, v, dv)(zz)
+    if len(z) >= 3:
+        return CubicSpline(z, v, bc_type="natural")(zz)
+    return np.interp(zz, z, v.real) + 1j * np.interp(zz, z, v.imag)
+
+
+def _title(ds, k: int) -> str:
+    f = float(ds["frequency_hz"].values[k])
+    parts = [f"Mode {mode_label(ds, k)}: {f:.1f} Hz"]
+    sub = []
+    if "whirl" in ds:
+        sub.append(str(ds["whirl"].values[k]))
+    if "log_decrement" in ds:
+        sub.append(f"log dec {float(ds['log_decrement'].values[k]):.3g}")
+    return parts[0] + ("\n" + ", ".join(sub) if sub else "")
+
+
+def node_whirls(ds, k: int) -> np.ndarray:
+    if "node_whirl" in ds:
+        return np.asarray(ds["node_whirl"].isel(mode=k).values).astype(str)
+    w = str(ds["whirl"].values[k]) if "whirl" in ds else "unknown"
+    return np.full(ds.sizes["node"], w)
+
+
+@styled
+def plot_mode_shapes(ds, modes=None, *, n_phases: int = 12, ncols: int = 2,
+                     length_unit: str = "mm", elev: float = 22.0, azim: float = -58.0,
+                     title: str | None = None) -> Figure:
+    """3-D mode shapes of the first modes (default 4) of a modes dataset; returns the Figure.
+
+    For each mode: the deflected rotor at `n_phases` phases of one whirl cycle (a 'tube' of
+    lines, the phase-0 line bold), the orbit ellipse at every node coloured by the node's
+    whirl, with a dot at phase 0, and the undeformed axis. z runs along the rotor, x
+    horizontal, y vertical up. Axes x, y are normalised (largest orbit radius = 1).
+    """
+    sel = select_modes(ds, modes, 4)
+    z = node_positions_m(ds)
+    zdiv = {"m": 1.0, "mm": 1e-3}[length_unit]
+    zp = z / zdiv
+    zz = np.linspace(z[0], z[-1], max(100, 20 * len(z)))
+    ph = np.linspace(0.0, 2 * np.pi, N_ORBIT)
+
+    ncols = max(1, min(ncols, len(sel)))
+    nrows = int(np.ceil(len(sel) / ncols))
+    fig = new_figure(5.0 * ncols, 3.9 * nrows + 0.7)
+    seen_whirls: set[str] = set()
+    for i, k in enumerate(sel):
+        ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
+        X, Y, dX, dY = normalised_shape(ds, k)
+        cx, cy = _curve(z, X, dX, zz), _curve(z, Y, dY, zz)
+        mcol = whirl_color(str(ds["whirl"].values[k])) if "whirl" in ds else "#333333"
+        for j, p in enumerate(np.linspace(0.0, 2 * np.pi, n_phases, endpoint=False)):
+            e = np.exp(1j * p)
+            ax.plot(zz / zdiv, np.real(cx * e), np.real(cy * e), color=mcol,
+                    lw=2.0 if j == 0 else 0.7, alpha=1.0 if j == 0 else 0.45)
+        nw = node_whirls(ds, k)
+        for n in range(len(z)):
+            ox, oy = np.real(X[n] * np.exp(1j * ph)), np.real(Y[n] * np.exp(1j * ph))
+            c = whirl_color(nw[n])
+            seen_whirls.add(nw[n])
+            ax.plot(np.full_like(ph, zp[n]), ox, oy, color=c, lw=1.3)
+            ax.plot([zp[n]], [ox[0]], [oy[0]], "o", color=c, ms=3.5)
+        ax.plot([zp[0], zp[-1]], [0, 0], [0, 0], color="black", lw=0.9, ls="-.")
+        ax.plot(zp, np.zeros_like(zp), np.zeros_like(zp), "|", color="black", ms=6)
+        ax.set_xlim(zp[0], zp[-1])
+        ax.set_ylim(-1.05, 1.05)
+        ax.set_zlim(-1.05, 1.05)
+        ax.set_yticks([-1, 0, 1])
+        ax.set_zticks([-1, 0, 1])
+        ax.set_box_aspect((2.6, 1.0, 1.0), zoom=0.92)
+        ax.view_init(elev=elev, azim=azim)
+        ax.set_xlabel(f"z [{length_unit}]", labelpad=6)
+        ax.set_ylabel("x [–]", labelpad=2)
+        ax.set_zlabel("y [–]", labelpad=0)
+        ax.set_title(_title(ds, k), fontsize=11, pad=0)
+        for pane in (ax.xaxis, ax.yaxis, ax.zaxis):
+            pane.set_pane_color((0.97, 0.97, 0.97, 1.0))
+    handles = [Line2D([], [], color="#333333", lw=2.0, label="deflected shape, phase 0"),
+               Line2D([], [], color="#333333", lw=0.7, alpha=0.6, label="other phases"),
+               Line2D([], [], color="black", lw=0.9, ls="-.", label="undeformed axis"),
+               Line2D([], [], color="#333333", marker="o", ms=3.5, ls="none",
+                      label="node at phase 0")]
+    handles += whirl_handles(seen_whirls, suffix=" orbit")
+    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 4))
+    if title is None:
+        spd = ds.attrs.get("speed_rpm", None)
+        title = ("Mode shapes" + (f" at {fmt_speed(float(spd), 1e3 if float(spd) > 20e3 else 1.0)}"
+                                  if spd is not None else "")
+                 + " (normalised to the largest orbit radius)")
+    if title:
+        fig.suptitle(title)
+    return fig
