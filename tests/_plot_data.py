@@ -82,9 +82,9 @@ def modes_dataset(n_node: int = 5, length_m: float = 0.105, n_mode: int = 4) -> 
         if m == 3:  # a mixed mode: the far end whirls backward
             shapes[m, n_node // 2 + 1:, 1] *= -1
         cross = np.imag(np.conj(shapes[m, :, 0]) * shapes[m, :, 1])
-        node_whirl[m] = np.where(cross > 0, "forward", "backward")
-        fw = np.all(cross > 0)
-        bw = np.all(cross < 0)
+        node_whirl[m] = np.where(cross < 0, "forward", "backward")  # Im(conj X Y) < 0: CCW
+        fw = np.all(cross < 0)
+        bw = np.all(cross > 0)
         whirl.append("forward" if fw else "backward" if bw else "mixed")
     t = np.linspace(0, 2 * np.pi, 361)
     orb_x = np.real(shapes[..., 0, None] * np.exp(1j * t))

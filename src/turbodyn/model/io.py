@@ -189,22 +189,29 @@ def _replace_source(model: Model, text: str) -> Model:
 def _exact(si: float, to_si: Callable[[float], float], guess: float) -> float:
     """The shortest decimal v near `guess` with ``to_si(v) == si`` exactly (else `guess`).
 
-    Tries `guess` rounded to 1..17 significant digits, then up to 64 neighbouring floats on
-    either side (enough whenever `si` came from a file value through `to_si`).
+    Candidates are `guess` rounded to 1..17 significant digits and the floats within 16 (if
+    need be 64) steps of `guess`; of those that map exactly onto `si`, the one with the shortest
+    repr wins. A float's repr is the shortest decimal that reads back as that float, so this is
+    the shortest file value whenever `si` came from a file value through `to_si`.
     """
     si = float(si)
     if not math.isfinite(si) or not math.isfinite(guess):
         return guess
+    exact = []
     for p in range(1, 18):
         v = float(f"{guess:.{p}g}")
         if to_si(v) == si:
-            return v
-    lo = hi = guess
-    for _ in range(64):
-        lo, hi = math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)
-        for v in (lo, hi):
-            if to_si(v) == si:
-                return v
+            exact.append(v)
+            break
+    for reach in (16, 64):
+        lo = hi = guess
+        near = [guess]
+        for _ in range(reach):
+            lo, hi = math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)
+            near += [lo, hi]
+        exact += [v for v in near if to_si(v) == si]
+        if exact:
+            return min(exact, key=lambda v: (len(repr(v)), abs(v - guess)))
     log.warning("no exact file value for %r; the round trip may change its last digit", si)
     return guess
 

@@ -301,7 +301,8 @@ class _Table:
         if v is _MISSING:
             return []
         if not isinstance(v, dict):
-            self.problems.add(self.at(key), f"must be a table of named tables (got {format_value(v)})")
+            self.problems.add(self.at(key),
+                              f"must be a table of named tables (got {format_value(v)})")
             return []
         out = []
         for name, entry in v.items():
@@ -383,7 +384,9 @@ def _node_of(tbl: _Table, n_nodes: int | None, z_nodes: np.ndarray | None,
         return None
     if has_node:
         def in_mesh(n: int) -> str | None:
-            return None if n_nodes is None or 1 <= n <= n_nodes else f"must be a node in 1..{n_nodes}"
+            if n_nodes is None or 1 <= n <= n_nodes:
+                return None
+            return f"must be a node in 1..{n_nodes}"
         return tbl.integer("node", check=in_mesh)
     p_mm = tbl.number("position_mm")
     if p_mm is None or z_nodes is None:
@@ -397,8 +400,9 @@ def _node_of(tbl: _Table, n_nodes: int | None, z_nodes: np.ndarray | None,
     above = np.nonzero(z_nodes > p)[0]
     near = ([int(below[-1])] if below.size else []) + ([int(above[0])] if above.size else [])
     where = ", ".join(f"{i + 1} at {_num(_m_to_mm(z_nodes[i]))} mm" for i in near)
+    tol_mm = _num(_m_to_mm(POSITION_TOLERANCE_M))
     tbl.problems.add(tbl.at("position_mm"),
-                     f"must coincide with a node (within {_num(_m_to_mm(POSITION_TOLERANCE_M))} mm); "
+                     f"must coincide with a node (within {tol_mm} mm); "
                      f"nearest node{'s' if len(near) > 1 else ''}: {where} "
                      f"(got {format_value(tbl.raw('position_mm'))})")
     return None
@@ -421,7 +425,8 @@ def _diameters(tbl: _Table) -> tuple[float | None, float | None]:
     return (None if do is None else _MM(do)), (None if di is None else _MM(di))
 
 
-def _material_ref(tbl: _Table, key: str, materials: Mapping[str, Material | None]) -> Material | None:
+def _material_ref(tbl: _Table, key: str,
+                  materials: Mapping[str, Material | None]) -> Material | None:
     name = tbl.string(key)
     if name is None:
         return None
@@ -455,7 +460,8 @@ def _material(tbl: _Table, name: str) -> Material | None:
             nu = _GPA(e_gpa) / (2.0 * g) - 1.0
             if not 0.0 < nu < 0.5:
                 tbl.problems.add(tbl.at("shear_modulus_gpa"),
-                                 "must give a Poisson ratio E/(2G) - 1 in the open interval (0, 0.5) "
+                                 "must give a Poisson ratio E/(2G) - 1 in the open interval "
+                                 "(0, 0.5) "
                                  f"(got {format_value(tbl.raw('shear_modulus_gpa'))}, "
                                  f"Poisson ratio {_num(nu)})")
                 g = None
@@ -541,8 +547,8 @@ def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None
                                  f"must be >= 0 (got {format_value(tbl.raw('speeds_rpm'))})")
                 speeds = None
             elif any(b <= a for a, b in zip(speeds, speeds[1:])):
-                tbl.problems.add(tbl.at("speeds_rpm"),
-                                 f"must be strictly increasing (got {format_value(tbl.raw('speeds_rpm'))})")
+                tbl.problems.add(tbl.at("speeds_rpm"), "must be strictly increasing "
+                                 f"(got {format_value(tbl.raw('speeds_rpm'))})")
                 speeds = None
         ok = ok and speeds is not None
     values = {}
@@ -576,8 +582,9 @@ def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None
 
     def stack(keys: Sequence[str]) -> np.ndarray:
         n = None if speeds is None else len(speeds)
-        cols = [np.full(n, values[k], dtype=float) if n is not None and not isinstance(values[k], list)
-                else np.asarray(values[k], dtype=float) for k in keys]
+        cols = [np.asarray(values[k], dtype=float)
+                if n is None or isinstance(values[k], list) else np.full(n, values[k], dtype=float)
+                for k in keys]
         return _read_only(np.stack(cols, axis=-1).reshape(cols[0].shape + (2, 2)))
 
     s = None if speeds is None else _read_only(np.array([_RPM(x) for x in speeds], dtype=float))
@@ -601,8 +608,9 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
         if not _MM(ro) > ri_m:
             tbl.problems.add(tbl.at("ring_outer_radius_mm"),
                              "must be larger than the ring inner radius journal_radius_mm + "
-                             f"inner.clearance_um/1000 (got {format_value(tbl.raw('ring_outer_radius_mm'))}"
-                             f" <= {_num(_m_to_mm(ri_m))})")
+                             "inner.clearance_um/1000 (got "
+                             f"{format_value(tbl.raw('ring_outer_radius_mm'))} <= "
+                             f"{_num(_m_to_mm(ri_m))})")
             ro = None
     if None in (kind, node, rj, ro, m, inner, outer) or bad_j:
         return None
@@ -757,7 +765,8 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
         if raw is _MISSING:
             problems.add(shaft.at("sections"), MISSING_FIELD)
         elif not isinstance(raw, list) or not all(isinstance(s, dict) for s in raw):
-            bad = raw if not isinstance(raw, list) else next(s for s in raw if not isinstance(s, dict))
+            bad = (raw if not isinstance(raw, list)
+                   else next(s for s in raw if not isinstance(s, dict)))
             problems.add(shaft.at("sections"), f"must be an array of tables [[shaft.sections]] "
                                                f"(got {format_value(bad)})")
         elif not raw:
@@ -990,7 +999,7 @@ def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str] = ()
         try:
             path, tokens, value = parse_override(text)
         except OverrideError as exc:
-            head = text.split("=", 1)[0].strip() if "=" in text else text
+            head = (text.split("=", 1)[0].strip() if "=" in text else text) or text
             problems.append(Problem(f"--set {head}", f"{exc} (got {format_value(text)})"))
             continue
         msg = _apply_one(out, tokens, value)

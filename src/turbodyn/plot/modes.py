@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.ticker import MaxNLocator
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from ._style import fmt_speed, new_figure, styled, whirl_color, whirl_handles
@@ -59,10 +60,32 @@ def normalised_shape(ds, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray | N
     r = np.hypot(np.real(X[:, None] * ph), np.real(Y[:, None] * ph))
     scale = float(np.max(r)) or 1.0
     dX = dY = None
-    if "alpha" in dirs and "beta" in dirs:
+    if "rotation_shape" in ds:  # (mode, node, rotation) in the same normalisation as `shape`
+        rs = ds["rotation_shape"].isel(mode=k)
+        dX = np.asarray(rs.sel(rotation="beta").values, complex) / scale
+        dY = -np.asarray(rs.sel(rotation="alpha").values, complex) / scale
+    elif "alpha" in dirs and "beta" in dirs:
         dX = np.asarray(sh.sel(direction="beta").values, complex) / scale
         dY = -np.asarray(sh.sel(direction="alpha").values, complex) / scale
     return X / scale, Y / scale, dX, dY
+
+
+def ring_to_rotor_ratio(ds, k: int) -> float:
+    """Largest ring orbit over the largest rotor-node orbit of mode k (NaN without rings)."""
+    if "ring_semi_major" not in ds or "semi_major" not in ds:
+        return float("nan")
+    rot = float(np.max(ds["semi_major"].isel(mode=k).values))
+    ring = float(np.max(ds["ring_semi_major"].isel(mode=k).values))
+    return ring / rot if rot > 0 else float("inf")
+
+
+def axial_unit(z_m: np.ndarray, unit: str = "auto") -> tuple[str, float]:
+    """('mm' | 'm', divisor) for axial positions; 'auto' takes m for rotors over 0.6 m."""
+    if unit == "auto":
+        unit = "m" if np.ptp(z_m) > 0.6 else "mm"
+    if unit not in ("m", "mm"):
+        raise ValueError(f"length unit must be 'auto', 'm' or 'mm' (got {unit!r})")
+    return unit, {"m": 1.0, "mm": 1e-3}[unit]
 
 
 def _curve(z, v, dv, zz):
@@ -81,6 +104,9 @@ def _title(ds, k: int) -> str:
         sub.append(str(ds["whirl"].values[k]))
     if "log_decrement" in ds:
         sub.append(f"log dec {float(ds['log_decrement'].values[k]):.3g}")
+    r = ring_to_rotor_ratio(ds, k)
+    if np.isfinite(r) and r > 2.0 or r == float("inf"):
+        sub.append(f"rings move {r:.0f}x more" if np.isfinite(r) else "ring mode")
     return parts[0] + ("\n" + ", ".join(sub) if sub else "")
 
 
@@ -93,7 +119,7 @@ def node_whirls(ds, k: int) -> np.ndarray:
 
 @styled
 def plot_mode_shapes(ds, modes=None, *, n_phases: int = 12, ncols: int = 2,
-                     length_unit: str = "mm", elev: float = 22.0, azim: float = -58.0,
+                     length_unit: str = "auto", elev: float = 22.0, azim: float = -58.0,
                      title: str | None = None) -> Figure:
     """3-D mode shapes of the first modes (default 4) of a modes dataset; returns the Figure.
 
@@ -104,14 +130,14 @@ def plot_mode_shapes(ds, modes=None, *, n_phases: int = 12, ncols: int = 2,
     """
     sel = select_modes(ds, modes, 4)
     z = node_positions_m(ds)
-    zdiv = {"m": 1.0, "mm": 1e-3}[length_unit]
+    length_unit, zdiv = axial_unit(z, length_unit)
     zp = z / zdiv
     zz = np.linspace(z[0], z[-1], max(100, 20 * len(z)))
     ph = np.linspace(0.0, 2 * np.pi, N_ORBIT)
 
     ncols = max(1, min(ncols, len(sel)))
     nrows = int(np.ceil(len(sel) / ncols))
-    fig = new_figure(5.0 * ncols, 3.9 * nrows + 0.7)
+    fig = new_figure(5.0 * ncols, 3.1 * nrows + 0.8)
     seen_whirls: set[str] = set()
     for i, k in enumerate(sel):
         ax = fig.add_subplot(nrows, ncols, i + 1, projection="3d")
@@ -136,12 +162,13 @@ def plot_mode_shapes(ds, modes=None, *, n_phases: int = 12, ncols: int = 2,
         ax.set_zlim(-1.05, 1.05)
         ax.set_yticks([-1, 0, 1])
         ax.set_zticks([-1, 0, 1])
-        ax.set_box_aspect((2.6, 1.0, 1.0), zoom=0.92)
+        ax.xaxis.set_major_locator(MaxNLocator(5))
+        ax.set_box_aspect((2.6, 1.0, 1.0), zoom=1.1)
         ax.view_init(elev=elev, azim=azim)
         ax.set_xlabel(f"z [{length_unit}]", labelpad=6)
         ax.set_ylabel("x [–]", labelpad=2)
         ax.set_zlabel("y [–]", labelpad=0)
-        ax.set_title(_title(ds, k), fontsize=11, pad=0)
+        ax.set_title(_title(ds, k), fontsize=11, pad=-8)
         for pane in (ax.xaxis, ax.yaxis, ax.zaxis):
             pane.set_pane_color((0.97, 0.97, 0.97, 1.0))
     handles = [Line2D([], [], color="#333333", lw=2.0, label="deflected shape, phase 0"),

@@ -3,8 +3,9 @@
 The run-up Dataset (written by `turbodyn.transient`, documented in docs/runup.md) has one
 dimension ``time`` with the coordinates ``time_s``, ``speed_hz`` (rotor speed [Hz]) and
 ``rotor_angle_rad`` (unwrapped rotor angle [rad]); rotor displacements ``x_m``, ``y_m``
-(time, node); per bearing ``ring_x_m``, ``ring_y_m`` (ring relative to the housing),
+(time, node); per bearing ``ring_x_m``, ``ring_y_m`` (ring centre),
 ``journal_rel_x_m``, ``journal_rel_y_m`` (journal relative to the ring), ``ring_speed_ratio``,
+``housing_x_m``, ``housing_y_m`` (time; optional),
 ``inner_eccentricity_ratio``, ``outer_eccentricity_ratio`` (time, bearing); attribute
 ``sample_rate_hz``.
 
@@ -24,7 +25,7 @@ TIME_DIM = "time"
 SIGNALS = {
     # signal name: (x variable, y variable, index dimension, meaning)
     "rotor": ("x_m", "y_m", "node", "rotor node displacement"),
-    "ring": ("ring_x_m", "ring_y_m", "bearing", "ring relative to the housing (outer film)"),
+    "ring": ("ring_x_m", "ring_y_m", "bearing", "ring centre (absolute)"),
     "outer_film": ("ring_x_m", "ring_y_m", "bearing", "ring relative to the housing (outer film)"),
     "inner_film": ("journal_rel_x_m", "journal_rel_y_m", "bearing",
                    "journal relative to the ring (inner film)"),
@@ -54,6 +55,19 @@ def time_s(ds: xr.Dataset) -> np.ndarray:
             return t
     raise AnalysisInputError("the dataset has no time axis: expected a coordinate 'time_s' "
                              "(or 'time') along the dimension 'time'")
+
+
+def uniform(ds: xr.Dataset) -> xr.Dataset:
+    """`ds` without an irregular last sample (a run that stops early ends with a sample at the
+    stop time, off the uniform grid, docs/runup.md); unchanged otherwise."""
+    t = time_s(ds)
+    if t.size >= 3:
+        dt = np.diff(t)
+        step = (t[-2] - t[0]) / (t.size - 2)
+        if (step > 0 and abs(dt[-1] - step) > _UNIFORM_RTOL * step
+                and np.max(np.abs(dt[:-1] - step)) <= _UNIFORM_RTOL * step):
+            return ds.isel({TIME_DIM: slice(0, t.size - 1)})
+    return ds
 
 
 def sample_rate_hz(ds: xr.Dataset) -> float:
@@ -134,10 +148,11 @@ def signal_xy(ds: xr.Dataset, signal: str = "rotor", node=None, bearing=None
     ----------
     ds : xarray.Dataset
         Run-up dataset.
-    signal : {'rotor', 'inner_film', 'outer_film'}
+    signal : {'rotor', 'inner_film', 'outer_film', 'ring'}
         'rotor': displacement of rotor node `node` (variables x_m, y_m);
         'inner_film' (alias 'journal_rel'): journal relative to the ring of `bearing`;
-        'outer_film' (alias 'ring'): ring relative to the housing of `bearing`.
+        'outer_film': ring relative to the housing (housing_x_m, housing_y_m subtracted when
+        present); 'ring': the ring centre itself.
     node : int, optional
         Rotor node number (1..N from the compressor end) for ``signal='rotor'``.
     bearing : str or int, optional
@@ -168,10 +183,17 @@ def signal_xy(ds: xr.Dataset, signal: str = "rotor", node=None, bearing=None
     if dim == "bearing" and node is not None:
         raise AnalysisInputError(f"signal {signal!r} is selected by bearing, not by node "
                                  f"(got node={node!r})")
-    x = _select(ds[xname], dim, label)
-    y = _select(ds[yname], dim, label)
+    x = np.asarray(_select(ds[xname], dim, label).values, dtype=float)
+    y = np.asarray(_select(ds[yname], dim, label).values, dtype=float)
+    if signal in ("outer_film", "ring") and "housing_x_m" in ds.variables:
+        if signal == "outer_film":  # the outer film lies between ring and (moving) housing
+            x = x - np.asarray(ds["housing_x_m"].values, dtype=float)
+            y = y - np.asarray(ds["housing_y_m"].values, dtype=float)
+    if dim == "bearing" and not np.any(np.isfinite(x)):
+        raise AnalysisInputError(
+            f"bearing {label!r} has no {meaning} (all NaN: no floating ring?)")
     where = f"rotor node {label}" if dim == "node" else f"{meaning}, bearing {label}"
-    return (np.asarray(x.values, dtype=float), np.asarray(y.values, dtype=float), where)
+    return x, y, where
 
 
 def per_bearing(ds: xr.Dataset, name: str) -> np.ndarray | None:

@@ -177,7 +177,8 @@ def spectral_peaks(frequency_hz, amplitude, *, f_min: float = -np.inf, f_max: fl
     interpolate : bool
         Refine each peak by fitting a parabola to log amplitude through the peak bin and its two
         neighbours (Gaussian interpolation): exact for a Gaussian lobe, error < 0.2 % in
-        amplitude for the Hann window with zero_pad >= 2.
+        amplitude for the Hann window with zero_pad >= 2 (< 4 % without padding). Next to a
+        null (side lobes) a parabola in amplitude is used instead.
     max_peaks : int, optional
         Keep at most this many (the largest).
 
@@ -206,8 +207,16 @@ def spectral_peaks(frequency_hz, amplitude, *, f_min: float = -np.inf, f_max: fl
         den = la - 2.0 * lb + lc
         p = np.where(ok & (den < 0), 0.5 * (la - lc) / np.where(den < 0, den, -1.0), 0.0)
         p = np.clip(p, -0.5, 0.5)
-        pf = pf + p * df
-        pa = np.where(ok, np.exp(lb - 0.25 * (la - lc) * p), pa)
+        a_log = np.exp(lb - 0.25 * (la - lc) * p)
+        # next to a null of the window transform (side lobes) log amplitude is far from a
+        # parabola: there, fall back to a parabola in amplitude (its vertex is <= 1.125 x peak)
+        den_lin = lo - 2.0 * mid + hi
+        p_lin = np.clip(np.where(den_lin < 0, 0.5 * (lo - hi) / np.where(den_lin < 0, den_lin,
+                                                                          -1.0), 0.0), -0.5, 0.5)
+        a_lin = mid - 0.25 * (lo - hi) * p_lin
+        use_log = ok & (den < 0) & (a_log <= 1.2 * mid)
+        pf = pf + np.where(use_log, p, p_lin) * df
+        pa = np.where(use_log, a_log, a_lin)
     order = np.argsort(-pa, kind="stable")
     if max_peaks is not None:
         order = order[:max_peaks]

@@ -1,0 +1,254 @@
+"""Benchmarks of turbodyn's linear analyses against ROSS, side by side in one process.
+
+Rotor: the seed rotor on linear bearings k = 1 MN/m, c = 100 N s/m (benchmarks/seed_linear.toml
+= `peer_models.turbodyn_seed()`; `peer_models.ross_seed()` in ROSS).
+
+    .venv-ross/bin/python benchmarks/bench_linear.py            # all benchmarks
+    .venv-ross/bin/python benchmarks/bench_linear.py --quick    # fewer repeats
+    .venv-ross/bin/python benchmarks/bench_linear.py --markdown # table for docs/benchmarks.md
+
+Timed (median of repeats, after one untimed warm-up run of each):
+  campbell   401 speeds 0..200,000 rpm, 6 modes: ROSS `Rotor.run_campbell(speeds)` (default
+             frequencies=6) vs turbodyn `campbell(model, speeds, n_modes=6)` (defaults:
+             harmonics (1,), refine=True: critical speeds refined by Brent's method, instability
+             onset search).
+  unbalance  1000 speeds 0..200,000 rpm, 5 um offset on both disks: ROSS
+             `run_unbalance_response([0, 3], [m_c e, m_t e], [0, 0], speeds)` vs turbodyn
+             `unbalance_response(model, speeds)`. ROSS caches `_run_freq_response` (lru_cache on
+             the rotor and speed tuple): a fresh rotor is built and the cache cleared before
+             each ROSS run, so no run is served from the cache.
+  import     fresh interpreter (subprocess), `import X` timed inside it with perf_counter;
+             median of 3 (after one warm-up process that fills the OS file cache and the
+             __pycache__ / numba caches).
+  first analysis  fresh interpreter: import + load the model + one modes() call (turbodyn:
+             load_model('benchmarks/seed_linear.toml'); ROSS: build the rotor in Python and
+             run_modal(0)); numba cache warm (one warm-up process first).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+import peer_models  # noqa: E402
+from ross_peer import quiet_import_ross, versions  # noqa: E402
+
+RPM = np.pi / 30.0
+CAMPBELL_SPEEDS = np.linspace(0.0, 200_000.0, 401) * RPM
+UNBALANCE_SPEEDS = np.linspace(0.0, 200_000.0, 1000) * RPM
+N_MODES = 6
+SEED_TOML = os.path.join(HERE, "seed_linear.toml")
+
+
+def timeit(fn, repeats: int) -> tuple[float, list[float]]:
+    fn()  # warm-up (imports, numba/JIT, allocator)
+    ts = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts), ts
+
+
+# --------------------------------------------------------------------------- in-process
+def bench_campbell(repeats_td: int, repeats_ross: int) -> dict:
+    from turbodyn.analysis.campbell import campbell
+
+    model = peer_models.turbodyn_seed()
+    rotor = peer_models.ross_seed()
+    td, td_all = timeit(lambda: campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES), repeats_td)
+    rs, rs_all = timeit(lambda: rotor.run_campbell(CAMPBELL_SPEEDS, frequencies=N_MODES),
+                        repeats_ross)
+    # sanity: both track the same lowest frequencies at 0 rpm
+    ds = campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES)
+    cr = rotor.run_campbell(CAMPBELL_SPEEDS[:2], frequencies=N_MODES)
+    f_td = np.sort(ds["eigenvalue_imag_rad_s"].values[0])
+    f_rs = np.sort(np.asarray(cr.wd)[0])
+    return {"turbodyn_s": td, "ross_s": rs, "turbodyn_all_s": td_all, "ross_all_s": rs_all,
+            "speedup": rs / td, "n_speeds": CAMPBELL_SPEEDS.size,
+            "lowest_wd_0rpm_turbodyn": f_td.tolist(), "lowest_wd_0rpm_ross": f_rs.tolist()}
+
+
+def bench_unbalance(repeats_td: int, repeats_ross: int) -> dict:
+    try:
+        from turbodyn.analysis.unbalance import unbalance_response
+    except ImportError as e:
+        return {"error": f"turbodyn.analysis.unbalance not available: {e}"}
+
+    model = peer_models.turbodyn_seed()
+    nodes = [node - 1 for _, node, _, _, _ in peer_models.SEED_DISKS]
+    mags = [m * peer_models.SEED_UNBALANCE_OFFSET_M for _, _, m, _, _ in peer_models.SEED_DISKS]
+
+    def ross_run():
+        rotor = peer_models.ross_seed()
+        rotor._run_freq_response.cache_clear()
+        return rotor.run_unbalance_response(nodes, mags, [0.0, 0.0], UNBALANCE_SPEEDS)
+
+    td, td_all = timeit(lambda: unbalance_response(model, UNBALANCE_SPEEDS), repeats_td)
+    rs, rs_all = timeit(ross_run, repeats_ross)
+    return {"turbodyn_s": td, "ross_s": rs, "turbodyn_all_s": td_all, "ross_all_s": rs_all,
+            "speedup": rs / td, "n_speeds": UNBALANCE_SPEEDS.size}
+
+
+# --------------------------------------------------------------------------- subprocesses
+_IMPORT_SNIPPET = """
+import time, sys, os, warnings
+t0 = time.perf_counter()
+{stmt}
+t1 = time.perf_counter()
+os.write(3, repr(t1 - t0).encode())
+"""
+
+_QUIET_ROSS = """
+import os, warnings
+_fd = os.dup(1), os.dup(2)
+_n = os.open(os.devnull, os.O_WRONLY); os.dup2(_n, 1); os.dup2(_n, 2)
+warnings.simplefilter("ignore")
+import ross
+os.dup2(_fd[0], 1); os.dup2(_fd[1], 2)
+"""
+
+_FIRST_TURBODYN = f"""
+from turbodyn.model.io import load_model
+from turbodyn.analysis.modal import modes
+ds = modes(load_model({SEED_TOML!r}), 0.0)
+"""
+
+_FIRST_ROSS = _QUIET_ROSS + f"""
+import sys; sys.path.insert(0, {HERE!r})
+import peer_models
+m = peer_models.ross_seed().run_modal(0.0)
+"""
+
+
+def _run_timed(stmt: str, python: str = sys.executable) -> tuple[float, float]:
+    """(time measured inside the child, wall time of the whole child process) [s]."""
+    code = _IMPORT_SNIPPET.format(stmt=stmt)
+    r, w = os.pipe()
+    t0 = time.perf_counter()
+    p = subprocess.Popen([python, "-c", code], pass_fds=(w,), stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, cwd=ROOT)
+    os.close(w)
+    out = os.read(r, 100)
+    os.close(r)
+    _, err = p.communicate()
+    wall = time.perf_counter() - t0
+    if p.returncode != 0 or not out:
+        raise RuntimeError(f"child failed ({p.returncode}): {err.decode()[-2000:]}")
+    return float(out.decode()), wall
+
+
+def bench_subprocess(stmt: str, repeats: int = 3, python: str = sys.executable) -> dict:
+    _run_timed(stmt, python)  # warm-up: OS file cache, __pycache__, numba cache
+    inner, wall = zip(*(_run_timed(stmt, python) for _ in range(repeats)))
+    return {"inner_s": statistics.median(inner), "wall_s": statistics.median(wall),
+            "inner_all_s": list(inner), "wall_all_s": list(wall)}
+
+
+def bench_startup(repeats: int = 3) -> dict:
+    out = {
+        "import turbodyn": bench_subprocess("import turbodyn", repeats),
+        "import turbodyn + analyses + io": bench_subprocess(
+            "import turbodyn, turbodyn.model.io, turbodyn.analysis.modal, "
+            "turbodyn.analysis.campbell" + _maybe(", turbodyn.analysis.unbalance"), repeats),
+        "import ross": bench_subprocess(_QUIET_ROSS, repeats),
+        "first analysis turbodyn": bench_subprocess(_FIRST_TURBODYN, repeats),
+        "first analysis ross": bench_subprocess(_FIRST_ROSS, repeats),
+    }
+    main_py = os.path.join(ROOT, ".venv", "bin", "python")
+    if os.path.exists(main_py) and os.path.realpath(main_py) != os.path.realpath(sys.executable):
+        out["import turbodyn (.venv)"] = bench_subprocess("import turbodyn", repeats, main_py)
+        out["first analysis turbodyn (.venv)"] = bench_subprocess(_FIRST_TURBODYN, repeats,
+                                                                  main_py)
+    return out
+
+
+def _maybe(mod: str) -> str:
+    import importlib.util
+
+    return mod if importlib.util.find_spec(mod.strip(", ")) is not None else ""
+
+
+# --------------------------------------------------------------------------- report
+def machine() -> dict:
+    cpu = "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return {"nproc": os.cpu_count(), "affinity": len(os.sched_getaffinity(0)), "cpu": cpu,
+            "platform": platform.platform()}
+
+
+def markdown(res: dict) -> str:
+    L = ["| benchmark | ROSS [s] | turbodyn [s] | speedup | goal |", "|---|---|---|---|---|"]
+    c = res.get("campbell")
+    if c:
+        L.append(f"| Campbell, {c['n_speeds']} speeds 0..200k rpm, {N_MODES} modes | "
+                 f"{c['ross_s']:.3f} | {c['turbodyn_s']:.4f} | {c['speedup']:.0f}x | >= 50x |")
+    u = res.get("unbalance")
+    if u and "error" not in u:
+        L.append(f"| unbalance response, {u['n_speeds']} speeds 0..200k rpm | {u['ross_s']:.3f} "
+                 f"| {u['turbodyn_s']:.4f} | {u['speedup']:.0f}x | >= 50x |")
+    elif u:
+        L.append(f"| unbalance response | - | - | - | {u['error']} |")
+    s = res.get("startup", {})
+    if s:
+        it, ir = s["import turbodyn"], s["import ross"]
+        L.append(f"| `import` in a fresh process (inside / whole process) | {ir['inner_s']:.2f} / "
+                 f"{ir['wall_s']:.2f} | {it['inner_s']:.3f} / {it['wall_s']:.3f} | "
+                 f"{ir['inner_s'] / it['inner_s']:.0f}x | < 0.5 s |")
+        ia = s["import turbodyn + analyses + io"]
+        L.append(f"| `import` turbodyn + io + analyses (inside / whole process) | - | "
+                 f"{ia['inner_s']:.3f} / {ia['wall_s']:.3f} | - | < 0.5 s |")
+        ft, fr = s["first analysis turbodyn"], s["first analysis ross"]
+        L.append(f"| first analysis: import + model + modes() (inside / whole process) | "
+                 f"{fr['inner_s']:.2f} / {fr['wall_s']:.2f} | {ft['inner_s']:.3f} / "
+                 f"{ft['wall_s']:.3f} | {fr['wall_s'] / ft['wall_s']:.0f}x | < 1.5 s |")
+    return "\n".join(L)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="fewer repeats")
+    p.add_argument("--markdown", action="store_true")
+    p.add_argument("--json", help="write all timings to this JSON file")
+    p.add_argument("--only", choices=("campbell", "unbalance", "startup"), action="append")
+    a = p.parse_args(argv)
+    quiet_import_ross()
+    rep_td, rep_rs = (3, 1) if a.quick else (7, 3)
+    only = set(a.only or ("campbell", "unbalance", "startup"))
+    res = {"machine": machine(), "versions": versions()}
+    if "campbell" in only:
+        res["campbell"] = bench_campbell(rep_td, rep_rs)
+    if "unbalance" in only:
+        res["unbalance"] = bench_unbalance(rep_td, rep_rs)
+    if "startup" in only:
+        res["startup"] = bench_startup(3)
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(res, f, indent=1, default=float)
+    print(json.dumps({k: v for k, v in res.items()}, indent=1, default=float)
+          if not a.markdown else markdown(res))
+    if a.markdown:
+        print("\nmachine:", res["machine"])
+        print("versions:", res["versions"])
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,348 @@
+"""Campbell diagram: modes against rotor speed, tracked by shape; critical speeds; stability onset.
+
+Method
+------
+1. The rotor is assembled once; the system matrices at all speeds are stacked
+   (`modal.linear_systems`; film bearings through `bearing_coefficients_sweep`) and all
+   eigenproblems are solved in one batched `numpy.linalg.eig` call.
+2. Tracking: at each speed the lowest ``2 n_modes + 2`` oscillating modes are candidates. The
+   ``n_modes`` branches start as the lowest modes at the first speed and are continued from speed
+   to speed by shape: the modal assurance criterion
+   MAC(a, b) = |a^H b|^2 / (|a|^2 |b|^2) of the complex node (and ring) translations between the
+   branch's shape at the previous speed and every candidate, assigned one-to-one with the
+   Hungarian method (`scipy.optimize.linear_sum_assignment`, cost 1 - MAC plus a small
+   frequency-difference tie-breaker). Crossing modes therefore keep their identity, and forward
+   and backward partners (MAC = 0 between them for an axisymmetric rotor) are never swapped.
+3. Critical speeds: for every branch and harmonic h, sign changes of Im(lambda) - h Omega on the
+   grid, located by linear interpolation and refined (`refine=True`) with Brent's method: at each
+   trial speed the system is rebuilt and the branch's eigenpair is continued from the nearer grid
+   speed by Newton's method on (A - lambda I) x = 0 (no full eigen decomposition, no mode swap).
+4. Instability onset: the lowest speed at which the largest real part of ALL eigenvalues (not only
+   the tracked ones; real ones included) becomes positive, bracketed on the grid and located by
+   Brent's method (bisection safeguarded), recomputing the eigenvalues at every trial speed.
+"""
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import brentq, linear_sum_assignment
+
+from ..errors import AnalysisInputError
+from ..fe.assemble import RotorMatrices, assemble_rotor
+from ..model.components import Model
+from .modal import (RPM_PER_RAD_S, STABILITY_RTOL, _base_attrs, check_film_speeds,
+                    check_n_modes, check_speeds, eigen_stack, linear_systems, modal_quantities,
+                    select_modes, stable_mask, translation_indices)
+from .whirl import mode_whirl_sense, sense_to_label
+
+log = logging.getLogger(__name__)
+
+#: weight of the relative frequency difference added to 1 - MAC in the assignment cost
+FREQUENCY_TIE_BREAK = 1e-2
+
+
+def check_harmonics(harmonics) -> tuple[float, ...]:
+    """Validate the engine-order lines: positive finite numbers."""
+    try:
+        h = tuple(float(x) for x in np.atleast_1d(harmonics))
+    except (TypeError, ValueError):
+        raise AnalysisInputError(f"harmonics: must be positive numbers (got {harmonics!r})") from None
+    if not h or any(not np.isfinite(x) or x <= 0 for x in h):
+        raise AnalysisInputError(f"harmonics: must be positive numbers (got {harmonics!r})")
+    return h
+
+
+def _unit(shapes: np.ndarray) -> np.ndarray:
+    """Columns (axis -2 = DOFs) scaled to unit 2-norm; zero columns stay zero."""
+    nrm = np.linalg.norm(shapes, axis=-2, keepdims=True)
+    return shapes / np.where(nrm > 0, nrm, 1.0)
+
+
+class _Solver:
+    """Eigen solutions at single speeds for the refinement steps (rotor assembled once)."""
+
+    def __init__(self, model: Model, rotor: RotorMatrices):
+        self.model, self.rotor = model, rotor
+        self.calls = 0
+
+    def state_matrix(self, speed: float) -> np.ndarray:
+        self.calls += 1
+        s = linear_systems(self.model, [speed], rotor=self.rotor)
+        n = s.M.shape[0]
+        minv = np.linalg.inv(s.M)
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -(minv @ s.K[0])
+        A[n:, n:] = -(minv @ s.C[0])
+        return A
+
+    def eigvals(self, speed: float) -> np.ndarray:
+        return np.linalg.eigvals(self.state_matrix(speed))
+
+    def follow(self, speed: float, lam0: complex, v0: np.ndarray) -> tuple[complex, np.ndarray]:
+        """The eigenpair at `speed` continued from (lam0, displacement part v0) by Newton."""
+        return newton_eigenpair(self.state_matrix(speed), lam0, np.concatenate([v0, lam0 * v0]))
+
+
+def newton_eigenpair(A: np.ndarray, lam: complex, x: np.ndarray, *, max_iter: int = 20,
+                     rtol: float = 1e-13) -> tuple[complex, np.ndarray]:
+    """Newton's method on (A - lam I) x = 0, c^H x = 1 (c the start vector).
+
+    Converges quadratically to the eigenpair nearest the start; used to follow one branch to a
+    nearby speed without a full eigen decomposition. Raises `_LostBranch` if it does not converge.
+    """
+    n = A.shape[0]
+    x = np.asarray(x, dtype=complex)
+    x = x / np.vdot(x, x) ** 0.5
+    c = x.copy()
+    J = np.zeros((n + 1, n + 1), dtype=complex)
+    J[:n, :n] = A
+    J[n, :n] = np.conj(c)
+    diag = np.arange(n)
+    Adiag = np.diag(A).astype(complex)
+    for _ in range(max_iter):
+        J[diag, diag] = Adiag - lam
+        J[:n, n] = -x
+        r = np.empty(n + 1, dtype=complex)
+        r[:n] = A @ x - lam * x
+        r[n] = np.vdot(c, x) - 1.0
+        d = np.linalg.solve(J, -r)
+        x = x + d[:n]
+        lam = lam + d[n]
+        if abs(d[n]) <= rtol * abs(lam) and np.linalg.norm(d[:n]) <= 1e-10:
+            return complex(lam), x
+    raise _LostBranch
+
+
+class _LostBranch(Exception):
+    pass
+
+
+def _track(lam_c: np.ndarray, sh_c: np.ndarray, valid: np.ndarray, m: int):
+    """Assign candidates to m branches speed by speed. Returns (perm (S, m), mac (S, m))."""
+    S = sh_c.shape[0]
+    perm = np.zeros((S, m), dtype=int)
+    macs = np.ones((S, m))
+    perm[0] = np.arange(m)
+    if S == 1:
+        return perm, macs
+    # MAC and frequency tie-breaker between every candidate at speed i-1 and at speed i, batched
+    mac_x = np.abs(np.einsum("sti,stj->sij", np.conj(sh_c[:-1]), sh_c[1:])) ** 2
+    f = np.where(valid, lam_c.imag, np.nan)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        df = np.abs(f[1:, None, :] - f[:-1, :, None]) / (np.abs(f[1:, None, :])
+                                                          + np.abs(f[:-1, :, None]))
+    cost_x = 1.0 - mac_x + FREQUENCY_TIE_BREAK * np.where(np.isfinite(df), df, 1.0)
+    cost_x[~np.broadcast_to(valid[1:, None, :], cost_x.shape)] = 10.0
+    last = np.zeros(m, dtype=int)  # speed index where each branch was last valid
+    rows_all = np.arange(m)
+    for i in range(1, S):
+        prev = perm[i - 1]
+        cost = cost_x[i - 1][prev]
+        mac = mac_x[i - 1][prev]
+        stale = last != i - 1
+        if stale.any():  # a branch lost at i-1: compare with its last valid shape instead
+            k = np.nonzero(stale)[0]
+            ref = sh_c[last[k], :, perm[last[k], k]]
+            mac = mac.copy()
+            mac[k] = np.abs(np.conj(ref) @ sh_c[i]) ** 2
+            cost = cost.copy()
+            cost[k] = np.where(valid[i], 1.0 - mac[k], 10.0)
+        rows, cols = linear_sum_assignment(cost)
+        perm[i, rows] = cols
+        macs[i, rows] = mac[rows, cols]
+        ok = valid[i, perm[i]]
+        last = np.where(ok, i, last)
+        if not ok.all():
+            macs[i, rows_all[~ok]] = np.nan
+    return perm, macs
+
+
+def _max_real(lam: np.ndarray) -> np.ndarray:
+    """Largest Re(lambda) - tolerance over the last axis: > 0 means unstable.
+
+    Tolerance: STABILITY_RTOL |lambda| per eigenvalue plus 1e-10 max|lambda| (rigid-body zeros).
+    """
+    a = np.abs(lam)
+    tol = STABILITY_RTOL * a + 1e-10 * np.max(a, axis=-1, keepdims=True)
+    return np.max(lam.real - tol, axis=-1)
+
+
+def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
+             refine: bool = True) -> xr.Dataset:
+    """Campbell diagram with shape-tracked modes, critical speeds and the instability onset.
+
+    Parameters
+    ----------
+    model : Model
+    speeds_rad_s : array_like
+        Strictly increasing rotor speeds [rad/s], >= 0 (> 0 with film bearings).
+    n_modes : int
+        Number of tracked branches (the lowest modes at the first speed).
+    harmonics : sequence of float
+        Excitation orders h of the lines f = h Omega / 2 pi whose crossings are critical speeds.
+    refine : bool
+        Refine critical speeds by Brent's method with modes recomputed between grid speeds
+        (otherwise linear interpolation on the grid). The instability onset is always refined.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dims speed, mode, critical; see docs/datasets.md.
+    """
+    speeds = check_speeds(speeds_rad_s, increasing=True)
+    n_modes = check_n_modes(n_modes)
+    harmonics = check_harmonics(harmonics)
+    check_film_speeds(model, speeds, "speeds_rad_s")
+    rotor = assemble_rotor(model)
+    sysm = linear_systems(model, speeds, rotor=rotor)
+    lam_all, vec_all = eigen_stack(sysm.M, sysm.C, sysm.K)
+    n = sysm.dofs.n_dof
+    nodes_i, rings_i = translation_indices(sysm.dofs)
+    trans = np.concatenate([nodes_i.ravel(), rings_i.ravel()])
+    n_osc0 = int(np.count_nonzero(lam_all[0].imag > 0))
+    m = min(n_modes, n_osc0)
+    if m < n_modes:
+        log.warning("n_modes=%d requested; %d oscillating modes at the first speed", n_modes, m)
+    if m == 0:
+        raise AnalysisInputError(f"model {model.name!r}: no oscillating modes at the first speed")
+    nc = min(n, 2 * m + 2)
+    lam_c, vec_c, valid = select_modes(lam_all, vec_all, nc)
+    sh_c = _unit(vec_c[:, trans, :])
+    perm, macs = _track(lam_c, sh_c, valid, m)
+    lam = np.take_along_axis(lam_c, perm, axis=1)
+    ok = np.take_along_axis(valid, perm, axis=1)
+    lam = np.where(ok, lam, np.nan + 0j)
+    sh = np.take_along_axis(sh_c, perm[:, None, :], axis=2)  # (S, T, m)
+    xy = np.moveaxis(sh.reshape(speeds.size, -1, 2, m), -1, 1)  # (S, m, nodes+rings, 2)
+    sense = mode_whirl_sense(xy[..., 0], xy[..., 1])
+    sense = np.where(ok, sense, 0)
+    q = modal_quantities(lam)
+
+    solver = _Solver(model, rotor)
+    vec = np.take_along_axis(vec_c, perm[:, None, :], axis=2)  # (S, n, m) tracked shapes
+    crit = _critical_speeds(speeds, lam, vec, sense, harmonics, solver if refine else None)
+    onset = _instability_onset(speeds, lam_all, lam, solver)
+
+    whirl = np.where(ok, sense_to_label(sense), "")
+    ds = xr.Dataset(
+        {
+            "frequency_hz": (("speed", "mode"), q["frequency_hz"], {"units": "Hz",
+                             "long_name": "damped natural frequency of the tracked mode"}),
+            "natural_frequency_hz": (("speed", "mode"), q["natural_frequency_hz"],
+                                     {"units": "Hz", "long_name": "|lambda|/2pi"}),
+            "log_decrement": (("speed", "mode"), q["log_decrement"], {"units": "1"}),
+            "damping_ratio": (("speed", "mode"), q["damping_ratio"], {"units": "1"}),
+            "whirl": (("speed", "mode"), whirl, {"units": "1",
+                      "long_name": "forward | backward | mixed ('' where the branch is lost)"}),
+            "stable": (("speed", "mode"), stable_mask(lam) & ok, {"units": "1"}),
+            "eigenvalue_real_1_s": (("speed", "mode"), lam.real, {"units": "1/s"}),
+            "eigenvalue_imag_rad_s": (("speed", "mode"), lam.imag, {"units": "rad/s"}),
+            "tracking_mac": (("speed", "mode"), macs, {"units": "1",
+                             "long_name": "MAC between the branch shapes at this and the previous "
+                                          "speed (1 at the first speed)"}),
+            "system_stable": ("speed", _max_real(lam_all) <= 0, {"units": "1",
+                              "long_name": "every eigenvalue of the system stable"}),
+            "max_real_eigenvalue_1_s": ("speed", np.max(lam_all.real, axis=-1), {"units": "1/s",
+                                        "long_name": "largest real part of all eigenvalues"}),
+            "critical_speeds_rpm": ("critical", crit["speed"] * RPM_PER_RAD_S, {"units": "rpm"}),
+            "critical_speed_rad_s": ("critical", crit["speed"], {"units": "rad/s"}),
+            "critical_frequency_hz": ("critical", crit["freq"], {"units": "Hz"}),
+            "critical_mode": ("critical", crit["mode"], {"units": "1",
+                              "long_name": "tracked branch (mode coordinate)"}),
+            "critical_harmonic": ("critical", crit["harmonic"], {"units": "1"}),
+            "critical_whirl": ("critical", crit["whirl"], {"units": "1"}),
+        },
+        coords={
+            "speed": ("speed", speeds, {"units": "rad/s", "long_name": "rotor speed"}),
+            "speed_rpm": ("speed", speeds * RPM_PER_RAD_S, {"units": "rpm"}),
+            "mode": ("mode", np.arange(1, m + 1), {"units": "1"}),
+        },
+        attrs=_base_attrs(model, "campbell") | {
+            "n_modes": m, "harmonics": np.asarray(harmonics), "refine": int(refine),
+            "tracking": "MAC of node and ring translations, Hungarian assignment",
+        } | onset,
+    )
+    return ds
+
+
+def _critical_speeds(speeds, lam, vec, sense, harmonics, solver):
+    out = {k: [] for k in ("speed", "freq", "mode", "harmonic", "whirl")}
+    w = lam.imag  # (S, m)
+    for h in harmonics:
+        g = w - h * speeds[:, None]
+        for k in range(w.shape[1]):
+            gk = g[:, k]
+            with np.errstate(invalid="ignore"):
+                hit = (gk[:-1] != 0) & (gk[:-1] * gk[1:] <= 0)
+            for i in np.nonzero(hit)[0]:
+                a, b = speeds[i], speeds[i + 1]
+                s = a + gk[i] * (b - a) / (gk[i] - gk[i + 1])
+                if solver is not None and gk[i + 1] != 0:
+                    s = _refine_critical(solver, a, b, h, (lam[i, k], vec[i, :, k]),
+                                         (lam[i + 1, k], vec[i + 1, :, k]), s)
+                out["speed"].append(s)
+                out["freq"].append(h * s / (2 * np.pi))
+                out["mode"].append(k + 1)
+                out["harmonic"].append(h)
+                sv = sense[i, k] if abs(s - a) <= abs(b - s) else sense[i + 1, k]
+                out["whirl"].append(str(sense_to_label(np.array(sv))))
+    order = np.argsort(out["speed"], kind="stable")
+    return {"speed": np.asarray(out["speed"], dtype=float)[order],
+            "freq": np.asarray(out["freq"], dtype=float)[order],
+            "mode": np.asarray(out["mode"], dtype=int)[order],
+            "harmonic": np.asarray(out["harmonic"], dtype=float)[order],
+            "whirl": np.asarray(out["whirl"], dtype=str)[order] if out["whirl"]
+            else np.array([], dtype="<U8")}
+
+
+def _refine_critical(solver, a, b, h, pair_a, pair_b, guess):
+    """Brent's method on Im(lambda_branch(s)) - h s, the branch followed by Newton continuation
+    from the nearer grid speed."""
+
+    def g(s):
+        lam0, v0 = pair_a if s - a <= b - s else pair_b
+        lam, _ = solver.follow(s, lam0, v0)
+        return lam.imag - h * s
+
+    try:
+        return float(brentq(g, a, b, xtol=1e-10 * max(b, 1.0), rtol=1e-12, maxiter=60))
+    except (_LostBranch, ValueError, np.linalg.LinAlgError):
+        log.debug("critical speed refinement in [%g, %g] rad/s kept the interpolation", a, b)
+        return float(guess)
+
+
+def _instability_onset(speeds, lam_all, lam_tracked, solver) -> dict:
+    """Lowest speed where the largest real part of all eigenvalues crosses zero."""
+    mr = _max_real(lam_all)
+    unstable = mr > 0
+    res = {"instability_onset_rpm": np.nan, "instability_onset_rad_s": np.nan,
+           "instability_onset_frequency_hz": np.nan, "instability_onset_mode": -1,
+           "instability_note": "stable at every speed of the sweep"}
+    if not np.any(unstable):
+        return res
+    i0 = int(np.argmax(unstable))
+    if i0 == 0:
+        s = float(speeds[0])
+        note = ("unstable already at the first speed of the sweep: the onset is at or below "
+                "this speed")
+    else:
+        a, b = float(speeds[i0 - 1]), float(speeds[i0])
+        s = float(brentq(lambda x: _max_real(solver.eigvals(x)), a, b,
+                         xtol=1e-9 * max(b, 1.0), rtol=1e-12, maxiter=100))
+        note = "onset located by Brent's method between two sweep speeds"
+    lam_s = solver.eigvals(s) if i0 > 0 else lam_all[0]
+    j = int(np.argmax(lam_s.real - STABILITY_RTOL * np.abs(lam_s)))
+    freq = abs(lam_s[j].imag) / (2 * np.pi)
+    # which tracked branch: the one whose eigenvalue at the first unstable grid speed is nearest
+    lt = lam_tracked[i0]
+    lam_i0 = lam_all[i0][np.argmax(lam_all[i0].real - STABILITY_RTOL * np.abs(lam_all[i0]))]
+    d = np.abs(lt - (lam_i0.real + 1j * abs(lam_i0.imag)))
+    mode = int(np.nanargmin(d)) + 1 if np.any(np.isfinite(d)) and np.nanmin(d) <= 1e-6 * (
+        abs(lam_i0) + 1.0) else -1
+    res.update({"instability_onset_rpm": s * RPM_PER_RAD_S, "instability_onset_rad_s": s,
+                "instability_onset_frequency_hz": freq, "instability_onset_mode": mode,
+                "instability_note": note})
+    return res

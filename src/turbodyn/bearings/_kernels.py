@@ -1,0 +1,853 @@
+"""Numba kernels of the short-bearing (Ocvirk) film with half-Sommerfeld cavitation.
+
+Every function here is ``@njit(cache=True)`` (no fastmath) and may be called from other
+compiled code (the transient integrator). The readable numpy twin of `film_forces` is
+`turbodyn.bearings.film.film_forces_reference`; tests compare the two. The derivation of every
+formula is in ``docs/film_model.md``; the short version:
+
+* Film of one pair of surfaces: inner body centre at (x, y) relative to the outer body,
+  velocity (vx, vy), surface angular speeds omega_inner, omega_outer, film radius R, axial
+  length L, radial clearance C, viscosity mu. Film thickness h = C - x cos(t) - y sin(t).
+* Short-bearing Reynolds equation, p(z = +-L/2) = 0:
+  p = (3 mu / h^3)(z^2 - L^2/4) G(t),  G = (w x - 2 vy) sin(t) - (w y + 2 vx) cos(t),
+  w = omega_inner + omega_outer. Half-Sommerfeld: p = max(p, 0); since G is a pure sinusoid
+  the pressurised region is exactly one half-turn, located from position AND velocity.
+* In the frame of the line of centres (angle a from it, eps = e/C, k = sqrt(1 - eps^2)) the arc
+  integrals are done in closed form with Sommerfeld's substitution
+  1 - eps cos(a) = k^2 / (1 + eps cos(g)), which turns every integrand into a trigonometric
+  polynomial in g.
+* Torques about +z from the viscous shear: Couette part mu R_s^3 L (omega_o - omega_i)/C x
+  int(da / (1 - eps cos a)) over the full circle (2 pi / k) or over the pressurised arc only,
+  R_s the radius of the surface (option), plus the Poiseuille part -(x fy - y fx)/2 on each
+  surface (the two Poiseuille parts together balance the moment of the pressure force).
+
+Options (integers so they pass into compiled code): `COUETTE_FULL` / `COUETTE_PRESSURISED`
+(arc of the Couette shear) and `RADIUS_FILM` / `RADIUS_SURFACE` (radius of each surface in the
+torque: the film radius R for both, or R for the inner and R + C for the outer surface).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+COUETTE_FULL = 0
+COUETTE_PRESSURISED = 1
+RADIUS_FILM = 0
+RADIUS_SURFACE = 1
+
+TWO_PI = 2.0 * math.pi
+
+# bearing type codes of the compiled equilibrium solver
+B_LINEAR = 0
+B_PLAIN = 1
+B_FRB_FULL = 2
+B_FRB_SEMI = 3
+
+# solver status codes
+ST_OK = 0
+ST_MAXIT = 1
+ST_LINESEARCH = 2
+ST_SINGULAR = 3
+ST_NO_CAPACITY = 4
+ST_NONFINITE = 5
+
+
+@njit(cache=True)
+def _frame(x, y, clearance):
+    """Line-of-centres frame: e, cos(phi0), sin(phi0), eps, k (phi0 = 0 when e = 0)."""
+    e = math.sqrt(x * x + y * y)
+    if e > 0.0:
+        c0 = x / e
+        s0 = y / e
+    else:
+        c0 = 1.0
+        s0 = 0.0
+    eps = e / clearance
+    k = math.sqrt(max((1.0 - eps) * (1.0 + eps), 0.0))
+    return e, c0, s0, eps, k
+
+
+@njit(cache=True)
+def _arc_start(a, b):
+    """cos, sin of the start a1 of the pressurised half-turn; G/C = a sin(t) - b cos(t)."""
+    rg = math.sqrt(a * a + b * b)
+    if rg > 0.0:
+        return -a / rg, -b / rg, rg
+    return -1.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def _arc_quadratic(eps, k, u1, s1):
+    """Integrals over [a1, a1 + pi] of sin cos, sin^2, cos^2 divided by (1 - eps cos a)^3.
+
+    Returns (dgam, I_sc, I_ss, I_cc); dgam is the Sommerfeld-angle length of the arc, so that
+    int da / (1 - eps cos a) over the arc = dgam / k.
+    """
+    e2u2 = eps * eps * u1 * u1
+    d = 1.0 - e2u2
+    dgam = 2.0 * math.atan2(k, eps * s1)
+    p = 1.0 - 2.0 * u1 * u1 + e2u2
+    k2 = k * k
+    k3 = k2 * k
+    isc = 2.0 * eps * u1 * u1 * u1 / (d * d)
+    iss = (dgam - 2.0 * eps * k * s1 * p / (d * d)) / (2.0 * k3)
+    icc = ((0.5 + eps * eps) * dgam + eps * k * s1 * p / (d * d) - 4.0 * eps * k * s1 / d) / (k3 * k2)
+    return dgam, isc, iss, icc
+
+
+@njit(cache=True)
+def _arc_cubic(eps, k, u1, s1, dgam):
+    """Integrals over [a1, a1 + pi] of cos^3, sin cos^2, sin^2 cos, sin^3 over (1-eps cos a)^4."""
+    q1 = 1.0 - eps * u1
+    q2 = 1.0 + eps * u1
+    cg1 = (u1 - eps) / q1
+    sg1 = k * s1 / q1
+    cg2 = -(u1 + eps) / q2
+    sg2 = -k * s1 / q2
+    d_s = sg2 - sg1
+    d_c = cg2 - cg1
+    d_sc = sg2 * cg2 - sg1 * cg1
+    d_s2 = sg2 * sg2 - sg1 * sg1
+    d_s3 = sg2 * sg2 * sg2 - sg1 * sg1 * sg1
+    d_c3 = cg2 * cg2 * cg2 - cg1 * cg1 * cg1
+    i_c = d_s
+    i_c2 = 0.5 * dgam + 0.5 * d_sc
+    i_c3 = d_s - d_s3 / 3.0
+    i_s = -d_c
+    i_sc = 0.5 * d_s2
+    i_sc2 = -d_c3 / 3.0
+    i_s2c = d_s3 / 3.0
+    i_s2 = 0.5 * dgam - 0.5 * d_sc
+    i_s3 = -d_c + d_c3 / 3.0
+    k2 = k * k
+    k4 = k2 * k2
+    jccc = (i_c3 + 3.0 * eps * i_c2 + 3.0 * eps * eps * i_c + eps ** 3 * dgam) / (k4 * k2 * k)
+    jscc = (i_sc2 + 2.0 * eps * i_sc + eps * eps * i_s) / (k4 * k2)
+    jssc = (i_s2c + eps * i_s2) / (k4 * k)
+    jsss = i_s3 / k4
+    return jccc, jscc, jssc, jsss
+
+
+@njit(cache=True)
+def film_forces(x, y, vx, vy, omega_inner, omega_outer, radius, length, clearance, viscosity,
+                couette_arc, torque_radius):
+    """Pressure force on the inner body and shear torques of one short film.
+
+    Parameters
+    ----------
+    x, y : float
+        Centre of the inner body relative to the outer body [m]; requires x^2 + y^2 < C^2.
+    vx, vy : float
+        Velocity of the inner body centre relative to the outer body [m/s].
+    omega_inner, omega_outer : float
+        Angular speeds of the inner and outer surface about +z [rad/s].
+    radius, length, clearance, viscosity : float
+        Film radius R [m], axial length L [m], radial clearance C [m], viscosity mu [Pa s].
+    couette_arc : int
+        `COUETTE_FULL` (shear over 2 pi) or `COUETTE_PRESSURISED` (over the pi arc only).
+    torque_radius : int
+        `RADIUS_FILM` (R for both surfaces) or `RADIUS_SURFACE` (R inner, R + C outer).
+
+    Returns
+    -------
+    fx, fy : float
+        Pressure force on the inner body [N] (the outer body gets the opposite).
+    torque_inner, torque_outer : float
+        Viscous torque about +z on the inner and on the outer body [N m].
+        All four are NaN when the eccentricity ratio is >= 1.
+    """
+    e, c0, s0, eps, k = _frame(x, y, clearance)
+    if not eps < 1.0:
+        return np.nan, np.nan, np.nan, np.nan
+    vr = c0 * vx + s0 * vy
+    vt = -s0 * vx + c0 * vy
+    w = omega_inner + omega_outer
+    a = w * eps - 2.0 * vt / clearance
+    b = 2.0 * vr / clearance
+    u1, s1, rg = _arc_start(a, b)
+    dgam, isc, iss, icc = _arc_quadratic(eps, k, u1, s1)
+    kf = viscosity * radius * length ** 3 / (2.0 * clearance * clearance)
+    fr = kf * (a * isc - b * icc)
+    ft = kf * (a * iss - b * isc)
+    fx = c0 * fr - s0 * ft
+    fy = s0 * fr + c0 * ft
+    if couette_arc == COUETTE_FULL:
+        jarc = TWO_PI / k
+    else:
+        jarc = dgam / k
+    r_out = radius if torque_radius == RADIUS_FILM else radius + clearance
+    tc = viscosity * length * (omega_outer - omega_inner) * jarc / clearance
+    tp = -0.5 * e * ft
+    return fx, fy, radius ** 3 * tc + tp, -(r_out ** 3) * tc + tp
+
+
+@njit(cache=True)
+def film_jacobian(x, y, vx, vy, omega_inner, omega_outer, radius, length, clearance, viscosity,
+                  couette_arc, torque_radius, out):
+    """`film_forces` and its analytic derivatives.
+
+    Fills ``out`` (shape (4, 7)): rows (fx, fy, torque_inner, torque_outer); column 0 the
+    values, columns 1..6 the derivatives with respect to (x, y, vx, vy, omega_inner,
+    omega_outer). Returns False (and fills NaN) when the eccentricity ratio is >= 1.
+
+    The pressure vanishes at both ends of the pressurised arc, so the derivatives of the force
+    integrals are the integrals of the differentiated integrand over the same arc (no boundary
+    terms); that needs the quadratic and cubic arc integrals of `_arc_quadratic`, `_arc_cubic`.
+    """
+    e, c0, s0, eps, k = _frame(x, y, clearance)
+    if not eps < 1.0:
+        out[:, :] = np.nan
+        return False
+    C = clearance
+    vr = c0 * vx + s0 * vy
+    vt = -s0 * vx + c0 * vy
+    w = omega_inner + omega_outer
+    a = w * eps - 2.0 * vt / C
+    b = 2.0 * vr / C
+    u1, s1, rg = _arc_start(a, b)
+    dgam, isc, iss, icc = _arc_quadratic(eps, k, u1, s1)
+    jccc, jscc, jssc, jsss = _arc_cubic(eps, k, u1, s1, dgam)
+    kf3 = viscosity * radius * length ** 3 / (2.0 * C * C * C)
+    fr = kf3 * C * (a * isc - b * icc)
+    ft = kf3 * C * (a * iss - b * isc)
+    # derivatives in the rotated basis (x' along the line of centres), at (x', y') = (e, 0)
+    frx = kf3 * (w * isc + 3.0 * (a * jscc - b * jccc))
+    fry = kf3 * (-w * icc + 3.0 * (a * jssc - b * jscc))
+    ftx = kf3 * (w * iss + 3.0 * (a * jssc - b * jscc))
+    fty = kf3 * (-w * isc + 3.0 * (a * jsss - b * jssc))
+    frvx = -2.0 * kf3 * icc
+    frvy = -2.0 * kf3 * isc
+    ftvx = -2.0 * kf3 * isc
+    ftvy = -2.0 * kf3 * iss
+    frw = kf3 * e * isc
+    ftw = kf3 * e * iss
+    # Couette arc integral and its derivatives
+    if couette_arc == COUETTE_FULL:
+        jarc = TWO_PI / k
+        jx = TWO_PI * eps / (k * k * k * C)
+        jy = 0.0
+        jvx = 0.0
+        jvy = 0.0
+        jw = 0.0
+    else:
+        jarc = dgam / k
+        A = C * a
+        B = C * b
+        asn = eps * s1
+        dk_x = -eps / (C * k)
+        if rg > 0.0:
+            Rg = C * rg
+            N = -e * B
+            asx = (-B / Rg - N * (A * w / Rg) / (Rg * Rg)) / C
+            asy = ((A - e * w) / Rg - N * (B * w / Rg) / (Rg * Rg)) / C
+            asvx = (-2.0 * e / Rg - N * (2.0 * B / Rg) / (Rg * Rg)) / C
+            asvy = (-N * (-2.0 * A / Rg) / (Rg * Rg)) / C
+            asw = (-N * (A * e / Rg) / (Rg * Rg)) / C
+        else:
+            asx = asy = asvx = asvy = asw = 0.0
+        den = k * k + asn * asn
+        gx = 2.0 * (asn * dk_x - k * asx) / den
+        gy = -2.0 * k * asy / den
+        gvx = -2.0 * k * asvx / den
+        gvy = -2.0 * k * asvy / den
+        gw = -2.0 * k * asw / den
+        jx = gx / k - dgam * dk_x / (k * k)
+        jy = gy / k
+        jvx = gvx / k
+        jvy = gvy / k
+        jw = gw / k
+    r_in3 = radius ** 3
+    r_out = radius if torque_radius == RADIUS_FILM else radius + C
+    r_out3 = r_out ** 3
+    dw = omega_outer - omega_inner
+    cmu = viscosity * length / C
+    tc = cmu * dw * jarc
+    tp = -0.5 * e * ft
+    # Poiseuille torque -(x' fy' - y' fx')/2 and its derivatives
+    tpx = -0.5 * (ft + e * ftx)
+    tpy = -0.5 * (e * fty - fr)
+    tpvx = -0.5 * e * ftvx
+    tpvy = -0.5 * e * ftvy
+    tpw = -0.5 * e * ftw
+    # rotate back: forces and gradients are vectors, force Jacobians tensors
+    out[0, 0] = c0 * fr - s0 * ft
+    out[1, 0] = s0 * fr + c0 * ft
+    out[2, 0] = r_in3 * tc + tp
+    out[3, 0] = -r_out3 * tc + tp
+    # force-position and force-velocity blocks: Q D Q^T
+    for blk in range(2):
+        if blk == 0:
+            d00, d01, d10, d11 = frx, fry, ftx, fty
+        else:
+            d00, d01, d10, d11 = frvx, frvy, ftvx, ftvy
+        m00 = c0 * d00 - s0 * d10
+        m01 = c0 * d01 - s0 * d11
+        m10 = s0 * d00 + c0 * d10
+        m11 = s0 * d01 + c0 * d11
+        col = 1 + 2 * blk
+        out[0, col] = m00 * c0 - m01 * s0
+        out[0, col + 1] = m00 * s0 + m01 * c0
+        out[1, col] = m10 * c0 - m11 * s0
+        out[1, col + 1] = m10 * s0 + m11 * c0
+    fxw = c0 * frw - s0 * ftw
+    fyw = s0 * frw + c0 * ftw
+    out[0, 5] = fxw
+    out[0, 6] = fxw
+    out[1, 5] = fyw
+    out[1, 6] = fyw
+    # torque gradients
+    for row in range(2):
+        sgn_r3 = r_in3 if row == 0 else -r_out3
+        tqx = sgn_r3 * cmu * dw * jx + tpx
+        tqy = sgn_r3 * cmu * dw * jy + tpy
+        tqvx = sgn_r3 * cmu * dw * jvx + tpvx
+        tqvy = sgn_r3 * cmu * dw * jvy + tpvy
+        tqw = sgn_r3 * cmu * dw * jw + tpw
+        out[2 + row, 1] = c0 * tqx - s0 * tqy
+        out[2 + row, 2] = s0 * tqx + c0 * tqy
+        out[2 + row, 3] = c0 * tqvx - s0 * tqvy
+        out[2 + row, 4] = s0 * tqvx + c0 * tqvy
+        out[2 + row, 5] = tqw - sgn_r3 * cmu * jarc
+        out[2 + row, 6] = tqw + sgn_r3 * cmu * jarc
+    return True
+
+
+@njit(cache=True)
+def ocvirk_load_function(eps):
+    """f(eps) = eps / (1-eps^2)^2 sqrt(pi^2 (1-eps^2) + 16 eps^2): W = mu|w|R L^3/(4C^2) f."""
+    k2 = (1.0 - eps) * (1.0 + eps)
+    return eps / (k2 * k2) * math.sqrt(math.pi ** 2 * k2 + 16.0 * eps * eps)
+
+
+@njit(cache=True)
+def ocvirk_eccentricity(load_ratio):
+    """Eccentricity ratio with f(eps) = load_ratio (bisection, to machine precision)."""
+    if not load_ratio > 0.0:
+        return 0.0
+    lo = 0.0
+    hi = 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        if ocvirk_load_function(mid) < load_ratio:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+# ------------------------------------------------------------------------------------------
+# Static equilibrium of the whole rotor (condensed onto the bearing journal DOFs)
+# ------------------------------------------------------------------------------------------
+#
+# Unknown vector u: [journal (x, y) of every master node pair] + [ring (x, y) of every floating
+# ring] + [ring speed ratio Omega_r / Omega of every full-floating ring]. Per bearing b:
+# jidx[b] index of its journal x in u, ridx[b] of its ring x (-1: none), sidx[b] of its ring
+# speed ratio (-1: none). films[b, f, :] = (R, L, C, mu) of film f (0 inner, 1 outer).
+# Residual rows: master rows  Kc u_m - fc - sum(F_bearing on journal)     [N]
+#                ring rows    F_outer(ring) - F_inner(journal - ring) + m_r g   [N]
+#                torque rows  torque on the ring from both films               [N m]
+
+
+@njit(cache=True)
+def _film_speeds(btype, omega, ratio, f):
+    """(omega_inner, omega_outer) of film f of a bearing at rotor speed omega."""
+    if btype == B_PLAIN:
+        return omega, 0.0
+    wr = ratio * omega
+    if f == 0:
+        return omega, wr
+    return wr, 0.0
+
+
+@njit(cache=True)
+def _unpack(u, b, btype, jidx, ridx, sidx):
+    xj = u[jidx[b]]
+    yj = u[jidx[b] + 1]
+    if ridx[b] >= 0:
+        xr = u[ridx[b]]
+        yr = u[ridx[b] + 1]
+    else:
+        xr = 0.0
+        yr = 0.0
+    ratio = u[sidx[b]] if sidx[b] >= 0 else 0.0
+    return xj, yj, xr, yr, ratio
+
+
+@njit(cache=True)
+def max_eccentricity(u, btype, jidx, ridx, sidx, films):
+    """Largest film eccentricity ratio at u, and the (bearing, film) where it occurs."""
+    worst = 0.0
+    wb = -1
+    wf = -1
+    for b in range(btype.shape[0]):
+        if btype[b] == B_LINEAR:
+            continue
+        xj, yj, xr, yr, ratio = _unpack(u, b, btype, jidx, ridx, sidx)
+        if btype[b] == B_PLAIN:
+            ei = math.sqrt(xj * xj + yj * yj) / films[b, 0, 2]
+            if not ei <= worst:
+                worst, wb, wf = ei, b, 0
+        else:
+            ei = math.sqrt((xj - xr) ** 2 + (yj - yr) ** 2) / films[b, 0, 2]
+            eo = math.sqrt(xr * xr + yr * yr) / films[b, 1, 2]
+            if not ei <= worst:
+                worst, wb, wf = ei, b, 0
+            if not eo <= worst:
+                worst, wb, wf = eo, b, 1
+    return worst, wb, wf
+
+
+@njit(cache=True)
+def equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
+                         arc, rmode, want_jac, r, J, work):
+    """Residual r(u) (and Jacobian J = dr/du if want_jac) of the condensed static problem.
+
+    Returns False if some film eccentricity is >= 1 (r, J then undefined).
+    """
+    nm = Kc.shape[0]
+    n = u.shape[0]
+    r[:] = 0.0
+    if want_jac:
+        J[:, :] = 0.0
+    for i in range(nm):
+        s = -fc[i]
+        for j in range(nm):
+            s += Kc[i, j] * u[j]
+        r[i] = s
+        if want_jac:
+            for j in range(nm):
+                J[i, j] = Kc[i, j]
+    for b in range(btype.shape[0]):
+        bt = btype[b]
+        jx = jidx[b]
+        xj, yj, xr, yr, ratio = _unpack(u, b, bt, jidx, ridx, sidx)
+        if bt == B_LINEAR:
+            for i in range(2):
+                r[jx + i] += klin[b, i, 0] * xj + klin[b, i, 1] * yj
+                if want_jac:
+                    J[jx + i, jx] += klin[b, i, 0]
+                    J[jx + i, jx + 1] += klin[b, i, 1]
+            continue
+        if bt == B_PLAIN:
+            ok = film_jacobian(xj, yj, 0.0, 0.0, omega, 0.0, films[b, 0, 0], films[b, 0, 1],
+                               films[b, 0, 2], films[b, 0, 3], arc, rmode, work)
+            if not ok:
+                return False
+            for i in range(2):
+                r[jx + i] -= work[i, 0]
+                if want_jac:
+                    J[jx + i, jx] -= work[i, 1]
+                    J[jx + i, jx + 1] -= work[i, 2]
+            continue
+        # floating ring bearing
+        rx = ridx[b]
+        sx = sidx[b]
+        wr = ratio * omega
+        ok = film_jacobian(xj - xr, yj - yr, 0.0, 0.0, omega, wr, films[b, 0, 0], films[b, 0, 1],
+                           films[b, 0, 2], films[b, 0, 3], arc, rmode, work)
+        if not ok:
+            return False
+        fix = work[0, 0]
+        fiy = work[1, 0]
+        t_ring_i = work[3, 0]
+        ki00, ki01, ki10, ki11 = work[0, 1], work[0, 2], work[1, 1], work[1, 2]
+        fiwo_x = work[0, 6]
+        fiwo_y = work[1, 6]
+        ti_x, ti_y, ti_wo = work[3, 1], work[3, 2], work[3, 6]
+        r[jx] -= fix
+        r[jx + 1] -= fiy
+        r[rx] += -fix + ring_mass[b] * g[0]
+        r[rx + 1] += -fiy + ring_mass[b] * g[1]
+        if want_jac:
+            J[jx, jx] -= ki00
+            J[jx, jx + 1] -= ki01
+            J[jx + 1, jx] -= ki10
+            J[jx + 1, jx + 1] -= ki11
+            J[jx, rx] += ki00
+            J[jx, rx + 1] += ki01
+            J[jx + 1, rx] += ki10
+            J[jx + 1, rx + 1] += ki11
+            J[rx, jx] -= ki00
+            J[rx, jx + 1] -= ki01
+            J[rx + 1, jx] -= ki10
+            J[rx + 1, jx + 1] -= ki11
+            J[rx, rx] += ki00
+            J[rx, rx + 1] += ki01
+            J[rx + 1, rx] += ki10
+            J[rx + 1, rx + 1] += ki11
+            if sx >= 0:
+                J[jx, sx] -= fiwo_x * omega
+                J[jx + 1, sx] -= fiwo_y * omega
+                J[rx, sx] -= fiwo_x * omega
+                J[rx + 1, sx] -= fiwo_y * omega
+        ok = film_jacobian(xr, yr, 0.0, 0.0, wr, 0.0, films[b, 1, 0], films[b, 1, 1],
+                           films[b, 1, 2], films[b, 1, 3], arc, rmode, work)
+        if not ok:
+            return False
+        r[rx] += work[0, 0]
+        r[rx + 1] += work[1, 0]
+        if want_jac:
+            J[rx, rx] += work[0, 1]
+            J[rx, rx + 1] += work[0, 2]
+            J[rx + 1, rx] += work[1, 1]
+            J[rx + 1, rx + 1] += work[1, 2]
+            if sx >= 0:
+                J[rx, sx] += work[0, 5] * omega
+                J[rx + 1, sx] += work[1, 5] * omega
+        if sx >= 0:
+            r[sx] = t_ring_i + work[2, 0]
+            if want_jac:
+                J[sx, jx] += ti_x
+                J[sx, jx + 1] += ti_y
+                J[sx, rx] += -ti_x + work[2, 1]
+                J[sx, rx + 1] += -ti_y + work[2, 2]
+                J[sx, sx] += (ti_wo + work[2, 5]) * omega
+    for i in range(n):
+        if not math.isfinite(r[i]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _scaled_norm(r, row_scale):
+    m = 0.0
+    for i in range(r.shape[0]):
+        v = abs(r[i] * row_scale[i])
+        if v > m:
+            m = v
+    return m
+
+
+@njit(cache=True)
+def _merit(r, row_scale):
+    s = 0.0
+    for i in range(r.shape[0]):
+        v = r[i] * row_scale[i]
+        s += v * v
+    return 0.5 * s
+
+
+@njit(cache=True)
+def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
+                       arc, rmode, row_scale, col_scale, tol, maxit, eps_cap):
+    """Damped Newton on the condensed static equilibrium.
+
+    Returns (u, status, iterations, scaled residual inf-norm). The step is solved on the
+    row/column scaled system; a backtracking line search on the scaled merit 0.5|D r|^2 keeps
+    every film eccentricity below `eps_cap`.
+    """
+    n = u0.shape[0]
+    u = u0.copy()
+    r = np.empty(n)
+    J = np.empty((n, n))
+    rt = np.empty(n)
+    Jt = np.empty((n, n))
+    work = np.empty((4, 7))
+    ut = np.empty(n)
+    ok = equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
+                              arc, rmode, True, r, J, work)
+    if not ok:
+        return u, ST_NONFINITE, 0, np.inf
+    res = _scaled_norm(r, row_scale)
+    f0 = _merit(r, row_scale)
+    it = 0
+    while res > tol and it < maxit:
+        it += 1
+        A = np.empty((n, n))
+        rhs = np.empty(n)
+        for i in range(n):
+            rhs[i] = -r[i] * row_scale[i]
+            for j in range(n):
+                A[i, j] = row_scale[i] * J[i, j] * col_scale[j]
+        bad = False
+        for i in range(n):
+            for j in range(n):
+                if not math.isfinite(A[i, j]):
+                    bad = True
+        if bad:
+            return u, ST_NONFINITE, it, res
+        try:
+            d = np.linalg.solve(A, rhs)
+        except Exception:  # noqa: BLE001 - numba raises a generic error on singular matrices
+            return u, ST_SINGULAR, it, res
+        for i in range(n):
+            d[i] *= col_scale[i]
+        step = 1.0
+        accepted = False
+        for _ in range(60):
+            for i in range(n):
+                ut[i] = u[i] + step * d[i]
+            worst, wb, wf = max_eccentricity(ut, btype, jidx, ridx, sidx, films)
+            if worst < eps_cap:
+                okt = equilibrium_residual(ut, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass,
+                                           klin, g, omega, arc, rmode, True, rt, Jt, work)
+                if okt:
+                    ft = _merit(rt, row_scale)
+                    if ft <= (1.0 - 1e-4 * step) * f0 or ft == 0.0:
+                        accepted = True
+                        break
+            step *= 0.5
+        if not accepted:
+            return u, ST_LINESEARCH, it, res
+        u[:] = ut
+        r[:] = rt
+        J[:, :] = Jt
+        f0 = _merit(r, row_scale)
+        res = _scaled_norm(r, row_scale)
+    if res > tol:
+        return u, ST_MAXIT, it, res
+    return u, ST_OK, it, res
+
+
+@njit(cache=True)
+def initial_guess(fc, master_share, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
+                  ratio_guess, rmode):
+    """Starting point from the pinned-support bearing loads and the Ocvirk law per film.
+
+    The load each bearing must carry is -fc at its master node (shared by `master_share`
+    bearings at that node): exact for a statically determinate rotor. Each film is then
+    placed at the Ocvirk eccentricity of its load, its line of centres turned from the load by
+    the short-bearing attitude angle. Returns (u, status, bearing, film); status
+    `ST_NO_CAPACITY` when a film must carry load with zero surface-speed sum.
+    """
+    n = 0
+    for b in range(btype.shape[0]):
+        n = max(n, jidx[b] + 2)
+        if ridx[b] >= 0:
+            n = max(n, ridx[b] + 2)
+        if sidx[b] >= 0:
+            n = max(n, sidx[b] + 1)
+    n = max(n, fc.shape[0])
+    u = np.zeros(n)
+    for b in range(btype.shape[0]):
+        bt = btype[b]
+        jx = jidx[b]
+        wx = -fc[jx] / master_share[b]
+        wy = -fc[jx + 1] / master_share[b]
+        if bt == B_LINEAR:
+            det = klin[b, 0, 0] * klin[b, 1, 1] - klin[b, 0, 1] * klin[b, 1, 0]
+            if det != 0.0:
+                u[jx] += -(klin[b, 1, 1] * wx - klin[b, 0, 1] * wy) / det
+                u[jx + 1] += -(-klin[b, 1, 0] * wx + klin[b, 0, 0] * wy) / det
+            continue
+        if bt == B_PLAIN:
+            ok, px, py = _place_film(wx, wy, omega, films[b, 0])
+            if not ok:
+                return u, ST_NO_CAPACITY, b, 0
+            u[jx] += px
+            u[jx + 1] += py
+            continue
+        # floating ring: inner film carries (wx, wy), outer film that plus the ring weight
+        ox = wx - ring_mass[b] * g[0]
+        oy = wy - ring_mass[b] * g[1]
+        ratio = 0.0
+        if bt == B_FRB_FULL:
+            ratio = ratio_guess[b]
+            # one correction of the Petroff ratio with the 1/k factors of the films
+            for _ in range(2):
+                ok, pix, piy = _place_film(wx, wy, omega * (1.0 + ratio), films[b, 0])
+                ok2, pox, poy = _place_film(ox, oy, omega * ratio, films[b, 1])
+                if not (ok and ok2):
+                    break
+                ki = math.sqrt(max(1.0 - (pix * pix + piy * piy) / films[b, 0, 2] ** 2, 1e-12))
+                ko = math.sqrt(max(1.0 - (pox * pox + poy * poy) / films[b, 1, 2] ** 2, 1e-12))
+                ri = films[b, 0, 0]
+                ro = films[b, 1, 0]
+                if rmode == RADIUS_SURFACE:
+                    ri = ri + films[b, 0, 2]
+                gi = films[b, 0, 3] * ri ** 3 * films[b, 0, 1] / (films[b, 0, 2] * ki)
+                go = films[b, 1, 3] * ro ** 3 * films[b, 1, 1] / (films[b, 1, 2] * ko)
+                ratio = gi / (gi + go)
+            u[sidx[b]] = ratio
+        ok, pix, piy = _place_film(wx, wy, omega * (1.0 + ratio), films[b, 0])
+        if not ok:
+            return u, ST_NO_CAPACITY, b, 0
+        ok, pox, poy = _place_film(ox, oy, omega * ratio, films[b, 1])
+        if not ok:
+            return u, ST_NO_CAPACITY, b, 1
+        u[ridx[b]] = pox
+        u[ridx[b] + 1] = poy
+        u[jx] += pox + pix
+        u[jx + 1] += poy + piy
+    return u, ST_OK, -1, -1
+
+
+@njit(cache=True)
+def _place_film(wx, wy, wsum, film):
+    """Relative position whose static Ocvirk force on the inner body is (wx, wy)."""
+    load = math.sqrt(wx * wx + wy * wy)
+    if load == 0.0:
+        return True, 0.0, 0.0
+    R, L, C, mu = film[0], film[1], film[2], film[3]
+    scale = mu * abs(wsum) * R * L ** 3 / (4.0 * C * C)
+    if not scale > 0.0:
+        return False, 0.0, 0.0
+    eps = min(ocvirk_eccentricity(load / scale), 0.995)
+    k = math.sqrt(1.0 - eps * eps)
+    phi = math.atan2(math.pi * k, 4.0 * eps)
+    beta = math.atan2(wy, wx)  # direction of the required film force
+    if wsum > 0.0:
+        phi0 = beta - math.pi + phi
+    else:
+        phi0 = beta - math.pi - phi
+    e = eps * C
+    return True, e * math.cos(phi0), e * math.sin(phi0)
+
+
+@njit(cache=True)
+def film_states(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, out):
+    """Per bearing and film: (x, y, fx, fy, torque_inner, torque_outer, omega_i, omega_o).
+
+    ``out`` has shape (nb, 2, 8); the outer film of a single-film bearing is NaN.
+    """
+    out[:, :, :] = np.nan
+    for b in range(btype.shape[0]):
+        bt = btype[b]
+        if bt == B_LINEAR:
+            continue
+        xj, yj, xr, yr, ratio = _unpack(u, b, bt, jidx, ridx, sidx)
+        nf = 1 if bt == B_PLAIN else 2
+        for f in range(nf):
+            wi, wo = _film_speeds(bt, omega, ratio, f)
+            if bt == B_PLAIN:
+                x, y = xj, yj
+            elif f == 0:
+                x, y = xj - xr, yj - yr
+            else:
+                x, y = xr, yr
+            fx, fy, ti, to = film_forces(x, y, 0.0, 0.0, wi, wo, films[b, f, 0], films[b, f, 1],
+                                         films[b, f, 2], films[b, f, 3], arc, rmode)
+            out[b, f, 0] = x
+            out[b, f, 1] = y
+            out[b, f, 2] = fx
+            out[b, f, 3] = fy
+            out[b, f, 4] = ti
+            out[b, f, 5] = to
+            out[b, f, 6] = wi
+            out[b, f, 7] = wo
+
+
+@njit(cache=True)
+def film_coefficients(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, K, Cd):
+    """Linearised K = -dF/dq, C = -dF/dqdot of every film at u (ring speed frozen).
+
+    K, Cd have shape (nb, 2, 2, 2): [bearing, film (0 inner, 1 outer), i, j]; zero where a
+    bearing has no such film.
+    """
+    work = np.empty((4, 7))
+    K[:, :, :, :] = 0.0
+    Cd[:, :, :, :] = 0.0
+    ok_all = True
+    for b in range(btype.shape[0]):
+        bt = btype[b]
+        if bt == B_LINEAR:
+            continue
+        xj, yj, xr, yr, ratio = _unpack(u, b, bt, jidx, ridx, sidx)
+        nf = 1 if bt == B_PLAIN else 2
+        for f in range(nf):
+            wi, wo = _film_speeds(bt, omega, ratio, f)
+            if bt == B_PLAIN:
+                x, y = xj, yj
+            elif f == 0:
+                x, y = xj - xr, yj - yr
+            else:
+                x, y = xr, yr
+            ok = film_jacobian(x, y, 0.0, 0.0, wi, wo, films[b, f, 0], films[b, f, 1],
+                               films[b, f, 2], films[b, f, 3], arc, rmode, work)
+            if not ok:
+                ok_all = False
+            for i in range(2):
+                for j in range(2):
+                    K[b, f, i, j] = -work[i, 1 + j]
+                    Cd[b, f, i, j] = -work[i, 3 + j]
+    return ok_all
+
+
+@njit(cache=True)
+def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx, ridx, sidx, films,
+                             ring_mass, klin_s, g, arc, rmode, ratio_guess, col_len, tol, maxit,
+                             eps_cap, U, status, iters, resid, fail_bf, states, K, Cd):
+    """Equilibrium and film coefficients at many speeds, continuing from speed to speed.
+
+    ``klin_s`` (ns, nb, 2, 2) holds the linear-bearing stiffness at each speed. Outputs per
+    speed i: U[i] unknowns, status[i], iters[i], resid[i], fail_bf[i] = (bearing, film) that
+    had no load capacity (status `ST_NO_CAPACITY`), states[i] (see `film_states`), K[i], Cd[i]
+    (see `film_coefficients`). A speed that fails from the previous solution is
+    retried from the fresh initial guess; failed speeds do not seed the next one.
+    """
+    ns = omegas.shape[0]
+    n = U.shape[1]
+    row_scale = np.empty(n)
+    col_scale = np.empty(n)
+    have_prev = u_start.shape[0] == n
+    prev = np.zeros(n)
+    if have_prev:
+        prev[:] = u_start
+    for i in range(ns):
+        om = omegas[i]
+        _scales(om, fc, btype, jidx, ridx, sidx, films, ring_mass, g, col_len, row_scale,
+                col_scale)
+        st = ST_NO_CAPACITY
+        u = prev
+        it = 0
+        res = np.inf
+        if have_prev:
+            u, st, it, res = newton_equilibrium(prev, Kc, fc, btype, jidx, ridx, sidx, films,
+                                                ring_mass, klin_s[i], g, om, arc, rmode,
+                                                row_scale, col_scale, tol, maxit, eps_cap)
+        if st != ST_OK:
+            u0, st0, bb, ff = initial_guess(fc, master_share, btype, jidx, ridx, sidx, films,
+                                            ring_mass, klin_s[i], g, om, ratio_guess, rmode)
+            if st0 != ST_OK:
+                status[i] = st0
+                iters[i] = 0
+                fail_bf[i, 0] = bb
+                fail_bf[i, 1] = ff
+                U[i, :] = np.nan
+                resid[i] = np.inf
+                states[i, :, :, :] = np.nan
+                K[i, :, :, :, :] = np.nan
+                Cd[i, :, :, :, :] = np.nan
+                continue
+            u, st, it2, res = newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films,
+                                                 ring_mass, klin_s[i], g, om, arc, rmode,
+                                                 row_scale, col_scale, tol, maxit, eps_cap)
+            it += it2
+        status[i] = st
+        iters[i] = it
+        resid[i] = res
+        fail_bf[i, 0] = -1
+        fail_bf[i, 1] = -1
+        U[i, :] = u
+        if st == ST_OK:
+            prev = u.copy()
+            have_prev = True
+        film_states(u, btype, jidx, ridx, sidx, films, om, arc, rmode, states[i])
+        film_coefficients(u, btype, jidx, ridx, sidx, films, om, arc, rmode, K[i], Cd[i])
+
+
+@njit(cache=True)
+def _scales(omega, fc, btype, jidx, ridx, sidx, films, ring_mass, g, col_len, row_scale,
+            col_scale):
+    """Row scales (1/N for force rows, 1/(N m) for torque rows) and column scales."""
+    fref = 0.0
+    for i in range(fc.shape[0]):
+        fref = max(fref, abs(fc[i]))
+    gm = math.sqrt(g[0] * g[0] + g[1] * g[1])
+    for b in range(btype.shape[0]):
+        fref = max(fref, ring_mass[b] * gm)
+    if fref == 0.0:
+        fref = 1.0
+    n = row_scale.shape[0]
+    for i in range(n):
+        row_scale[i] = 1.0 / fref
+        col_scale[i] = col_len[i]
+    for b in range(btype.shape[0]):
+        if sidx[b] >= 0:
+            R, L, C, mu = films[b, 0, 0], films[b, 0, 1], films[b, 0, 2], films[b, 0, 3]
+            tref = mu * R ** 3 * L * abs(omega) / C * TWO_PI
+            row_scale[sidx[b]] = 1.0 / tref if tref > 0.0 else 1.0

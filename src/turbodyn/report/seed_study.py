@@ -1,0 +1,353 @@
+"""The seed study: the dissertation's four viscosity cases on the seed turbocharger.
+
+`run_seed_study(out_dir)` runs, for each case of `CASES` (FRB1 / FRB2 oil viscosity 6.4 / 4.9,
+6.4 / 6.4, 4.9 / 6.4, 4.9 / 4.9 mPa s; both films of a bearing take the bearing's viscosity):
+
+1. the floating-ring static equilibrium over the speed grid (eccentricities, ring speed ratio,
+   power loss),
+2. the Campbell diagram (whirl, stability, critical speeds) and the complex modes at a few
+   chosen speeds (mode shapes and orbits),
+3. the unbalance response (magnitude and phase at every node, x and y),
+
+writes figures (PNG), CSV tables and NetCDF datasets (with provenance) to ``out_dir/<case>/``,
+compares our natural frequencies with the dissertation's Tables 4-1..4-4 (whose rotor speed is
+not stated: the best-matching speed is searched on the grid, `turbodyn.report.compare`), checks
+that the ring polar inertia does not enter the linear analysis, and writes the summary page
+``out_dir/summary.md`` (`turbodyn.report.summary`).
+"""
+from __future__ import annotations
+
+import logging
+import math
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+from ..model.components import Model
+from ..model.io import load_model
+from .compare import TableMatch, match_table
+from .dissertation_tables import TABLES, DissertationTable
+
+log = logging.getLogger(__name__)
+
+RAD_S_PER_RPM = math.pi / 30.0
+DEFAULT_SPEEDS_RPM = np.linspace(1000.0, 200000.0, 200)
+QUICK_SPEEDS_RPM = np.linspace(4000.0, 200000.0, 15)
+DEFAULT_DETAIL_SPEEDS_RPM = (30000.0, 100000.0, 160000.0)
+#: table ring polar inertia (dissertation Table 3-3), ~100x the geometric value
+TABLE_RING_POLAR_INERTIA_KG_M2 = 33.641e-6
+#: Campbell branches tracked (all oscillating modes of the 4-node seed rotor with 2 rings: 20)
+N_MODES = 20
+#: frequency range shown in the per-case Campbell diagram (covers Tables 4-1..4-4)
+CAMPBELL_MAX_HZ = 3400.0
+FIGURE_FORMATS = ("png",)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One viscosity case: the seed model with both films of FRB1 and of FRB2 overridden."""
+
+    name: str
+    label: str
+    frb1_viscosity_pa_s: float
+    frb2_viscosity_pa_s: float
+    table: DissertationTable
+
+    @property
+    def overrides(self) -> list[str]:
+        out = []
+        for b, mu in (("FRB1", self.frb1_viscosity_pa_s), ("FRB2", self.frb2_viscosity_pa_s)):
+            for film in ("inner", "outer"):
+                out.append(f"bearings.{b}.{film}.viscosity_pa_s={mu!r}")
+        return out
+
+
+def _case(t: DissertationTable) -> Case:
+    a, b = t.frb1_viscosity_pa_s * 1e3, t.frb2_viscosity_pa_s * 1e3
+    return Case(f"mu_{a:g}_{b:g}", f"FRB1 {a:g} / FRB2 {b:g} mPa s", t.frb1_viscosity_pa_s,
+                t.frb2_viscosity_pa_s, t)
+
+
+CASES: tuple[Case, ...] = tuple(_case(t) for t in TABLES)
+
+
+@dataclass
+class CaseResult:
+    case: Case
+    out_dir: Path
+    speeds_rpm: np.ndarray
+    detail_speeds_rpm: tuple[float, ...]
+    equilibrium: xr.Dataset
+    campbell: xr.Dataset
+    unbalance: xr.Dataset
+    modes: dict[float, xr.Dataset]
+    match: TableMatch
+    match_undamped: TableMatch
+    model_summary: dict
+    files: dict[str, list[Path]] = field(default_factory=dict)
+    runtime_s: float = 0.0
+
+
+@dataclass
+class StudyResult:
+    out_dir: Path
+    cases: list[CaseResult]
+    sensitivity: dict
+    summary_path: Path | None = None
+    runtime_s: float = 0.0
+    settings: dict = field(default_factory=dict)
+
+
+# ----------------------------------------------------------------------------- physics calls
+def equilibrium_dataset(model: Model, speeds_rad_s: np.ndarray) -> xr.Dataset:
+    """Static equilibrium over the speed grid as a dataset (speed, bearing)."""
+    from ..bearings.equilibrium import equilibrium_sweep
+    out = equilibrium_sweep(model, speeds_rad_s)
+    if isinstance(out, xr.Dataset):
+        return out
+    from ..bearings.equilibrium import equilibria_to_dataset  # pragma: no cover - adapter
+    return equilibria_to_dataset(model, out)
+
+
+def _provenance(model: Model, case: Case, analysis: str, extra_overrides: Sequence[str]) -> dict:
+    attrs = {
+        "study": "seed viscosity study (Singh 2015, ch. 4)",
+        "case": case.name,
+        "case_label": case.label,
+        "dissertation_table": case.table.table,
+        "overrides": "; ".join(list(case.overrides) + list(extra_overrides)),
+        "turbodyn_version": __version__,
+        "analysis": analysis,
+    }
+    for b in model.floating_ring_bearings:
+        attrs[f"{b.name}_inner_viscosity_pa_s"] = float(b.inner.viscosity_pa_s)
+        attrs[f"{b.name}_outer_viscosity_pa_s"] = float(b.outer.viscosity_pa_s)
+        attrs[f"{b.name}_ring_polar_inertia_kg_m2"] = float(b.ring_polar_inertia_kg_m2)
+    return attrs
+
+
+def _save(ds: xr.Dataset, path: Path, model: Model, attrs: dict) -> list[Path]:
+    """NetCDF (through results_io, which adds the model provenance) and CSV."""
+    from .. import results_io
+    ds = ds.assign_attrs(attrs)
+    written = []
+    nc = path.with_suffix(".nc")
+    results_io.save_dataset(ds, nc, model=model)
+    written.append(nc)
+    csv = path.with_suffix(".csv")
+    results_io.dataset_to_csv(ds, csv)
+    written.append(csv)
+    return written
+
+
+def _savefig(fig, path: Path) -> list[Path]:
+    from ..plot._style import save_figure
+    import matplotlib.pyplot as plt  # noqa: F401  (Figures are not registered with pyplot)
+    paths = save_figure(fig, path, formats=FIGURE_FORMATS)
+    fig.clear()
+    return paths
+
+
+def all_frequencies(campbell: xr.Dataset, kind: str = "frequency_hz") -> np.ndarray:
+    """(S, m) frequencies of every tracked branch (NaN where lost), for the table match."""
+    return campbell[kind].transpose("speed", "mode").values
+
+
+def run_case(case: Case, out_dir: str | os.PathLike, speeds_rpm: Sequence[float],
+             detail_speeds_rpm: Sequence[float] = DEFAULT_DETAIL_SPEEDS_RPM, *,
+             source: str = "seed", extra_overrides: Sequence[str] = (),
+             figures: bool = True) -> CaseResult:
+    """Run the analyses of one case and write its files to ``out_dir/<case.name>/``."""
+    from ..analysis.campbell import campbell
+    from ..analysis.modal import modes
+    from ..analysis.unbalance import unbalance_response
+    from ..cli.cmd_check import summary as model_summary
+
+    t0 = time.perf_counter()
+    cdir = Path(out_dir) / case.name
+    cdir.mkdir(parents=True, exist_ok=True)
+    model = load_model(source, overrides=list(case.overrides) + list(extra_overrides))
+    rpm = np.asarray(speeds_rpm, dtype=float)
+    w = rpm * RAD_S_PER_RPM
+    log.info("case %s: %d speeds", case.name, rpm.size)
+
+    eq = equilibrium_dataset(model, w)
+    cb = campbell(model, w, n_modes=N_MODES)
+    ub = unbalance_response(model, w)
+    detail = tuple(float(s) for s in detail_speeds_rpm)
+    md = {s: modes(model, s * RAD_S_PER_RPM) for s in detail}
+
+    t = case.table
+    match = match_table(rpm, all_frequencies(cb), t.frequencies_hz)
+    match_u = match_table(rpm, all_frequencies(cb, "natural_frequency_hz"), t.frequencies_hz)
+
+    res = CaseResult(case, cdir, rpm, detail, eq, cb, ub, md, match, match_u,
+                     model_summary(model))
+    files = res.files
+    files["equilibrium"] = _save(eq, cdir / "equilibrium", model,
+                                 _provenance(model, case, "equilibrium", extra_overrides))
+    files["campbell"] = _save(cb, cdir / "campbell", model,
+                              _provenance(model, case, "campbell", extra_overrides))
+    files["unbalance"] = _save(ub, cdir / "unbalance", model,
+                               _provenance(model, case, "unbalance", extra_overrides))
+    for s, ds in md.items():
+        files[f"modes_{s:g}"] = _save(ds, cdir / f"modes_{s / 1e3:g}krpm", model,
+                                      _provenance(model, case, "modes", extra_overrides))
+    files["natural_frequencies"] = [_natural_frequency_table(cb, cdir / "natural_frequencies.csv")]
+    if figures:
+        files.update(_case_figures(res, model))
+    res.runtime_s = time.perf_counter() - t0
+    log.info("case %s done in %.1f s", case.name, res.runtime_s)
+    return res
+
+
+def _natural_frequency_table(cb: xr.Dataset, path: Path) -> Path:
+    """CSV: one row per speed; per mode the damped frequency [Hz], log dec and whirl."""
+    rpm = cb["speed_rpm"].values
+    f = cb["frequency_hz"].transpose("speed", "mode").values
+    ld = cb["log_decrement"].transpose("speed", "mode").values
+    wh = cb["whirl"].transpose("speed", "mode").values.astype(str)
+    modes_ = [int(m) for m in cb["mode"].values]
+    head = ["speed_rpm"]
+    for m in modes_:
+        head += [f"mode{m}_frequency_hz", f"mode{m}_log_decrement", f"mode{m}_whirl"]
+    lines = [",".join(head)]
+    for i in range(rpm.size):
+        row = [f"{rpm[i]:.6g}"]
+        for k in range(len(modes_)):
+            row += [f"{f[i, k]:.8g}", f"{ld[i, k]:.6g}", wh[i, k]]
+        lines.append(",".join(row))
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def _case_figures(res: CaseResult, model: Model) -> dict[str, list[Path]]:
+    from ..plot.bode import plot_bode
+    from ..plot.campbell import plot_campbell
+    from ..plot.modes import plot_mode_shapes
+    from ..plot.orbits import plot_mode_orbits, plot_response_orbits
+    from ..plot import equilibrium as peq
+
+    c, d = res.case, res.out_dir
+    out: dict[str, list[Path]] = {}
+    out["fig_campbell"] = _savefig(plot_campbell(
+        res.campbell, max_frequency_hz=CAMPBELL_MAX_HZ,
+        title=f"Campbell diagram: {c.label}"), d / "campbell")
+    for s, ds in res.modes.items():
+        k = f"{s / 1e3:g}krpm"
+        n = min(8, ds.sizes["mode"])
+        out[f"fig_modes_{k}"] = _savefig(plot_mode_shapes(
+            ds, list(ds["mode"].values[:n]), ncols=4,
+            title=f"Mode shapes at {s / 1e3:g} krpm: {c.label}"), d / f"mode_shapes_{k}")
+        out[f"fig_orbits_{k}"] = _savefig(plot_mode_orbits(
+            ds, list(ds["mode"].values[:n]),
+            title=f"Mode orbits at {s / 1e3:g} krpm: {c.label}"), d / f"mode_orbits_{k}")
+    for direction in ("x", "y"):
+        out[f"fig_bode_{direction}"] = _savefig(plot_bode(
+            res.unbalance, directions=(direction,),
+            title=f"Unbalance response, {direction} direction: {c.label}"),
+            d / f"bode_{direction}")
+    out["fig_response_orbits"] = _savefig(plot_response_orbits(
+        res.unbalance, res.detail_speeds_rpm,
+        title=f"Unbalance response orbits: {c.label}"), d / "response_orbits")
+    out["fig_eccentricity"] = _savefig(peq.plot_eccentricity(
+        res.equilibrium, title=f"Film eccentricity ratios: {c.label}"), d / "eccentricity")
+    out["fig_ring_speed"] = _savefig(peq.plot_ring_speed_ratio(
+        res.equilibrium, title=f"Ring speed ratio: {c.label}"), d / "ring_speed_ratio")
+    out["fig_power_loss"] = _savefig(peq.plot_power_loss(
+        res.equilibrium, title=f"Power loss: {c.label}"), d / "power_loss")
+    return out
+
+
+# ----------------------------------------------------------------------------- sensitivity
+def ring_inertia_sensitivity(source: str = "seed", case: Case | None = None,
+                             speeds_rpm: Sequence[float] = (30e3, 100e3, 160e3),
+                             extra_overrides: Sequence[str] = ()) -> dict:
+    """Modes and equilibrium with the geometric ring polar inertia vs the Table 3-3 value.
+
+    Returns the largest absolute and relative differences of the damped frequencies, log
+    decrements, eccentricities and ring speed ratios at `speeds_rpm`.
+    """
+    from ..analysis.modal import modes
+
+    case = case or CASES[1]
+    base = load_model(source, overrides=list(case.overrides) + list(extra_overrides))
+    table_ov = [f"bearings.{b.name}.ring_polar_inertia_kg_m2={TABLE_RING_POLAR_INERTIA_KG_M2!r}"
+                for b in base.floating_ring_bearings]
+    alt = load_model(source, overrides=list(case.overrides) + list(extra_overrides) + table_ov)
+    w = np.asarray(speeds_rpm, dtype=float) * RAD_S_PER_RPM
+    df = dl = 0.0
+    for s in w:
+        a, b = modes(base, float(s)), modes(alt, float(s))
+        fa, fb = a["frequency_hz"].values, b["frequency_hz"].values
+        n = min(fa.size, fb.size)
+        df = max(df, float(np.max(np.abs(fa[:n] - fb[:n]) / np.abs(fa[:n]))))
+        la, lb = a["log_decrement"].values[:n], b["log_decrement"].values[:n]
+        dl = max(df, float(np.max(np.abs(la - lb))))
+    ea, eb = equilibrium_dataset(base, w), equilibrium_dataset(alt, w)
+    de = {}
+    for v in ("inner_eccentricity_ratio", "outer_eccentricity_ratio", "ring_speed_ratio",
+              "power_loss_w"):
+        if v in ea and v in eb:
+            de[v] = float(np.max(np.abs(ea[v].values - eb[v].values)))
+    return {"case": case.name, "speeds_rpm": [float(s) for s in speeds_rpm],
+            "geometric_kg_m2": float(base.floating_ring_bearings[0].ring_polar_inertia_kg_m2),
+            "table_kg_m2": TABLE_RING_POLAR_INERTIA_KG_M2,
+            "max_rel_frequency_difference": df, "max_log_decrement_difference": dl,
+            "max_equilibrium_difference": de}
+
+
+# ----------------------------------------------------------------------------- the study
+def _run_case_job(args):
+    case, out_dir, speeds, detail, source, extra = args
+    return run_case(case, out_dir, speeds, detail, source=source, extra_overrides=extra)
+
+
+def run_seed_study(out_dir: str | os.PathLike, speeds_rpm: Sequence[float] | None = None,
+                   detail_speeds_rpm: Sequence[float] = DEFAULT_DETAIL_SPEEDS_RPM, *,
+                   quick: bool = False, source: str = "seed", extra_overrides: Sequence[str] = (),
+                   jobs: int | None = None, cases: Sequence[Case] = CASES) -> StudyResult:
+    """Run the four viscosity cases, the ring-inertia check, and write ``summary.md``.
+
+    Parameters
+    ----------
+    out_dir : folder for the results (created)
+    speeds_rpm : rotor speed grid [rpm]; default 1 000..200 000 rpm, 200 speeds
+        (`QUICK_SPEEDS_RPM`, 15 speeds, with `quick`)
+    detail_speeds_rpm : speeds of the mode shape / orbit figures
+    source : the model (a built-in name or a TOML file); the cases override its viscosities
+    extra_overrides : further ``PATH=VALUE`` overrides applied to every case
+    jobs : worker processes for the cases (default: min(4, CPU count); 1 = in this process)
+    """
+    from .summary import write_summary
+
+    t0 = time.perf_counter()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    if speeds_rpm is None:
+        speeds_rpm = QUICK_SPEEDS_RPM if quick else DEFAULT_SPEEDS_RPM
+    speeds = np.asarray(speeds_rpm, dtype=float)
+    detail = tuple(float(s) for s in detail_speeds_rpm)
+    jobs = jobs or min(len(cases), os.cpu_count() or 1)
+    work = [(c, out, speeds, detail, source, tuple(extra_overrides)) for c in cases]
+    if jobs > 1:
+        with ProcessPoolExecutor(max_workers=jobs) as ex:
+            results = list(ex.map(_run_case_job, work))
+    else:
+        results = [_run_case_job(a) for a in work]
+    sens = ring_inertia_sensitivity(source, extra_overrides=extra_overrides,
+                                    speeds_rpm=detail or (100e3,))
+    study = StudyResult(out, results, sens, settings={
+        "source": source, "speeds_rpm": speeds, "detail_speeds_rpm": detail,
+        "extra_overrides": list(extra_overrides), "quick": quick, "jobs": jobs})
+    study.runtime_s = time.perf_counter() - t0
+    study.summary_path = write_summary(study)
+    study.runtime_s = time.perf_counter() - t0
+    return study
