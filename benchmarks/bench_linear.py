@@ -106,7 +106,7 @@ import time, sys, os, warnings
 t0 = time.perf_counter()
 {stmt}
 t1 = time.perf_counter()
-os.write(3, repr(t1 - t0).encode())
+os.write({fd}, repr(t1 - t0).encode())
 """
 
 _QUIET_ROSS = """
@@ -133,8 +133,8 @@ m = peer_models.ross_seed().run_modal(0.0)
 
 def _run_timed(stmt: str, python: str = sys.executable) -> tuple[float, float]:
     """(time measured inside the child, wall time of the whole child process) [s]."""
-    code = _IMPORT_SNIPPET.format(stmt=stmt)
     r, w = os.pipe()
+    code = _IMPORT_SNIPPET.format(stmt=stmt, fd=w)
     t0 = time.perf_counter()
     p = subprocess.Popen([python, "-c", code], pass_fds=(w,), stdout=subprocess.DEVNULL,
                          stderr=subprocess.PIPE, cwd=ROOT)

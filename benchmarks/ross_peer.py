@@ -213,6 +213,53 @@ def compare_all() -> dict[str, tuple[list[CaseResult], tuple[float, float]]]:
     return {case: compare_case(case) for case in peer_models.CASES}
 
 
+UNBALANCE_SPEEDS_RPM = {
+    "seed": np.linspace(0.0, 200_000.0, 41),
+    "ross_example": np.linspace(0.0, 10_000.0, 41),
+    "ross_example_cc": np.linspace(0.0, 10_000.0, 41),
+}
+
+
+def _example_unbalances():
+    from turbodyn.model.components import Unbalance
+
+    return (Unbalance("u0", "disk0", 1e-4, 0.0), Unbalance("u1", "disk1", 2e-4, np.pi / 3))
+
+
+def unbalance_diffs(case: str, speeds_rpm=None) -> dict:
+    """turbodyn `unbalance_response` against ROSS `run_unbalance_response`.
+
+    Both use F_x = m e Omega^2 e^{i delta}, F_y = -i F_x and x(t) = Re(X e^{i Omega t}), so the
+    complex amplitudes compare directly. Difference at each speed: max over the nodes' x, y of
+    |X_turbodyn - X_ROSS| / max |X_ROSS| (norm-wise relative; speed 0 skipped).
+    Unbalances: the seed's own (5 um on both disks); the examples get 1e-4 kg m at 0 deg on
+    disk0 and 2e-4 kg m at 60 deg on disk1.
+    """
+    from turbodyn.analysis.unbalance import unbalance_response
+
+    quiet_import_ross()
+    build_td, build_ross = peer_models.CASES[case]
+    model, rotor = build_td(), build_ross()
+    unb = model.unbalances if model.unbalances else _example_unbalances()
+    w = np.asarray(UNBALANCE_SPEEDS_RPM[case] if speeds_rpm is None else speeds_rpm) * RPM
+    ds = unbalance_response(model, w, unbalances=unb)
+    q_td = np.asarray(ds["response"].values)  # (speed, node, direction)
+    nodes = [model.disk(u.disk).node - 1 for u in unb]
+    with warnings.catch_warnings():  # ROSS at 0 rad/s: singular (free axial and torsion DOFs)
+        warnings.simplefilter("ignore")
+        resp = rotor.run_unbalance_response(nodes, [u.magnitude_kg_m for u in unb],
+                                            [u.phase_rad for u in unb], w)
+    fr = np.asarray(resp.forced_resp)  # (ndof, speed)
+    nd = rotor.number_dof
+    q_r = np.stack([fr[0::nd][: model.n_nodes].T, fr[1::nd][: model.n_nodes].T], axis=-1)
+    moving = w > 0
+    num = np.abs(q_td - q_r)[moving].reshape(moving.sum(), -1).max(axis=1)
+    den = np.abs(q_r)[moving].reshape(moving.sum(), -1).max(axis=1)
+    rel = num / den
+    return {"max_rel": float(rel.max()), "n_speeds": int(moving.sum()),
+            "max_amplitude_m": float(den.max())}
+
+
 def versions() -> dict[str, str]:
     from importlib.metadata import version
 
@@ -264,6 +311,18 @@ def markdown(results, n_modes_shown: int = 8) -> str:
     return "\n".join(lines)
 
 
+def markdown_unbalance(ub: dict) -> str:
+    lines = ["### Unbalance response\n",
+             _fmt_row(["case", "speeds (0 excluded)", "range [rpm]", "max |X| ROSS [m]",
+                       "max rel diff (complex x, y at all nodes)"]),
+             _fmt_row(["---"] * 5)]
+    for c, d in ub.items():
+        r = UNBALANCE_SPEEDS_RPM[c]
+        lines.append(_fmt_row([c, str(d["n_speeds"]), f"{r[0]:,.0f}..{r[-1]:,.0f}",
+                               f"{d['max_amplitude_m']:.3e}", f"{d['max_rel']:.1e}"]))
+    return "\n".join(lines) + "\n"
+
+
 def summary(results) -> dict[str, float]:
     out = {}
     for which in ("modal", "statespace"):
@@ -294,6 +353,17 @@ def main(argv=None) -> int:
                       f"logdec {r.diffs('modal')[1]:.1e}  state space: wd "
                       f"{r.diffs('statespace')[0]:.1e} logdec {r.diffs('statespace')[1]:.1e}")
     s = summary(results)
+    try:
+        ub = {c: unbalance_diffs(c) for c in peer_models.CASES}
+    except ImportError:
+        ub = {}
+    if args.markdown and ub:
+        print(markdown_unbalance(ub))
+    for c, d in ub.items():
+        if not args.markdown:
+            print(f"unbalance response {c}: max rel diff {d['max_rel']:.1e} over "
+                  f"{d['n_speeds']} speeds")
+        s[f"unbalance_{c}"] = d["max_rel"]
     print("\nmax over all cases/speeds:", {k: f"{v:.2e}" for k, v in s.items()})
     print("versions:", versions())
     ok = all(v <= TOLERANCE for k, v in s.items() if not np.isnan(v))

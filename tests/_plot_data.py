@@ -162,52 +162,86 @@ def equilibrium_dataset(n_speed: int = 60) -> xr.Dataset:
     )
 
 
-def runup_dataset(duration_s: float = 2.0, fs: float = 20000.0) -> xr.Dataset:
-    """Linear run-up 0 -> 120 krpm with a synchronous and a subsynchronous (0.4X ring) whirl."""
+def runup_dataset(duration_s: float = 1.0, fs: float = 20000.0) -> xr.Dataset:
+    """Run-up 80 -> 2000 Hz to docs/runup.md: 1X unbalance whirl plus a 0.4X film whirl that
+    grows above ~700 Hz; rings at 0.3 x rotor speed."""
     t = np.arange(0.0, duration_s, 1.0 / fs)
-    rpm = 5e3 + 115e3 * t / duration_s
-    spin = np.cumsum(rpm / 60.0 * 2 * np.pi) / fs
-    sub = 0.42 * spin
+    sp = 80.0 + 1920.0 * t / duration_s
+    theta = 2 * np.pi * np.cumsum(sp) / fs
     bearings = ["FRB1", "FRB2"]
-    grow = np.clip((rpm - 40e3) / 30e3, 0, 1)
-    j = np.zeros((t.size, 2, 2))
+    grow = np.clip((sp - 700.0) / 500.0, 0.0, 1.0)
+    ci, co = 34e-6, 74e-6
+    jx = np.zeros((t.size, 2))
+    jy = np.zeros((t.size, 2))
+    rx = np.zeros((t.size, 2))
+    ry = np.zeros((t.size, 2))
     for b in range(2):
-        a1, a2 = 4e-6 * (1 + b), 18e-6 * grow * (1 - 0.3 * b)
-        j[:, b, 0] = a1 * np.cos(spin) + a2 * np.cos(sub)
-        j[:, b, 1] = -8e-6 + a1 * np.sin(spin) + a2 * np.sin(sub)
-    ratio = np.stack([0.35 - 0.1 * rpm / 120e3, 0.33 - 0.1 * rpm / 120e3], axis=1)
-    ie = np.hypot(j[..., 0], j[..., 1]) / 34e-6
-    oe = 0.5 * ie * 34 / 74 + 0.3
+        a1, a2 = 3e-6 * (1 + b), 16e-6 * grow * (1 - 0.3 * b)
+        jx[:, b] = a1 * np.cos(theta) + a2 * np.cos(0.4 * theta)
+        jy[:, b] = -6e-6 + a1 * np.sin(theta) + a2 * np.sin(0.4 * theta)
+        rx[:, b] = 0.6 * a1 * np.cos(theta - 0.3) + 2.0 * a2 * np.cos(0.4 * theta - 0.2)
+        ry[:, b] = -30e-6 + 0.6 * a1 * np.sin(theta - 0.3) + 2.0 * a2 * np.sin(0.4 * theta - 0.2)
+    rho = np.stack([0.34 - 0.08 * sp / 2000.0, 0.32 - 0.09 * sp / 2000.0], axis=1)
+    nodes = np.arange(1, 5)
+    x = np.zeros((t.size, 4))
+    y = np.zeros((t.size, 4))
+    for i, w in enumerate((1.5, 1.0, 1.0, 1.3)):
+        x[:, i] = w * (jx[:, i % 2] + rx[:, i % 2])
+        y[:, i] = w * (jy[:, i % 2] + ry[:, i % 2])
     return xr.Dataset(
         {
-            "journal_displacement_m": (("time", "bearing", "direction"), j, {"units": "m"}),
-            "ring_speed_ratio": (("time", "bearing"), ratio),
-            "inner_eccentricity_ratio": (("time", "bearing"), ie),
-            "outer_eccentricity_ratio": (("time", "bearing"), oe),
-            "inner_clearance_m": (("bearing",), np.array([34e-6, 34e-6])),
-            "outer_clearance_m": (("bearing",), np.array([74e-6, 74e-6])),
+            "x_m": (("time", "node"), x, {"units": "m"}),
+            "y_m": (("time", "node"), y, {"units": "m"}),
+            "ring_x_m": (("time", "bearing"), rx, {"units": "m"}),
+            "ring_y_m": (("time", "bearing"), ry, {"units": "m"}),
+            "journal_rel_x_m": (("time", "bearing"), jx, {"units": "m"}),
+            "journal_rel_y_m": (("time", "bearing"), jy, {"units": "m"}),
+            "ring_speed_ratio": (("time", "bearing"), rho, {"units": "1"}),
+            "inner_eccentricity_ratio": (("time", "bearing"), np.hypot(jx, jy) / ci),
+            "outer_eccentricity_ratio": (("time", "bearing"), np.hypot(rx, ry) / co),
         },
-        coords={"time": t, "speed_rpm": ("time", rpm), "bearing": bearings,
-                "direction": ["x", "y"]},
-    )
+        coords={"time_s": ("time", t, {"units": "s"}),
+                "speed_hz": ("time", sp, {"units": "Hz"}),
+                "rotor_angle_rad": ("time", theta),
+                "node": nodes, "node_z_m": ("node", np.array([0, 0.033, 0.072, 0.105])),
+                "bearing": bearings, "bearing_node": ("bearing", [2, 3]),
+                "bearing_type": ("bearing", ["floating_ring"] * 2)},
+        attrs={"sample_rate_hz": fs, "status": "completed", "message": "ok"},
+    ).set_xindex("time_s")
 
 
-def waterfall_dataset(n_speed: int = 40, n_freq: int = 400) -> xr.Dataset:
-    speed_hz = np.linspace(100.0, 2000.0, n_speed)
-    f = np.linspace(0.0, 2500.0, n_freq)
+def waterfall_dataset(n_slice: int = 40, n_freq: int = 400, full: bool = False) -> xr.Dataset:
+    """To the schema of turbodyn.post.waterfall: (slice, frequency_hz), speed_hz (slice)."""
+    speed_hz = np.linspace(100.0, 2000.0, n_slice)
+    f = np.linspace(-2500.0 if full else 0.0, 2500.0, n_freq)
     df = f[1] - f[0]
-    amp = np.zeros((n_speed, n_freq, 2, 2))
+    amp = np.zeros((n_slice, n_freq))
     for i, s in enumerate(speed_hz):
-        for node in range(2):
-            a1 = 3e-6 * (1 + node) * (1 + 2 * np.exp(-((s - 900) / 150) ** 2))
-            a2 = 15e-6 * np.clip((s - 700) / 500, 0, 1)
-            line = (a1 * np.exp(-0.5 * ((f - s) / df) ** 2)
-                    + a2 * np.exp(-0.5 * ((f - 0.42 * s) / df) ** 2) + 5e-9)
-            amp[i, :, node, 0] = line
-            amp[i, :, node, 1] = 0.8 * line
+        a1 = 3e-6 * (1 + 2 * np.exp(-((s - 900) / 150) ** 2))
+        a2 = 15e-6 * np.clip((s - 700) / 500, 0, 1)
+        amp[i] = (a1 * np.exp(-0.5 * ((f - s) / df) ** 2)
+                  + a2 * np.exp(-0.5 * ((f - 0.42 * s) / df) ** 2) + 5e-9)
+        if full:
+            amp[i] += 0.3 * a1 * np.exp(-0.5 * ((f + s) / df) ** 2)
+    rho = np.stack([0.34 - 0.08 * speed_hz / 2000.0, 0.32 - 0.09 * speed_hz / 2000.0], axis=1)
     return xr.Dataset(
-        {"amplitude_m": (("speed_hz", "frequency_hz", "node", "direction"), amp,
-                         {"units": "m"})},
-        coords={"speed_hz": speed_hz, "frequency_hz": f, "node": [1, 4],
-                "direction": ["x", "y"]},
+        {"amplitude_m": (("slice", "frequency_hz"), amp, {"units": "m"}),
+         "amplitude_1x_m": (("slice",), amp.max(axis=1), {"units": "m"}),
+         "ring_speed_ratio": (("slice", "bearing"), rho)},
+        coords={"slice": np.arange(n_slice), "frequency_hz": f,
+                "speed_hz": ("slice", speed_hz), "time_s": ("slice", speed_hz / 2000.0),
+                "bearing": ["FRB1", "FRB2"]},
+        attrs={"where": "rotor node 1", "direction": "x", "resolution_hz": df,
+               "spectrum": "full" if full else "onesided"},
     )
+
+
+def tracks_dataset(wf: xr.Dataset) -> xr.Dataset:
+    """A minimal subsynchronous_components result: per-slice whirl fractions per bearing."""
+    rho = wf["ring_speed_ratio"].values
+    return xr.Dataset(
+        {"inner_whirl_fraction": (("slice", "bearing"), 0.5 * (1 + rho)),
+         "outer_whirl_fraction": (("slice", "bearing"), 0.5 * rho),
+         "dominant_frequency_hz": (("slice",), 0.42 * wf["speed_hz"].values)},
+        coords={"slice": wf["slice"].values, "speed_hz": ("slice", wf["speed_hz"].values),
+                "bearing": wf["bearing"].values})

@@ -36,6 +36,8 @@ DIRECTIONS = ("x", "y")
 ROTATIONS = ("alpha", "beta")
 #: an eigenvalue counts as unstable when Re > STABILITY_RTOL |lambda| (undamped noise is ~1e-13)
 STABILITY_RTOL = 1e-8
+#: |Re(lambda)| below this fraction of |lambda| is rounding noise: zero damping
+ROUNDING_RTOL = 1e-10
 
 
 # --------------------------------------------------------------------------- input checks
@@ -51,11 +53,11 @@ def check_speeds(speeds, name: str = "speeds_rad_s", *, increasing: bool = False
     bad = ~np.isfinite(s) | (s < 0)
     if np.any(bad):
         raise AnalysisInputError(f"{name}: speeds must be finite and >= 0 rad/s "
-                                 f"(got {s[bad][0]!r})")
+                                 f"(got {float(s[bad][0])!r})")
     if increasing and s.size > 1 and np.any(np.diff(s) <= 0):
         i = int(np.argmax(np.diff(s) <= 0))
         raise AnalysisInputError(f"{name}: speeds must be strictly increasing "
-                                 f"(got {s[i]!r} then {s[i + 1]!r})")
+                                 f"(got {float(s[i])!r} then {float(s[i + 1])!r})")
     return s
 
 
@@ -245,14 +247,19 @@ def stable_mask(lam: np.ndarray) -> np.ndarray:
 
 
 def modal_quantities(lam: np.ndarray) -> dict[str, np.ndarray]:
-    """frequency_hz, natural_frequency_hz, damping_ratio, log_decrement of eigenvalues."""
+    """frequency_hz, natural_frequency_hz, damping_ratio, log_decrement of eigenvalues.
+
+    Real parts below ROUNDING_RTOL |lambda| (the rounding noise of an undamped system, ~1e-13)
+    count as zero damping; the eigenvalue itself is reported unchanged.
+    """
     with np.errstate(invalid="ignore", divide="ignore"):
         a = np.abs(lam)
+        re = np.where(np.abs(lam.real) <= ROUNDING_RTOL * a, 0.0, lam.real)
         return {
             "frequency_hz": lam.imag / (2 * np.pi),
             "natural_frequency_hz": a / (2 * np.pi),
-            "damping_ratio": -lam.real / a,
-            "log_decrement": -2 * np.pi * lam.real / lam.imag,
+            "damping_ratio": -re / a,
+            "log_decrement": -2 * np.pi * re / lam.imag,
         }
 
 

@@ -1,1 +1,31 @@
+"""Film physics of floating ring and plain journal bearings.
 
+| module            | responsibility                                                          |
+|-------------------|-------------------------------------------------------------------------|
+| `_kernels`        | numba kernels: short-bearing film force/torque and analytic Jacobian,   |
+|                   | compiled static-equilibrium Newton solver, coefficients over speeds     |
+| `film`            | Python API of one film, numpy reference twin, Ocvirk closed forms       |
+| `ring`            | ring speed from the torque balance; Petroff limit                       |
+| `equilibrium`     | static equilibrium of the whole rotor (condensed FE + films + rings)    |
+| `linearize`       | film stiffness and damping at the equilibrium, one speed or a sweep     |
+
+Derivation and modelling choices: ``docs/film_model.md``.
+"""
+from __future__ import annotations
+
+from .equilibrium import (BearingState, Equilibrium, EquilibriumSweep, FilmState,
+                          equilibrium_sweep, static_equilibrium)
+from .film import (CouetteArc, FilmForces, FilmGeometry, FilmOptions, TorqueRadius, bearing_films,
+                   film_forces, film_forces_reference, film_jacobian, ocvirk_attitude_angle,
+                   ocvirk_eccentricity, ocvirk_load)
+from .linearize import CoefficientSweep, bearing_coefficients, bearing_coefficients_sweep
+from .ring import petroff_ring_speed_ratio, ring_speed, ring_torque
+
+__all__ = [
+    "BearingState", "Equilibrium", "EquilibriumSweep", "FilmState", "equilibrium_sweep",
+    "static_equilibrium", "CouetteArc", "FilmForces", "FilmGeometry", "FilmOptions",
+    "TorqueRadius", "bearing_films", "film_forces", "film_forces_reference", "film_jacobian",
+    "ocvirk_attitude_angle", "ocvirk_eccentricity", "ocvirk_load", "CoefficientSweep",
+    "bearing_coefficients", "bearing_coefficients_sweep", "petroff_ring_speed_ratio",
+    "ring_speed", "ring_torque",
+]

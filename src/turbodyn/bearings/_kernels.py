@@ -402,113 +402,136 @@ def max_eccentricity(u, btype, jidx, ridx, sidx, films):
 
 
 @njit(cache=True)
-def equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
-                         arc, rmode, want_jac, r, J, work):
-    """Residual r(u) (and Jacobian J = dr/du if want_jac) of the condensed static problem.
+def _film_geometry(u, b, f, btype, jidx, ridx, sidx, omega):
+    """Film f of bearing b at u: (row of the inner body, row of the outer body or -1,
+    x, y relative, omega_inner, omega_outer)."""
+    xj, yj, xr, yr, ratio = _unpack(u, b, btype[b], jidx, ridx, sidx)
+    wi, wo = _film_speeds(btype[b], omega, ratio, f)
+    if btype[b] == B_PLAIN:
+        return jidx[b], -1, xj, yj, wi, wo
+    if f == 0:
+        return jidx[b], ridx[b], xj - xr, yj - yr, wi, wo
+    return ridx[b], -1, xr, yr, wi, wo
 
+
+@njit(cache=True)
+def equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
+                         arc, rmode, r, J, work):
+    """Residual r(u) and Jacobian J = dr/du of the condensed static problem.
+
+    Rows of a body (journal node pair, ring): -(sum of bearing/film forces and ring weight on
+    it), plus Kc u - fc on the journal rows; torque rows: net film torque on the ring.
     Returns False if some film eccentricity is >= 1 (r, J then undefined).
     """
     nm = Kc.shape[0]
     n = u.shape[0]
     r[:] = 0.0
-    if want_jac:
-        J[:, :] = 0.0
+    J[:, :] = 0.0
     for i in range(nm):
         s = -fc[i]
         for j in range(nm):
             s += Kc[i, j] * u[j]
+            J[i, j] = Kc[i, j]
         r[i] = s
-        if want_jac:
-            for j in range(nm):
-                J[i, j] = Kc[i, j]
     for b in range(btype.shape[0]):
         bt = btype[b]
         jx = jidx[b]
-        xj, yj, xr, yr, ratio = _unpack(u, b, bt, jidx, ridx, sidx)
         if bt == B_LINEAR:
             for i in range(2):
-                r[jx + i] += klin[b, i, 0] * xj + klin[b, i, 1] * yj
-                if want_jac:
-                    J[jx + i, jx] += klin[b, i, 0]
-                    J[jx + i, jx + 1] += klin[b, i, 1]
+                r[jx + i] += klin[b, i, 0] * u[jx] + klin[b, i, 1] * u[jx + 1]
+                J[jx + i, jx] += klin[b, i, 0]
+                J[jx + i, jx + 1] += klin[b, i, 1]
             continue
-        if bt == B_PLAIN:
-            ok = film_jacobian(xj, yj, 0.0, 0.0, omega, 0.0, films[b, 0, 0], films[b, 0, 1],
-                               films[b, 0, 2], films[b, 0, 3], arc, rmode, work)
-            if not ok:
-                return False
-            for i in range(2):
-                r[jx + i] -= work[i, 0]
-                if want_jac:
-                    J[jx + i, jx] -= work[i, 1]
-                    J[jx + i, jx + 1] -= work[i, 2]
+        if ridx[b] >= 0:
+            r[ridx[b]] -= ring_mass[b] * g[0]
+            r[ridx[b] + 1] -= ring_mass[b] * g[1]
+    # every film, through a single call site of the film kernel
+    nfilm = 2 * btype.shape[0]
+    for m in range(nfilm):
+        b = m // 2
+        f = m % 2
+        bt = btype[b]
+        if bt == B_LINEAR or (bt == B_PLAIN and f == 1):
             continue
-        # floating ring bearing
-        rx = ridx[b]
+        pin, pout, x, y, wi, wo = _film_geometry(u, b, f, btype, jidx, ridx, sidx, omega)
+        ok = film_jacobian(x, y, 0.0, 0.0, wi, wo, films[b, f, 0], films[b, f, 1],
+                           films[b, f, 2], films[b, f, 3], arc, rmode, work)
+        if not ok:
+            return False
         sx = sidx[b]
-        wr = ratio * omega
-        ok = film_jacobian(xj - xr, yj - yr, 0.0, 0.0, omega, wr, films[b, 0, 0], films[b, 0, 1],
-                           films[b, 0, 2], films[b, 0, 3], arc, rmode, work)
-        if not ok:
-            return False
-        fix = work[0, 0]
-        fiy = work[1, 0]
-        t_ring_i = work[3, 0]
-        ki00, ki01, ki10, ki11 = work[0, 1], work[0, 2], work[1, 1], work[1, 2]
-        fiwo_x = work[0, 6]
-        fiwo_y = work[1, 6]
-        ti_x, ti_y, ti_wo = work[3, 1], work[3, 2], work[3, 6]
-        r[jx] -= fix
-        r[jx + 1] -= fiy
-        r[rx] += -fix + ring_mass[b] * g[0]
-        r[rx + 1] += -fiy + ring_mass[b] * g[1]
-        if want_jac:
-            J[jx, jx] -= ki00
-            J[jx, jx + 1] -= ki01
-            J[jx + 1, jx] -= ki10
-            J[jx + 1, jx + 1] -= ki11
-            J[jx, rx] += ki00
-            J[jx, rx + 1] += ki01
-            J[jx + 1, rx] += ki10
-            J[jx + 1, rx + 1] += ki11
-            J[rx, jx] -= ki00
-            J[rx, jx + 1] -= ki01
-            J[rx + 1, jx] -= ki10
-            J[rx + 1, jx + 1] -= ki11
-            J[rx, rx] += ki00
-            J[rx, rx + 1] += ki01
-            J[rx + 1, rx] += ki10
-            J[rx + 1, rx + 1] += ki11
+        wcol = 6 if f == 0 else 5  # the surface that is the ring
+        for i in range(2):
+            r[pin + i] -= work[i, 0]
+            if pout >= 0:
+                r[pout + i] += work[i, 0]
+            for j in range(2):
+                kij = work[i, 1 + j]
+                J[pin + i, pin + j] -= kij
+                if pout >= 0:
+                    J[pin + i, pout + j] += kij
+                    J[pout + i, pin + j] += kij
+                    J[pout + i, pout + j] -= kij
             if sx >= 0:
-                J[jx, sx] -= fiwo_x * omega
-                J[jx + 1, sx] -= fiwo_y * omega
-                J[rx, sx] -= fiwo_x * omega
-                J[rx + 1, sx] -= fiwo_y * omega
-        ok = film_jacobian(xr, yr, 0.0, 0.0, wr, 0.0, films[b, 1, 0], films[b, 1, 1],
-                           films[b, 1, 2], films[b, 1, 3], arc, rmode, work)
-        if not ok:
-            return False
-        r[rx] += work[0, 0]
-        r[rx + 1] += work[1, 0]
-        if want_jac:
-            J[rx, rx] += work[0, 1]
-            J[rx, rx + 1] += work[0, 2]
-            J[rx + 1, rx] += work[1, 1]
-            J[rx + 1, rx + 1] += work[1, 2]
-            if sx >= 0:
-                J[rx, sx] += work[0, 5] * omega
-                J[rx + 1, sx] += work[1, 5] * omega
+                J[pin + i, sx] -= work[i, wcol] * omega
+                if pout >= 0:
+                    J[pout + i, sx] += work[i, wcol] * omega
         if sx >= 0:
-            r[sx] = t_ring_i + work[2, 0]
-            if want_jac:
-                J[sx, jx] += ti_x
-                J[sx, jx + 1] += ti_y
-                J[sx, rx] += -ti_x + work[2, 1]
-                J[sx, rx + 1] += -ti_y + work[2, 2]
-                J[sx, sx] += (ti_wo + work[2, 5]) * omega
+            trow = 3 if f == 0 else 2  # torque on the ring: outer body of the inner film
+            r[sx] += work[trow, 0]
+            for j in range(2):
+                J[sx, pin + j] += work[trow, 1 + j]
+                if pout >= 0:
+                    J[sx, pout + j] -= work[trow, 1 + j]
+            J[sx, sx] += work[trow, wcol] * omega
     for i in range(n):
         if not math.isfinite(r[i]):
             return False
+    return True
+
+
+@njit(cache=True)
+def _solve_dense(A, b):
+    """Solve A x = b in place (x overwrites b) by Gaussian elimination with partial pivoting.
+
+    A small dense solver keeps the compiled solver free of LAPACK (compile time); returns
+    False for a numerically singular matrix.
+    """
+    n = b.shape[0]
+    amax = 0.0
+    for i in range(n):
+        for j in range(n):
+            amax = max(amax, abs(A[i, j]))
+    if not amax > 0.0:
+        return False
+    for c in range(n):
+        p = c
+        big = abs(A[c, c])
+        for i in range(c + 1, n):
+            if abs(A[i, c]) > big:
+                big = abs(A[i, c])
+                p = i
+        if not big > 1e-300 + 1e-15 * amax:
+            return False
+        if p != c:
+            for j in range(n):
+                tmp = A[c, j]
+                A[c, j] = A[p, j]
+                A[p, j] = tmp
+            tmp = b[c]
+            b[c] = b[p]
+            b[p] = tmp
+        inv = 1.0 / A[c, c]
+        for i in range(c + 1, n):
+            f = A[i, c] * inv
+            if f != 0.0:
+                for j in range(c + 1, n):
+                    A[i, j] -= f * A[c, j]
+                b[i] -= f * b[c]
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= A[i, j] * b[j]
+        b[i] = s / A[i, i]
     return True
 
 
@@ -537,70 +560,71 @@ def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, kl
     """Damped Newton on the condensed static equilibrium.
 
     Returns (u, status, iterations, scaled residual inf-norm). The step is solved on the
-    row/column scaled system; a backtracking line search on the scaled merit 0.5|D r|^2 keeps
-    every film eccentricity below `eps_cap`.
+    row/column scaled system; a backtracking (Armijo) line search on the scaled merit
+    0.5 |D r|^2 keeps every film eccentricity below `eps_cap`.
     """
     n = u0.shape[0]
     u = u0.copy()
-    r = np.empty(n)
-    J = np.empty((n, n))
+    r = np.zeros(n)
+    J = np.zeros((n, n))
     rt = np.empty(n)
     Jt = np.empty((n, n))
-    work = np.empty((4, 7))
+    A = np.empty((n, n))
+    d = np.zeros(n)
     ut = np.empty(n)
-    ok = equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
-                              arc, rmode, True, r, J, work)
-    if not ok:
-        return u, ST_NONFINITE, 0, np.inf
-    res = _scaled_norm(r, row_scale)
-    f0 = _merit(r, row_scale)
+    work = np.empty((4, 7))
+    f0 = np.inf
+    res = np.inf
     it = 0
-    while res > tol and it < maxit:
-        it += 1
-        A = np.empty((n, n))
-        rhs = np.empty(n)
+    step = 0.0
+    halvings = 0
+    first = True
+    while True:
         for i in range(n):
-            rhs[i] = -r[i] * row_scale[i]
-            for j in range(n):
-                A[i, j] = row_scale[i] * J[i, j] * col_scale[j]
-        bad = False
-        for i in range(n):
-            for j in range(n):
-                if not math.isfinite(A[i, j]):
-                    bad = True
-        if bad:
-            return u, ST_NONFINITE, it, res
-        try:
-            d = np.linalg.solve(A, rhs)
-        except Exception:  # noqa: BLE001 - numba raises a generic error on singular matrices
-            return u, ST_SINGULAR, it, res
-        for i in range(n):
-            d[i] *= col_scale[i]
-        step = 1.0
-        accepted = False
-        for _ in range(60):
-            for i in range(n):
-                ut[i] = u[i] + step * d[i]
-            worst, wb, wf = max_eccentricity(ut, btype, jidx, ridx, sidx, films)
-            if worst < eps_cap:
-                okt = equilibrium_residual(ut, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass,
-                                           klin, g, omega, arc, rmode, True, rt, Jt, work)
-                if okt:
-                    ft = _merit(rt, row_scale)
-                    if ft <= (1.0 - 1e-4 * step) * f0 or ft == 0.0:
-                        accepted = True
-                        break
+            ut[i] = u[i] + step * d[i]
+        worst, wb, wf = max_eccentricity(ut, btype, jidx, ridx, sidx, films)
+        ok = worst < eps_cap
+        if ok:
+            ok = equilibrium_residual(ut, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin,
+                                      g, omega, arc, rmode, rt, Jt, work)
+        if first:
+            if not ok:
+                return u, ST_NONFINITE, 0, np.inf
+            accept = True
+        else:
+            accept = False
+            if ok:
+                ft = _merit(rt, row_scale)
+                accept = ft <= (1.0 - 1e-4 * step) * f0 or ft == 0.0
+        if not accept:
+            halvings += 1
+            if halvings > 60:
+                return u, ST_LINESEARCH, it, res
             step *= 0.5
-        if not accepted:
-            return u, ST_LINESEARCH, it, res
+            continue
+        first = False
         u[:] = ut
         r[:] = rt
         J[:, :] = Jt
         f0 = _merit(r, row_scale)
         res = _scaled_norm(r, row_scale)
-    if res > tol:
-        return u, ST_MAXIT, it, res
-    return u, ST_OK, it, res
+        if res <= tol:
+            return u, ST_OK, it, res
+        if it >= maxit:
+            return u, ST_MAXIT, it, res
+        it += 1
+        for i in range(n):
+            d[i] = -r[i] * row_scale[i]
+            for j in range(n):
+                A[i, j] = row_scale[i] * J[i, j] * col_scale[j]
+                if not math.isfinite(A[i, j]):
+                    return u, ST_NONFINITE, it, res
+        if not _solve_dense(A, d):
+            return u, ST_SINGULAR, it, res
+        for i in range(n):
+            d[i] *= col_scale[i]
+        step = 1.0
+        halvings = 0
 
 
 @njit(cache=True)
@@ -776,8 +800,8 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
     ``klin_s`` (ns, nb, 2, 2) holds the linear-bearing stiffness at each speed. Outputs per
     speed i: U[i] unknowns, status[i], iters[i], resid[i], fail_bf[i] = (bearing, film) that
     had no load capacity (status `ST_NO_CAPACITY`), states[i] (see `film_states`), K[i], Cd[i]
-    (see `film_coefficients`). A speed that fails from the previous solution is
-    retried from the fresh initial guess; failed speeds do not seed the next one.
+    (see `film_coefficients`). Attempt 1 starts from the previous converged speed (or
+    `u_start`), attempt 2 from the fresh initial guess; failed speeds do not seed the next one.
     """
     ns = omegas.shape[0]
     n = U.shape[1]
@@ -791,43 +815,42 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
         om = omegas[i]
         _scales(om, fc, btype, jidx, ridx, sidx, films, ring_mass, g, col_len, row_scale,
                 col_scale)
-        st = ST_NO_CAPACITY
-        u = prev
-        it = 0
-        res = np.inf
-        if have_prev:
-            u, st, it, res = newton_equilibrium(prev, Kc, fc, btype, jidx, ridx, sidx, films,
-                                                ring_mass, klin_s[i], g, om, arc, rmode,
-                                                row_scale, col_scale, tol, maxit, eps_cap)
-        if st != ST_OK:
-            u0, st0, bb, ff = initial_guess(fc, master_share, btype, jidx, ridx, sidx, films,
-                                            ring_mass, klin_s[i], g, om, ratio_guess, rmode)
-            if st0 != ST_OK:
-                status[i] = st0
-                iters[i] = 0
-                fail_bf[i, 0] = bb
-                fail_bf[i, 1] = ff
-                U[i, :] = np.nan
-                resid[i] = np.inf
-                states[i, :, :, :] = np.nan
-                K[i, :, :, :, :] = np.nan
-                Cd[i, :, :, :, :] = np.nan
-                continue
-            u, st, it2, res = newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films,
-                                                 ring_mass, klin_s[i], g, om, arc, rmode,
-                                                 row_scale, col_scale, tol, maxit, eps_cap)
-            it += it2
-        status[i] = st
-        iters[i] = it
-        resid[i] = res
+        status[i] = ST_NO_CAPACITY
+        iters[i] = 0
+        resid[i] = np.inf
         fail_bf[i, 0] = -1
         fail_bf[i, 1] = -1
-        U[i, :] = u
-        if st == ST_OK:
-            prev = u.copy()
+        U[i, :] = np.nan
+        total_it = 0
+        for attempt in range(2):
+            if attempt == 0:
+                if not have_prev:
+                    continue
+                start = prev
+            else:
+                start, st0, bb, ff = initial_guess(fc, master_share, btype, jidx, ridx, sidx,
+                                                   films, ring_mass, klin_s[i], g, om,
+                                                   ratio_guess, rmode)
+                if st0 != ST_OK:
+                    status[i] = st0
+                    fail_bf[i, 0] = bb
+                    fail_bf[i, 1] = ff
+                    break
+            u, st, it, res = newton_equilibrium(start, Kc, fc, btype, jidx, ridx, sidx, films,
+                                                ring_mass, klin_s[i], g, om, arc, rmode,
+                                                row_scale, col_scale, tol, maxit, eps_cap)
+            total_it += it
+            status[i] = st
+            iters[i] = total_it
+            resid[i] = res
+            U[i, :] = u
+            if st == ST_OK:
+                break
+        if status[i] == ST_OK:
+            prev[:] = U[i]
             have_prev = True
-        film_states(u, btype, jidx, ridx, sidx, films, om, arc, rmode, states[i])
-        film_coefficients(u, btype, jidx, ridx, sidx, films, om, arc, rmode, K[i], Cd[i])
+        film_states(U[i], btype, jidx, ridx, sidx, films, om, arc, rmode, states[i])
+        film_coefficients(U[i], btype, jidx, ridx, sidx, films, om, arc, rmode, K[i], Cd[i])
 
 
 @njit(cache=True)

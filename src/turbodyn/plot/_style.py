@@ -14,6 +14,7 @@ from typing import Any, TypeVar
 
 import matplotlib as mpl
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
@@ -95,8 +96,10 @@ def styled(func: F) -> F:
 
 
 def new_figure(width_in: float = 7.0, height_in: float = 4.5) -> Figure:
-    """A Figure with constrained layout (not registered with pyplot)."""
-    return Figure(figsize=(width_in, height_in), layout="constrained")
+    """A Figure with constrained layout and an Agg canvas (not registered with pyplot)."""
+    fig = Figure(figsize=(width_in, height_in), layout="constrained")
+    FigureCanvasAgg(fig)  # a renderer for text extents; savefig picks the format's canvas
+    return fig
 
 
 def save_figure(fig: Figure, path_without_suffix: str | Path,

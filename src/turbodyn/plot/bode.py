@@ -44,6 +44,22 @@ def _node_label(ds, i: int, labels) -> str:
     return f"node {labels[i]}" + (f" (z = {z * 1e3:.4g} mm)" if z is not None else "")
 
 
+def _title(ds, what: str) -> str:
+    name = ds.attrs.get("model_name", "")
+    return f"{what}: {name}" if name else what
+
+
+def _limit_decades(ax, decades: float | None) -> None:
+    """Lower the log axis' bottom to at most `decades` below the largest plotted value."""
+    if decades is None:
+        return
+    top = max((np.nanmax(ln.get_ydata()) for ln in ax.lines
+               if np.any(np.isfinite(ln.get_ydata()))), default=np.nan)
+    if np.isfinite(top) and top > 0:
+        lo, _ = ax.get_ylim()
+        ax.set_ylim(max(lo, top * 10.0 ** (-decades)), top * 1.6)
+
+
 def _mark_speeds(axes, speeds_rpm, div):
     for s in np.atleast_1d(speeds_rpm if speeds_rpm is not None else []):
         for a in axes:
@@ -53,12 +69,15 @@ def _mark_speeds(axes, speeds_rpm, div):
 @styled
 def plot_bode(ds, nodes=None, *, directions: Sequence[str] = ("x", "y"),
               speed_unit: str = "auto", amplitude_unit: str = "um", unwrap: bool = False,
-              critical_speeds_rpm=None, title: str | None = None,
+              critical_speeds_rpm=None, decades: float | None = 4.0,
+              title: str | None = None,
               figsize: tuple[float, float] = (8.0, 6.2)) -> Figure:
     """Magnitude (log scale) and phase of the unbalance response per node and direction.
 
     Colour per node; x solid, y dashed. `unwrap=True` unwraps the phase along speed instead of
     wrapping it into (-180, 180]. `critical_speeds_rpm` (optional) are drawn as dotted lines.
+    `decades` limits the magnitude axis to that many decades below the largest amplitude
+    (None: all).
     """
     rpm = speed_rpm_of(ds)
     div, xlabel = speed_scale(np.nanmax(rpm), speed_unit)
@@ -83,6 +102,7 @@ def plot_bode(ds, nodes=None, *, directions: Sequence[str] = ("x", "y"),
             axm.plot(xs, a, **kw)
             axp.plot(xs, p, **kw)
     axm.set_yscale("log")
+    _limit_decades(axm, decades)
     axm.set_ylabel(f"Amplitude [{lunit}]")
     axm.grid(True, which="minor", alpha=0.25)
     axp.set_ylabel("Phase [deg]")
@@ -100,7 +120,7 @@ def plot_bode(ds, nodes=None, *, directions: Sequence[str] = ("x", "y"),
         handles.append(Line2D([], [], color=HARMONIC_COLOR, lw=0.9, ls=":",
                               label="critical speed"))
     fig.legend(handles=handles, loc="outside right upper")
-    fig.suptitle(title if title is not None else "Unbalance response")
+    fig.suptitle(title if title is not None else _title(ds, "Unbalance response"))
     return fig
 
 
@@ -123,11 +143,12 @@ def plot_response_amplitude(ds, nodes=None, *, speed_unit: str = "auto", unit: s
         ax.plot(xs, smaj[:, i] / ldiv, color=colors[i], label=_node_label(ds, i, labels))
     if log:
         ax.set_yscale("log")
+        _limit_decades(ax, 4.0)
         ax.grid(True, which="minor", alpha=0.25)
     _mark_speeds((ax,), critical_speeds_rpm, div)
     ax.set_xlim(np.nanmin(xs), np.nanmax(xs))
     ax.set_xlabel(xlabel)
     ax.set_ylabel(f"Orbit semi-major axis [{lunit}]")
     fig.legend(loc="outside right upper")
-    fig.suptitle(title if title is not None else "Unbalance response amplitude")
+    fig.suptitle(title if title is not None else _title(ds, "Unbalance response amplitude"))
     return fig

@@ -2,8 +2,9 @@
 
 Input: the dataset of `turbodyn.analysis.campbell` (docs/datasets.md): dims (speed, mode),
 `frequency_hz`, `log_decrement`, `whirl` ('forward' | 'backward' | 'mixed'), `stable`;
-optionally `critical_speeds_rpm` (critical) with `critical_frequency_hz` and `harmonic`, and
-`instability_onset_rpm` (attribute or variable; NaN or absent when the rotor stays stable).
+optionally `critical_speeds_rpm` (critical) with `critical_frequency_hz` and
+`critical_harmonic` (or `harmonic`), and `instability_onset_rpm` (attribute or variable; NaN
+or absent when the rotor stays stable).
 """
 from __future__ import annotations
 
@@ -164,12 +165,13 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
 
     # critical speeds
     crit_handle = []
+    pending = None  # critical-speed labels, placed once the layout is final
     if "critical_speeds_rpm" in ds and ds["critical_speeds_rpm"].size:
         cs = np.atleast_1d(ds["critical_speeds_rpm"].values).astype(float)
         cf = (np.atleast_1d(ds["critical_frequency_hz"].values).astype(float)
               if "critical_frequency_hz" in ds else np.nan * cs)
-        ch = (np.atleast_1d(ds["harmonic"].values).astype(float) if "harmonic" in ds
-              else np.ones_like(cs))
+        hname = next((n for n in ("critical_harmonic", "harmonic") if n in ds), None)
+        ch = (np.atleast_1d(ds[hname].values).astype(float) if hname else np.ones_like(cs))
         cf = np.where(np.isfinite(cf), cf, ch * cs / 60.0)
         keep = (np.isfinite(cs) & np.isin(ch, np.asarray(harmonics, float)) & (cf <= ytop)
                 & (cs / div >= xlo) & (cs / div <= xhi))
@@ -177,8 +179,7 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
             ax.plot(cs[keep] / div, cf[keep], zorder=5, **CRITICAL_STYLE)
             crit_handle.append(Line2D([], [], label="critical speed", **CRITICAL_STYLE))
             if label_criticals:
-                _label_points(ax, cs[keep] / div, cf[keep],
-                              [fmt_speed(v, div) for v in cs[keep]], (xhi - xlo, ytop))
+                pending = (cs[keep] / div, cf[keep], [fmt_speed(v, div) for v in cs[keep]])
 
     onset = instability_onset_rpm(ds)
     onset_handle = []
@@ -186,8 +187,10 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
         for a in (ax, axl):
             if a is not None:
                 a.axvline(onset / div, color=ONSET_COLOR, ls="--", lw=1.2, zorder=3)
-        onset_handle.append(Line2D([], [], color=ONSET_COLOR, ls="--", lw=1.2,
-                                   label=f"instability onset ({fmt_speed(onset, div)})"))
+        at_start = onset <= float(np.nanmin(rpm)) * (1 + 1e-9)
+        text = (f"unstable from the first speed ({fmt_speed(onset, div)})" if at_start
+                else f"instability onset ({fmt_speed(onset, div)})")
+        onset_handle.append(Line2D([], [], color=ONSET_COLOR, ls="--", lw=1.2, label=text))
 
     ax.set_xlim(xlo, xhi)
     ax.set_ylim(0.0, ytop)
@@ -236,24 +239,86 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
         title = f"Campbell diagram: {name}"
     if title:
         fig.suptitle(title)
+    if pending is not None:
+        curves = [(xs, freq[:, k], 1.0) for k in sel]
+        curves += [(xs, n * rpm / 60.0, 3.0) for n in harmonics]
+        place_labels(fig, ax, *pending, curves)
     return fig
 
 
-def _label_points(ax, x, y, texts, span, min_sep=(0.07, 0.07)) -> None:
-    """Annotate points right-below; stack labels upward where they would collide."""
-    order = np.argsort(x)
-    placed: list[tuple[float, float]] = []
-    for i in order:
-        level = 0
-        for px, py in placed:
-            if abs(x[i] - px) < min_sep[0] * span[0] and abs(y[i] - py) < 3 * min_sep[1] * span[1]:
-                level += 1
-        placed.append((x[i], y[i]))
-        ax.annotate(texts[i], (x[i], y[i]), xytext=(6, -4 + 15 * level),
-                    textcoords="offset points", ha="left", va="top", fontsize=10,
-                    bbox=dict(fc="white", ec="none", pad=0.3, alpha=0.85), zorder=6,
+#: candidate label offsets [points] around a point: (dx, dy, ha, va), tried in this order
+_OFFSETS = [(-7, 5, "right", "bottom"), (7, -5, "left", "top"), (7, 5, "left", "bottom"),
+            (-7, -5, "right", "top")]
+
+
+def place_labels(fig, ax, x, y, texts, curves, pad_pt: float = 2.0) -> None:
+    """Annotate points (data coords) greedily where the label box hits the fewest obstacles.
+
+    Obstacles: the axes edges, labels already placed, the points themselves and `curves`
+    ((x, y, weight) polylines, sampled densely). Candidates are the four diagonal offsets, then
+    the same pushed out by one and two steps (with a leader line). Coincident points with the
+    same text get one label. Runs one layout pass (draw_without_rendering) first so the
+    geometry is final.
+    """
+    fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()
+    to_px = ax.transData.transform
+    box = ax.get_window_extent(renderer)
+    pts_px = to_px(np.column_stack([x, y]))
+    samples = []
+    for cx, cy, w in curves:
+        cx, cy = np.asarray(cx, float), np.asarray(cy, float)
+        ok = np.isfinite(cx) & np.isfinite(cy)
+        if ok.sum() < 2:
+            continue
+        t = np.linspace(0, 1, 600)
+        u = np.linspace(0, 1, ok.sum())
+        px = to_px(np.column_stack([np.interp(t, u, cx[ok]), np.interp(t, u, cy[ok])]))
+        samples.append((px, w))
+    scale = fig.dpi / 72.0
+    placed_boxes: list = []
+    done: list[tuple[float, float, str]] = []
+    for i in np.argsort(x):
+        if any(t == texts[i] and np.hypot(*(pts_px[i] - pts_px[j])) < 6 * scale
+               for j, (_, _, t) in zip([d[0] for d in done], done)):
+            continue
+        best = None
+        for level in (0, 1, 2):
+            for dx, dy, ha, va in _OFFSETS:
+                off = (dx * (1 + 1.2 * level), dy + np.sign(dy) * 13 * level)
+                ann = ax.annotate(texts[i], (x[i], y[i]), xytext=off,
+                                  textcoords="offset points", ha=ha, va=va, fontsize=10,
+                                  zorder=6, bbox=dict(fc="white", ec="none", pad=0.25,
+                                                      alpha=0.8))
+                bb = ann.get_window_extent(renderer).expanded(1.0, 1.0)
+                x0, y0 = bb.x0 - pad_pt * scale, bb.y0 - pad_pt * scale
+                x1, y1 = bb.x1 + pad_pt * scale, bb.y1 + pad_pt * scale
+                cost = 0.0
+                if bb.x0 < box.x0 or bb.x1 > box.x1 or bb.y0 < box.y0 or bb.y1 > box.y1:
+                    cost += 1e4
+                for (a0, b0, a1, b1) in placed_boxes:
+                    if x0 < a1 and a0 < x1 and y0 < b1 and b0 < y1:
+                        cost += 1e3
+                inside = ((pts_px[:, 0] > x0) & (pts_px[:, 0] < x1)
+                          & (pts_px[:, 1] > y0) & (pts_px[:, 1] < y1))
+                cost += 200.0 * np.count_nonzero(inside)
+                for px, w in samples:
+                    cost += w * np.count_nonzero((px[:, 0] > x0) & (px[:, 0] < x1)
+                                                 & (px[:, 1] > y0) & (px[:, 1] < y1))
+                cost += 5.0 * level
+                ann.remove()
+                if best is None or cost < best[0]:
+                    best = (cost, off, ha, va, (x0, y0, x1, y1), level)
+            if best[0] < 1.0 + 5.0 * level:
+                break
+        _, off, ha, va, bbox, level = best
+        ax.annotate(texts[i], (x[i], y[i]), xytext=off, textcoords="offset points", ha=ha,
+                    va=va, fontsize=10, zorder=6,
+                    bbox=dict(fc="white", ec="none", pad=0.25, alpha=0.8),
                     arrowprops=(dict(arrowstyle="-", color="#666666", lw=0.6, shrinkA=0,
                                      shrinkB=3) if level else None))
+        placed_boxes.append(bbox)
+        done.append((i, y[i], texts[i]))
 
 
 def spread(values, min_sep: float) -> np.ndarray:

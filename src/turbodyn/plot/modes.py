@@ -104,6 +104,8 @@ def _title(ds, k: int) -> str:
         sub.append(str(ds["whirl"].values[k]))
     if "log_decrement" in ds:
         sub.append(f"log dec {float(ds['log_decrement'].values[k]):.3g}")
+    if "stable" in ds and not bool(ds["stable"].values[k]):
+        sub[-1:] = [sub[-1] + " (unstable)"] if sub else ["unstable"]
     r = ring_to_rotor_ratio(ds, k)
     if np.isfinite(r) and r > 2.0 or r == float("inf"):
         sub.append(f"rings move {r:.0f}x more" if np.isfinite(r) else "ring mode")

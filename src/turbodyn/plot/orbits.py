@@ -109,7 +109,8 @@ def plot_response_orbits(ds, speeds_rpm, nodes=None, *, unit: str = "um",
 
     Grid: rows = speeds, columns = nodes; one common scale per row. Input: an unbalance
     dataset (amplitude_m, phase_deg over (speed, node, direction)); x(t) = A_x cos(Omega t +
-    phase_x), y likewise. Orbits are coloured per node; the arrow gives the whirl sense.
+    phase_x), y likewise. Orbits are coloured by their whirl (variable `whirl`, else per
+    node); the arrow gives the whirl sense.
     """
     rpm = speed_rpm_of(ds)
     div_s, _ = speed_scale(np.nanmax(rpm))
@@ -123,6 +124,9 @@ def plot_response_orbits(ds, speeds_rpm, nodes=None, *, unit: str = "um",
     dirs = [str(d) for d in ds["direction"].values]
     ix, iy = dirs.index("x"), dirs.index("y")
     colors = series_colors(len(nodes_lab))
+    whirl = (np.asarray(ds["whirl"].transpose("speed", "node").values).astype(str)
+             if "whirl" in ds else None)
+    seen: set[str] = set()
     cell = 1.75
     fig = new_figure(cell * len(nsel) + 1.4, cell * len(idx) + 0.9)
     axes = fig.subplots(len(idx), len(nsel), squeeze=False)
@@ -130,7 +134,10 @@ def plot_response_orbits(ds, speeds_rpm, nodes=None, *, unit: str = "um",
         lim = 1.15 * max(float(np.max(np.abs(A[i, nsel, :]))) / ldiv, 1e-30)
         for c, n in enumerate(nsel):
             ax = axes[r, c]
-            draw_orbit(ax, A[i, n, ix], A[i, n, iy], colors[n], scale=ldiv, min_arrow=0.15 * lim)
+            if whirl is not None:
+                seen.add(whirl[i, n])
+            col = whirl_color(whirl[i, n]) if whirl is not None else colors[n]
+            draw_orbit(ax, A[i, n, ix], A[i, n, iy], col, scale=ldiv, min_arrow=0.15 * lim)
             _square(ax, lim)
             ax.locator_params(nbins=3)
             if r == 0:
@@ -141,8 +148,9 @@ def plot_response_orbits(ds, speeds_rpm, nodes=None, *, unit: str = "um",
                 ax.set_ylabel(f"{fmt_speed(rpm[i], div_s)}\ny [{lunit}]")
             else:
                 ax.tick_params(labelleft=False)
-    fig.legend(handles=[Line2D([], [], color="#333333", marker="o", ms=4.5, ls="none",
-                               label="phase 0 (unbalance reference)")],
-               loc="outside lower center")
+    handles = whirl_handles(seen, suffix=" whirl")
+    handles.append(Line2D([], [], color="#333333", marker="o", ms=4.5, ls="none",
+                          label="phase 0 (unbalance reference)"))
+    fig.legend(handles=handles, loc="outside lower center", ncols=len(handles))
     fig.suptitle(title if title is not None else "Unbalance response orbits")
     return fig

@@ -44,8 +44,11 @@ def detect_jumps(source: xr.Dataset, *, threshold: float = 0.1, min_persist_slic
     threshold : float
         Smallest change of the dominant fraction of rotor speed counted as a jump.
     min_persist_slices : int
-        The new dominant fraction must hold (within threshold / 2) for this many slices,
-        starting with the first one after the jump (1: no persistence check).
+        Both the state before and the state after a jump must last this many slices (a state:
+        consecutive slices whose dominant fraction changes by less than `threshold` from one to
+        the next); shorter episodes are ignored, so a brief flicker A -> B -> A is no jump.
+        1: every change between consecutive slices counts. Slices without a sub-synchronous
+        peak are skipped (a jump across them is reported at the first slice after the gap).
     **component_kwargs
         Passed to `subsynchronous_components` when `source` is a waterfall.
 
@@ -53,7 +56,8 @@ def detect_jumps(source: xr.Dataset, *, threshold: float = 0.1, min_persist_slic
     -------
     list of dict
         One per jump, in time order: ``speed_hz`` (mean speed of the first slice after the
-        jump [Hz]), ``speed_before_hz``, ``time_s``, ``slice`` (first slice after the jump),
+        jump [Hz]), ``speed_before_hz`` (of the last slice before it), ``time_s``, ``slice``
+        (first slice after the jump),
         ``from_fraction``, ``to_fraction``, ``from_frequency_hz``, ``to_frequency_hz``,
         ``from_label``, ``to_label`` and ``kind`` ('up' or 'down': direction of the change of
         fraction).
@@ -74,19 +78,26 @@ def detect_jumps(source: xr.Dataset, *, threshold: float = 0.1, min_persist_slic
     label = np.asarray(comps["dominant_label"].values).astype(str)
     speed = np.asarray(comps["speed_hz"].values, dtype=float)
     time = np.asarray(comps["time_s"].values, dtype=float)
+    # segments of one state: consecutive (valid) slices whose fraction changes by < threshold
+    valid = np.flatnonzero(np.isfinite(frac))
+    segments: list[list[int]] = []
+    for i in valid:
+        if segments and abs(frac[i] - frac[segments[-1][-1]]) < threshold:
+            segments[-1].append(int(i))
+        else:
+            segments.append([int(i)])
+    kept = [g for g in segments if len(g) >= int(min_persist_slices)]
     jumps = []
-    for i in range(1, frac.size):
-        a, b = frac[i - 1], frac[i]
-        if not (np.isfinite(a) and np.isfinite(b)) or abs(b - a) < threshold:
+    for prev, nxt in zip(kept[:-1], kept[1:]):
+        i0, i = prev[-1], nxt[0]
+        a, b = frac[i0], frac[i]
+        if abs(b - a) < threshold:  # a short episode between two equal states
             continue
-        hold = frac[i:i + int(min_persist_slices)]
-        if hold.size < min_persist_slices or not np.all(np.abs(hold - b) <= 0.5 * threshold):
-            continue
-        jumps.append({"speed_hz": float(speed[i]), "speed_before_hz": float(speed[i - 1]),
+        jumps.append({"speed_hz": float(speed[i]), "speed_before_hz": float(speed[i0]),
                       "time_s": float(time[i]), "slice": int(i),
                       "from_fraction": float(a), "to_fraction": float(b),
-                      "from_frequency_hz": float(freq[i - 1]), "to_frequency_hz": float(freq[i]),
-                      "from_label": str(label[i - 1]), "to_label": str(label[i]),
+                      "from_frequency_hz": float(freq[i0]), "to_frequency_hz": float(freq[i]),
+                      "from_label": str(label[i0]), "to_label": str(label[i]),
                       "kind": "up" if b > a else "down"})
     return jumps
 

@@ -61,8 +61,8 @@ def orbit_radius(ds: xr.Dataset, node: int | None = None, window_s: float = 0.01
     node : int, optional
         Rotor node (1..N) for ``signal='rotor'``.
     window_s : float
-        Length [s] of the final window. Use a whole number of whirl periods (or many) so the
-        mean is the orbit centre.
+        Length [s] of the final window (its last round(window_s / dt) samples). Use a whole
+        number of whirl periods (or many) so the mean is the orbit centre.
     signal, bearing
         As in `orbit`.
 
@@ -74,7 +74,9 @@ def orbit_radius(ds: xr.Dataset, node: int | None = None, window_s: float = 0.01
     if not window_s > 0:
         raise AnalysisInputError(f"window_s must be > 0 (got {window_s!r})")
     t = _d.time_s(ds)
-    o = orbit(ds, node, t[-1] - window_s, None, signal=signal, bearing=bearing)
+    # the last round(window_s / dt) samples: a half-open window, so whole periods are whole
+    dt = (t[-1] - t[0]) / max(t.size - 1, 1)
+    o = orbit(ds, node, t[-1] - window_s + 0.5 * dt, None, signal=signal, bearing=bearing)
     x = o["x_m"].values
     y = o["y_m"].values
     return float(np.max(np.hypot(x - x.mean(), y - y.mean())))

@@ -4,7 +4,7 @@ The section samples the motion at the instants where the unwrapped rotor angle r
 theta_k = 2 pi k + phase0. The instants come from inverting theta(t) by linear interpolation
 (theta is smooth; the error is alpha dt^2 / 8 for an angular acceleration alpha), the motion at
 those instants from 4-point (cubic Lagrange) interpolation of the uniformly sampled signal, whose
-error is O((w dt)^4): 1e-6 of the amplitude at 50 samples per period, so a synchronous orbit
+error is O((w dt)^4): < 6e-6 of the amplitude at 50 samples per period, so a synchronous orbit
 collapses to one point and a quasi-periodic one to a closed curve.
 
 A period-1 (synchronous) response gives one point, period-n gives n points, quasi-periodic
@@ -39,6 +39,17 @@ def _cubic_interp(tq: np.ndarray, t0: float, dt: float, y: np.ndarray) -> np.nda
     return w_m1 * y[i - 1] + w_0 * y[i] + w_1 * y[i + 1] + w_2 * y[i + 2]
 
 
+def _derivative(v: np.ndarray, dt: float) -> np.ndarray:
+    """dv/dt of uniform samples: 5-point central differences (error (w dt)^4 / 30), 2nd-order
+    one-sided ones at the two ends of each side."""
+    if v.size < 3:
+        return np.zeros_like(v)
+    d = np.gradient(v, dt, edge_order=2)
+    if v.size >= 5:
+        d[2:-2] = (v[:-4] - 8.0 * v[1:-3] + 8.0 * v[3:-1] - v[4:]) / (12.0 * dt)
+    return d
+
+
 def poincare_section(ds: xr.Dataset, node: int | None = None, direction: str = "x", *,
                      signal: str = "rotor", bearing=None, phase0_rad: float = 0.0,
                      t0: float | None = None, t1: float | None = None) -> xr.Dataset:
@@ -68,7 +79,8 @@ def poincare_section(ds: xr.Dataset, node: int | None = None, direction: str = "
     xarray.Dataset
         dim ``revolution`` (coordinate k); coords ``time_s`` [s], ``speed_hz`` [Hz],
         ``rotor_angle_rad``; variables ``x_m``, ``y_m`` [m], ``value_m`` [m] (the chosen
-        direction) and ``velocity_m_s`` [m/s] (its time derivative, from central differences);
+        direction) and ``velocity_m_s`` [m/s] (its time derivative, from 5-point central
+        differences);
         attrs ``orbit_size_m`` (largest distance of the window's samples from their mean, the
         scale for `poincare_period`), ``direction``, ``phase0_rad``, ``where``.
     """
@@ -94,7 +106,7 @@ def poincare_section(ds: xr.Dataset, node: int | None = None, direction: str = "
     xc, yc = x.mean(), y.mean()
     r = np.hypot(x - xc, y - yc)
     v = {"x": x, "y": y, "r": r}[direction]
-    dv = np.gradient(v, dt, edge_order=2) if v.size > 2 else np.zeros_like(v)
+    dv = _derivative(v, dt)
     sp = _d.speed_hz(ds)[s] if "speed_hz" in ds.variables else np.gradient(th, dt) / two_pi
     xk = _cubic_interp(t_k, t[0], dt, x)
     yk = _cubic_interp(t_k, t[0], dt, y)

@@ -38,6 +38,10 @@ OUTER = "outer-film whirl"
 OTHER = "other"
 UNKNOWN = "unknown"
 LABELS = (INNER, OUTER, OTHER, UNKNOWN)
+SYNC_GUARD_BINS = 3.0
+"""The sub-synchronous band stops this many resolutions (1 / window) below the slowest rotor
+speed of a slice: the Hann main lobe of 1X is 2 resolutions wide on each side and its first
+side lobe (-31 dB) peaks at 2.4 resolutions."""
 
 
 def _direction_signal(ds, signal, node, bearing, direction, full_spectrum):
@@ -246,8 +250,9 @@ def subsynchronous_components(wf: xr.Dataset, min_fraction: float = 0.05,
         Output of `waterfall`.
     min_fraction, max_fraction : float
         Band searched, as fractions of the slice's mean rotor speed. The upper edge is lowered
-        further to (slowest speed in the slice) - 2 x resolution_hz, so the 1X main lobe of a
-        slice whose speed drifts is never taken for a sub-synchronous peak.
+        further to (slowest speed in the slice) - 3 x resolution_hz, so neither the 1X main
+        lobe of a slice whose speed drifts nor its first side lobe is taken for a
+        sub-synchronous peak.
     prominence : float
         A peak is significant if its prominence is at least ``prominence`` x the largest
         amplitude of the slice (1X included). 0.05 is above the Hann side lobes (-31 dB = 0.028).
@@ -317,10 +322,10 @@ def subsynchronous_components(wf: xr.Dataset, min_fraction: float = 0.05,
     lab = np.full((n_sl, max_peaks), "", dtype=object)
     lab_b = np.full((n_sl, max_peaks), "", dtype=object)
     for i in range(n_sl):
-        if not speed[i] > 0:
-            continue
+        if not (speed[i] > 0 and np.isfinite(amp[i]).all()):
+            continue  # standstill, or a slice with NaN samples (a failed run's tail)
         lo = min_fraction * speed[i]
-        hi = min(max_fraction * speed[i], speed_min[i] - 2.0 * res)
+        hi = min(max_fraction * speed[i], speed_min[i] - SYNC_GUARD_BINS * res)
         if hi <= lo:
             continue
         kw = dict(prominence=prominence * float(np.max(amp[i])), height=min_amplitude_m)
@@ -443,13 +448,15 @@ def subsynchronous_components(wf: xr.Dataset, min_fraction: float = 0.05,
 def dominant_subsynchronous(ds: xr.Dataset, fraction_of_run: float = 0.2,
                             node: int | None = None, direction: str = "x", *,
                             signal: str = "rotor", bearing=None, min_fraction: float = 0.05,
-                            max_fraction: float = 0.95, zero_pad: int = 8,
-                            window: str = "hann", detrend: str | None = "mean") -> dict:
+                            max_fraction: float = 0.95, prominence: float = 0.01,
+                            zero_pad: int = 8, window: str = "hann",
+                            detrend: str | None = "mean") -> dict:
     """Strongest sub-synchronous component over the last part of a run.
 
     One windowed spectrum of the last `fraction_of_run` of the samples; the largest local
     maximum between min_fraction and max_fraction of the mean rotor speed (and at least
-    2 x resolution below the slowest speed of the segment) is refined on the windowed DTFT
+    3 x resolution below the slowest speed of the segment) whose prominence is at least
+    `prominence` x the largest amplitude of the spectrum is refined on the windowed DTFT
     (`spectra.refine_peak`), so neither the grid nor scalloping limit its accuracy.
 
     Parameters
@@ -462,6 +469,9 @@ def dominant_subsynchronous(ds: xr.Dataset, fraction_of_run: float = 0.2,
         As in `waterfall` ('r' gives the semi-major axis of the whirl orbit).
     min_fraction, max_fraction : float
         Band, as fractions of the mean rotor speed of the segment.
+    prominence : float
+        Significance, relative to the largest amplitude of the spectrum (1X included); 0.01
+        rejects the Hann side lobes of 1X beyond the guard band (<= -41 dB = 0.9 %).
     zero_pad, window, detrend
         As in `spectra.amplitude_spectrum`.
 
@@ -469,7 +479,8 @@ def dominant_subsynchronous(ds: xr.Dataset, fraction_of_run: float = 0.2,
     -------
     dict
         ``frequency_hz`` [Hz], ``fraction_of_speed`` [-], ``amplitude_m`` [m] (all NaN when the
-        band holds no local maximum), ``speed_hz`` (mean rotor speed of the segment [Hz]),
+        band holds no significant local maximum), ``speed_hz`` (mean rotor speed of the
+        segment [Hz]),
         ``amplitude_1x_m`` [m] (order-tracked, as in `waterfall`), ``t_start_s``, ``t_end_s``.
     """
     if not 0 < fraction_of_run <= 1:
@@ -490,8 +501,9 @@ def dominant_subsynchronous(ds: xr.Dataset, fraction_of_run: float = 0.2,
     freq, amp = amplitude_spectrum(x, fs, kind=kind, window=window, zero_pad=zero_pad,
                                    detrend=detrend)
     lo = min_fraction * mean_speed
-    hi = min(max_fraction * mean_speed, float(np.min(sp)) - 2.0 * res)
-    fr, ar = (spectral_peaks(freq, amp, f_min=lo, f_max=hi, max_peaks=1) if hi > lo
+    hi = min(max_fraction * mean_speed, float(np.min(sp)) - SYNC_GUARD_BINS * res)
+    fr, ar = (spectral_peaks(freq, amp, f_min=lo, f_max=hi, max_peaks=1,
+                             prominence=prominence * float(np.max(amp))) if hi > lo
               else (np.array([]), np.array([])))
     theta = _d.rotor_angle_rad(ds)[s]
     w = window_values(window, n_seg)

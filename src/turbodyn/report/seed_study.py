@@ -107,13 +107,29 @@ class StudyResult:
 
 # ----------------------------------------------------------------------------- physics calls
 def equilibrium_dataset(model: Model, speeds_rad_s: np.ndarray) -> xr.Dataset:
-    """Static equilibrium over the speed grid as a dataset (speed, bearing)."""
+    """Static equilibrium over the speed grid as a (speed, bearing) dataset.
+
+    The variables of `turbodyn.plot.equilibrium.equilibrium_dataset` (eccentricity ratios, ring
+    speed ratio, power losses, minimum film thickness) plus the attitude angles and loads of
+    both films and the bearing load. Speeds without equilibrium are NaN.
+    """
     from ..bearings.equilibrium import equilibrium_sweep
-    out = equilibrium_sweep(model, speeds_rad_s)
-    if isinstance(out, xr.Dataset):
-        return out
-    from ..bearings.equilibrium import equilibria_to_dataset  # pragma: no cover - adapter
-    return equilibria_to_dataset(model, out)
+    from ..plot.equilibrium import equilibrium_dataset as _rearranged
+
+    sw = equilibrium_sweep(model, speeds_rad_s, on_error="nan")
+    ds = _rearranged(sw)
+    ok = np.asarray(sw.converged, bool)
+    dims = ("speed", "bearing")
+    for j, film in enumerate(("inner", "outer")):
+        ds[f"{film}_attitude_angle_deg"] = (dims, np.where(
+            ok[:, None], sw.attitude_angle_deg[..., j], np.nan), {"units": "deg"})
+        ds[f"{film}_load_n"] = (dims, np.where(ok[:, None], sw.load_n[..., j], np.nan),
+                                {"units": "N"})
+    ds["load_n"] = (dims, np.where(ok[:, None], sw.bearing_load_n, np.nan), {"units": "N",
+                    "long_name": "static load of the bearing on the journal"})
+    ds["converged"] = ("speed", ok, {"units": "1"})
+    ds.attrs.update({"analysis": "equilibrium", "model_name": model.name})
+    return ds
 
 
 def _provenance(model: Model, case: Case, analysis: str, extra_overrides: Sequence[str]) -> dict:
@@ -134,17 +150,14 @@ def _provenance(model: Model, case: Case, analysis: str, extra_overrides: Sequen
 
 
 def _save(ds: xr.Dataset, path: Path, model: Model, attrs: dict) -> list[Path]:
-    """NetCDF (through results_io, which adds the model provenance) and CSV."""
+    """NetCDF (through results_io, which adds the model provenance) and CSV tables."""
     from .. import results_io
     ds = ds.assign_attrs(attrs)
-    written = []
-    nc = path.with_suffix(".nc")
-    results_io.save_dataset(ds, nc, model=model)
-    written.append(nc)
-    csv = path.with_suffix(".csv")
-    results_io.dataset_to_csv(ds, csv)
-    written.append(csv)
-    return written
+    nc = results_io.save_dataset(ds, path.with_name(path.name + ".nc"), model=model,
+                                 settings={"case": attrs.get("case"),
+                                           "overrides": attrs.get("overrides")})
+    return [Path(nc)] + [Path(p) for p in
+                         results_io.dataset_to_csv(ds, path.with_name(path.name + ".csv"))]
 
 
 def _savefig(fig, path: Path) -> list[Path]:
@@ -179,7 +192,8 @@ def run_case(case: Case, out_dir: str | os.PathLike, speeds_rpm: Sequence[float]
     log.info("case %s: %d speeds", case.name, rpm.size)
 
     eq = equilibrium_dataset(model, w)
-    cb = campbell(model, w, n_modes=N_MODES)
+    n_osc = modes(model, float(w[0]))["mode"].size  # oscillating modes at the first speed
+    cb = campbell(model, w, n_modes=min(N_MODES, n_osc))
     ub = unbalance_response(model, w)
     detail = tuple(float(s) for s in detail_speeds_rpm)
     md = {s: modes(model, s * RAD_S_PER_RPM) for s in detail}
@@ -233,7 +247,7 @@ def _case_figures(res: CaseResult, model: Model) -> dict[str, list[Path]]:
     from ..plot.campbell import plot_campbell
     from ..plot.modes import plot_mode_shapes
     from ..plot.orbits import plot_mode_orbits, plot_response_orbits
-    from ..plot import equilibrium as peq
+    from ..plot.equilibrium import plot_equilibrium
 
     c, d = res.case, res.out_dir
     out: dict[str, list[Path]] = {}
@@ -257,12 +271,9 @@ def _case_figures(res: CaseResult, model: Model) -> dict[str, list[Path]]:
     out["fig_response_orbits"] = _savefig(plot_response_orbits(
         res.unbalance, res.detail_speeds_rpm,
         title=f"Unbalance response orbits: {c.label}"), d / "response_orbits")
-    out["fig_eccentricity"] = _savefig(peq.plot_eccentricity(
-        res.equilibrium, title=f"Film eccentricity ratios: {c.label}"), d / "eccentricity")
-    out["fig_ring_speed"] = _savefig(peq.plot_ring_speed_ratio(
-        res.equilibrium, title=f"Ring speed ratio: {c.label}"), d / "ring_speed_ratio")
-    out["fig_power_loss"] = _savefig(peq.plot_power_loss(
-        res.equilibrium, title=f"Power loss: {c.label}"), d / "power_loss")
+    out["fig_equilibrium"] = _savefig(plot_equilibrium(
+        res.equilibrium, title=f"Static equilibrium of the bearings: {c.label}"),
+        d / "equilibrium")
     return out
 
 

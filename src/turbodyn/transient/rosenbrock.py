@@ -1,7 +1,7 @@
-"""Rodas4: a stiffly accurate Rosenbrock method of order 4(3) with error control and dense output.
+"""Rodas4P: a stiffly accurate Rosenbrock method of order 4(3) with error control and dense output.
 
 One step with the linearly implicit stages (Hairer & Wanner, Solving ODEs II, sec. IV.7, in the
-transformed variables u_i of their RODAS code; coefficients of Hairer's RODAS, "Rodas4")
+transformed variables u_i of their RODAS code; coefficients of Steinebach's Rodas4P, see below)
 
     W = I / (gamma h) - J,       J = df/dy at (t0, y0)
     W u_i = f(t0 + c_i h, y0 + sum_j a_ij u_j) + sum_j (C_ij / h) u_j + h d_i f_t
@@ -55,24 +55,27 @@ STAT_NAMES = ("n_accepted", "n_rejected", "n_rhs", "n_jacobian", "n_lu")
 
 ORDER = 4  # local error of the embedded estimate is O(h^4)
 
-# --- Rodas4 coefficients (Hairer's RODAS, transformed form) ---------------------------------
+# --- Rodas4P coefficients (Steinebach 1995; Hairer's RODAS with METH=2, transformed form) ---
+# Rodas4P instead of the original Rodas4: on stiff forced problems (Prothero-Robinson type,
+# like our fast ring-film modes driven at the rotor speed) Rodas4 shows order reduction
+# (local error ~ h, measured in tests/test_transient_integrator.py), Rodas4P does not.
 GAMMA = 0.25
-A21 = 1.544
-A31, A32 = 0.9466785280815826, 0.2557011698983284
-A41, A42, A43 = 3.314825187068521, 2.896124015972201, 0.9986419139977817
-A51, A52, A53, A54 = 1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950
-C21 = -5.6688
-C31, C32 = -2.430093356833875, -0.2063599157091915
-C41, C42, C43 = -0.1073529058151375, -9.594562251023355, -20.47028614809616
-C51, C52, C53, C54 = 7.496443313967647, -10.24680431464352, -33.99990352819905, 11.70890893206160
-C61, C62, C63, C64, C65 = (8.083246795921522, -7.981132988064893, -31.52159432874371,
-                           16.31930543123136, -6.058818238834054)
-CC2, CC3, CC4 = 0.386, 0.21, 0.63
-D1, D2, D3, D4 = 0.25, -0.1043, 0.1035, -0.03620000000000023
-H21, H22, H23, H24, H25 = (10.12623508344586, -7.487995877610167, -34.80091861555747,
-                           -7.992771707568823, 1.025137723295662)
-H31, H32, H33, H34, H35 = (-0.6762803392801253, 6.087714651680015, 16.43084320892478,
-                           24.76722511418386, -6.594389125716872)
+A21 = 3.0
+A31, A32 = 1.831036793486759, 0.4955183967433795
+A41, A42, A43 = 2.304376582692669, -0.05249275245743001, -1.176798761832782
+A51, A52, A53, A54 = -7.170454962423024, -4.741636671481785, -16.31002631330971, -1.062004044111401
+C21 = -12.0
+C31, C32 = -8.791795173947035, -2.207865586973518
+C41, C42, C43 = 10.81793056857153, 6.780270611428266, 19.53485944642410
+C51, C52, C53, C54 = 34.19095006749676, 15.49671153725963, 54.74760875964130, 14.16005392148534
+C61, C62, C63, C64, C65 = (34.62605830930532, 15.30084976114473, 56.99955578662667,
+                           18.40807009793095, -5.714285714285717)
+CC2, CC3, CC4 = 0.75, 0.21, 0.63
+D1, D2, D3, D4 = 0.25, -0.5, -0.023504, -0.0362
+H21, H22, H23, H24, H25 = (25.09876703708589, 11.62013104361867, 28.49148307714626,
+                           -5.664021568594133, 0.0)
+H31, H32, H33, H34, H35 = (1.638054557396973, -0.7373619806678748, 8.477918219238990,
+                           15.99253148779520, -1.882352941176471)
 
 
 # --- linear algebra ---------------------------------------------------------------------------

@@ -1,0 +1,735 @@
+"""Static equilibrium of the whole rotor on its film bearings under gravity.
+
+Unknowns: the rotor displacement, the ring positions (x, y) of every floating ring bearing and
+the speed of every full-floating ring. Equations: FE stiffness with the consistent gravity load
+and the bearing forces at the journal nodes; per ring the force balance (inner film, outer
+film, ring weight m_r g) and, for a full-floating ring, the torque balance.
+
+Formulation: the rotor carries no external load except at the bearings, so its DOFs are
+condensed statically onto the journal (x, y) DOFs of the bearing nodes once per model:
+K_c = K_mm - K_ms K_ss^-1 K_sm, f_c = f_m - K_ms K_ss^-1 f_s (K_ss is regular as soon as the
+rotor rests on two or more distinct nodes; for exactly two, K_c = 0 and f_c are the statically
+determinate bearing loads). The small nonlinear system (2 per bearing node, 3 per full-floating
+ring, 2 per semi-floating ring) is solved by a compiled damped Newton iteration with the
+analytic film Jacobian (`turbodyn.bearings._kernels.newton_equilibrium`), started from the
+pinned-support bearing loads placed on each film by the Ocvirk load-eccentricity law and
+attitude angle, and continued from speed to speed in `equilibrium_sweep`.
+
+Definitions used in the outputs (per film; "inner body" is the journal for the inner film and
+the ring for the outer film):
+
+* eccentricity ratio eps = |e| / C, e = inner body centre relative to the outer body;
+* line-of-centres angle: the angle of e from +x, counter-clockwise about +z [deg];
+* attitude angle: the angle from the load line to the line of centres, positive in the
+  direction of the surface-speed sum (the direction of rotation) [deg]; the load is the force
+  the inner body puts on the film, i.e. minus the film force on the inner body. The
+  short-bearing value is atan(pi sqrt(1-eps^2) / (4 eps));
+* minimum film thickness h_min = C (1 - eps) [m];
+* torques about +z on the inner and outer surfaces [N m];
+* power loss P = -(T_inner omega_inner + T_outer omega_outer) [W], the mechanical power the
+  two surfaces put into the (static) film; with equal and opposite torques this is torque x
+  relative surface speed.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Mapping, Sequence
+
+import numpy as np
+from scipy.linalg import cho_factor, cho_solve
+
+from ..errors import AnalysisInputError, EquilibriumError
+from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load
+from ..model.components import FloatingRingBearing, LinearBearing, Model, PlainJournalBearing
+from . import _kernels as _k
+from .film import FilmOptions, bearing_films
+from .ring import petroff_ring_speed_ratio
+
+__all__ = ["FilmState", "BearingState", "Equilibrium", "EquilibriumSweep", "static_equilibrium",
+           "equilibrium_sweep"]
+
+log = logging.getLogger(__name__)
+
+RPM_PER_RAD_S = 30.0 / math.pi
+DEFAULT_TOL = 1e-10
+DEFAULT_MAX_ECCENTRICITY = 0.99
+_EPS_CAP = 1.0 - 1e-7  # hard cap of the Newton line search
+
+
+# --------------------------------------------------------------------------------------------
+# results
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class FilmState:
+    """Static state of one film (see the module docstring for the definitions).
+
+    Attributes
+    ----------
+    film : str
+        'inner' or 'outer'.
+    position_m : ndarray (2,)
+        Inner body centre relative to the outer body [m].
+    eccentricity_ratio, attitude_angle_deg, line_of_centres_angle_deg, min_film_thickness_m
+        [-], [deg], [deg], [m].
+    force_n : ndarray (2,)
+        Film pressure force on the inner body [N].
+    load_n : float
+        |force_n| [N].
+    torque_inner_n_m, torque_outer_n_m : float
+        Viscous torques about +z on the inner and outer body [N m].
+    omega_inner_rad_s, omega_outer_rad_s : float
+        Surface angular speeds [rad/s].
+    power_loss_w : float
+        Power dissipated in the film [W].
+    """
+
+    film: str
+    position_m: np.ndarray
+    eccentricity_ratio: float
+    attitude_angle_deg: float
+    line_of_centres_angle_deg: float
+    min_film_thickness_m: float
+    force_n: np.ndarray
+    load_n: float
+    torque_inner_n_m: float
+    torque_outer_n_m: float
+    omega_inner_rad_s: float
+    omega_outer_rad_s: float
+    power_loss_w: float
+
+
+@dataclass(frozen=True)
+class BearingState:
+    """Static state of one bearing.
+
+    Attributes
+    ----------
+    name, type, node
+        Bearing name, 'floating_ring' | 'plain' | 'linear', rotor node.
+    journal_position_m : ndarray (2,)
+        Journal centre relative to the housing [m].
+    ring_position_m : ndarray (2,) or None
+        Ring centre relative to the housing [m] (floating ring bearings).
+    ring_speed_rad_s, ring_speed_ratio : float or None
+        Ring speed [rad/s] and Omega_r / Omega (floating ring bearings; 0 if semi-floating).
+    inner, outer : FilmState or None
+        The films (a plain bearing has only `inner`; a linear bearing none).
+    force_n : ndarray (2,)
+        Force of the bearing on the journal [N]; `load_n` = its magnitude [N].
+    power_loss_w : float
+        Total film power loss of the bearing [W].
+    """
+
+    name: str
+    type: str
+    node: int
+    journal_position_m: np.ndarray
+    ring_position_m: np.ndarray | None
+    ring_speed_rad_s: float | None
+    ring_speed_ratio: float | None
+    inner: FilmState | None
+    outer: FilmState | None
+    force_n: np.ndarray
+    load_n: float
+    power_loss_w: float
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """Static equilibrium of a model at one rotor speed.
+
+    Attributes
+    ----------
+    speed_rad_s : float
+    bearings : Mapping[str, BearingState]
+    rotor_displacement_m : ndarray (4 N,)
+        Rotor DOFs (x, y, alpha, beta per node) [m, rad].
+    unknowns : ndarray
+        The solver's unknown vector (journal and ring positions [m], ring speed ratios); pass
+        the whole Equilibrium as `initial` to start another solve from it.
+    iterations : int
+    residual : float
+        Scaled residual infinity norm at the solution (forces / reference load, torques /
+        Petroff torque).
+    options : FilmOptions
+    """
+
+    speed_rad_s: float
+    bearings: Mapping[str, BearingState]
+    rotor_displacement_m: np.ndarray
+    unknowns: np.ndarray
+    iterations: int
+    residual: float
+    options: FilmOptions = field(default_factory=FilmOptions)
+
+    @property
+    def speed_rpm(self) -> float:
+        return self.speed_rad_s * RPM_PER_RAD_S
+
+    def __getitem__(self, name: str) -> BearingState:
+        return self.bearings[name]
+
+    def ring_dof_displacements(self, model: Model) -> np.ndarray:
+        """Ring (x, y) of every floating ring bearing in `model.floating_ring_bearings` order."""
+        out = [self.bearings[b.name].ring_position_m for b in model.floating_ring_bearings]
+        return np.concatenate(out) if out else np.zeros(0)
+
+
+@dataclass(frozen=True)
+class EquilibriumSweep:
+    """Static equilibria over many speeds, as arrays (index [speed, bearing, film]).
+
+    Bearings are in `model.bearings` order (`names`); film 0 is the inner film (the only film
+    of a plain bearing), film 1 the outer film; absent films and failed speeds are NaN.
+
+    Attributes
+    ----------
+    speeds_rad_s : (ns,)
+    names : tuple of str
+    converged : (ns,) bool
+    iterations : (ns,) int
+    residual : (ns,)
+    eccentricity_ratio, attitude_angle_deg, line_of_centres_angle_deg,
+    min_film_thickness_m, load_n, torque_inner_n_m, torque_outer_n_m, power_loss_w : (ns, nb, 2)
+    film_position_m, film_force_n : (ns, nb, 2, 2)
+        Relative position and film force on the inner body, last axis (x, y).
+    journal_position_m, ring_position_m, bearing_force_n : (ns, nb, 2)
+    ring_speed_ratio : (ns, nb)
+    bearing_load_n, bearing_power_loss_w : (ns, nb)
+    rotor_displacement_m : (ns, 4 N)
+    unknowns : (ns, n_unknowns)
+    """
+
+    speeds_rad_s: np.ndarray
+    names: tuple[str, ...]
+    converged: np.ndarray
+    iterations: np.ndarray
+    residual: np.ndarray
+    eccentricity_ratio: np.ndarray
+    attitude_angle_deg: np.ndarray
+    line_of_centres_angle_deg: np.ndarray
+    min_film_thickness_m: np.ndarray
+    load_n: np.ndarray
+    torque_inner_n_m: np.ndarray
+    torque_outer_n_m: np.ndarray
+    power_loss_w: np.ndarray
+    film_position_m: np.ndarray
+    film_force_n: np.ndarray
+    omega_film_rad_s: np.ndarray
+    journal_position_m: np.ndarray
+    ring_position_m: np.ndarray
+    bearing_force_n: np.ndarray
+    ring_speed_ratio: np.ndarray
+    bearing_load_n: np.ndarray
+    bearing_power_loss_w: np.ndarray
+    rotor_displacement_m: np.ndarray
+    unknowns: np.ndarray
+    options: FilmOptions = field(default_factory=FilmOptions)
+    model_name: str = ""
+    _types: tuple[str, ...] = ()
+    _nodes: tuple[int, ...] = ()
+
+    def __len__(self) -> int:
+        return len(self.speeds_rad_s)
+
+    def at(self, i: int) -> Equilibrium:
+        """The `Equilibrium` object of speed index i."""
+        if not self.converged[i]:
+            raise EquilibriumError(
+                f"no static equilibrium at {self.speeds_rad_s[i] * RPM_PER_RAD_S:.6g} rpm "
+                f"(see the sweep's error)", speed_rad_s=float(self.speeds_rad_s[i]))
+        bearings = {}
+        for b, name in enumerate(self.names):
+            films = []
+            for f, fname in enumerate(("inner", "outer")):
+                if not np.isfinite(self.eccentricity_ratio[i, b, f]):
+                    films.append(None)
+                    continue
+                films.append(FilmState(
+                    film=fname,
+                    position_m=self.film_position_m[i, b, f].copy(),
+                    eccentricity_ratio=float(self.eccentricity_ratio[i, b, f]),
+                    attitude_angle_deg=float(self.attitude_angle_deg[i, b, f]),
+                    line_of_centres_angle_deg=float(self.line_of_centres_angle_deg[i, b, f]),
+                    min_film_thickness_m=float(self.min_film_thickness_m[i, b, f]),
+                    force_n=self.film_force_n[i, b, f].copy(),
+                    load_n=float(self.load_n[i, b, f]),
+                    torque_inner_n_m=float(self.torque_inner_n_m[i, b, f]),
+                    torque_outer_n_m=float(self.torque_outer_n_m[i, b, f]),
+                    omega_inner_rad_s=float(self.omega_film_rad_s[i, b, f, 0]),
+                    omega_outer_rad_s=float(self.omega_film_rad_s[i, b, f, 1]),
+                    power_loss_w=float(self.power_loss_w[i, b, f])))
+            is_frb = self._types[b] == "floating_ring"
+            ratio = float(self.ring_speed_ratio[i, b]) if is_frb else None
+            bearings[name] = BearingState(
+                name=name, type=self._types[b], node=self._nodes[b],
+                journal_position_m=self.journal_position_m[i, b].copy(),
+                ring_position_m=self.ring_position_m[i, b].copy() if is_frb else None,
+                ring_speed_rad_s=ratio * float(self.speeds_rad_s[i]) if is_frb else None,
+                ring_speed_ratio=ratio,
+                inner=films[0], outer=films[1],
+                force_n=self.bearing_force_n[i, b].copy(),
+                load_n=float(self.bearing_load_n[i, b]),
+                power_loss_w=float(self.bearing_power_loss_w[i, b]))
+        return Equilibrium(speed_rad_s=float(self.speeds_rad_s[i]),
+                           bearings=MappingProxyType(bearings),
+                           rotor_displacement_m=self.rotor_displacement_m[i].copy(),
+                           unknowns=self.unknowns[i].copy(), iterations=int(self.iterations[i]),
+                           residual=float(self.residual[i]), options=self.options)
+
+
+# --------------------------------------------------------------------------------------------
+# model preparation (once per model object)
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class _Prepared:
+    names: tuple[str, ...]
+    types: tuple[str, ...]
+    nodes: tuple[int, ...]
+    bearings: tuple
+    btype: np.ndarray
+    jidx: np.ndarray
+    ridx: np.ndarray
+    sidx: np.ndarray
+    films: np.ndarray
+    ring_mass: np.ndarray
+    g: np.ndarray
+    master_dofs: np.ndarray
+    slave_dofs: np.ndarray
+    Kc: np.ndarray
+    fc: np.ndarray
+    S: np.ndarray  # q_s = qs0 - S q_m
+    qs0: np.ndarray
+    master_share: np.ndarray
+    col_len: np.ndarray
+    n_unknowns: int
+    n_rotor: int
+    linear: tuple  # (bearing index, LinearBearing)
+
+
+_CACHE: dict[int, tuple[Model, _Prepared]] = {}
+_CACHE_SIZE = 16
+_TYPE_NAME = {_k.B_LINEAR: "linear", _k.B_PLAIN: "plain", _k.B_FRB_FULL: "floating_ring",
+              _k.B_FRB_SEMI: "floating_ring"}
+
+
+def _prepare(model: Model) -> _Prepared:
+    hit = _CACHE.get(id(model))
+    if hit is not None and hit[0] is model:
+        return hit[1]
+    prep = _build(model)
+    if len(_CACHE) >= _CACHE_SIZE:
+        _CACHE.pop(next(iter(_CACHE)))
+    _CACHE[id(model)] = (model, prep)
+    return prep
+
+
+def _build(model: Model) -> _Prepared:
+    bearings = tuple(model.bearings)
+    if not bearings:
+        raise AnalysisInputError(f"model {model.name!r} has no bearings: no static equilibrium")
+    nodes = []
+    for b in bearings:
+        if b.node not in nodes:
+            nodes.append(b.node)
+    if len(nodes) < 2:
+        raise AnalysisInputError(
+            f"model {model.name!r}: the rotor rests on bearings at node {nodes[0]} only; a "
+            f"static equilibrium needs bearings at two or more distinct nodes (a single support "
+            f"cannot resist the moment of the weight)")
+    nb = len(bearings)
+    btype = np.empty(nb, dtype=np.int64)
+    jidx = np.empty(nb, dtype=np.int64)
+    ridx = -np.ones(nb, dtype=np.int64)
+    sidx = -np.ones(nb, dtype=np.int64)
+    films = np.full((nb, 2, 4), np.nan)
+    ring_mass = np.zeros(nb)
+    nm = 2 * len(nodes)
+    n_frb = sum(isinstance(b, FloatingRingBearing) for b in bearings)
+    nxt_ring = nm
+    nxt_speed = nm + 2 * n_frb
+    col_len = np.zeros(nm + 2 * n_frb + sum(isinstance(b, FloatingRingBearing)
+                                             and b.kind == "full_floating" for b in bearings))
+    linear = []
+    for i, b in enumerate(bearings):
+        jidx[i] = 2 * nodes.index(b.node)
+        if isinstance(b, LinearBearing):
+            btype[i] = _k.B_LINEAR
+            linear.append((i, b))
+            col_len[jidx[i]:jidx[i] + 2] = np.maximum(col_len[jidx[i]:jidx[i] + 2], 1e-6)
+            continue
+        fl = bearing_films(b)
+        films[i, 0] = fl["inner"].as_tuple()
+        if isinstance(b, PlainJournalBearing):
+            btype[i] = _k.B_PLAIN
+            c = fl["inner"].clearance_m
+        else:
+            btype[i] = _k.B_FRB_FULL if b.kind == "full_floating" else _k.B_FRB_SEMI
+            films[i, 1] = fl["outer"].as_tuple()
+            ring_mass[i] = b.ring_mass_kg
+            ridx[i] = nxt_ring
+            col_len[nxt_ring:nxt_ring + 2] = fl["outer"].clearance_m
+            nxt_ring += 2
+            if b.kind == "full_floating":
+                sidx[i] = nxt_speed
+                col_len[nxt_speed] = 1.0
+                nxt_speed += 1
+            c = fl["inner"].clearance_m + fl["outer"].clearance_m
+        col_len[jidx[i]:jidx[i] + 2] = np.maximum(col_len[jidx[i]:jidx[i] + 2], c)
+    master_share = np.array([sum(bb.node == b.node for bb in bearings) for b in bearings],
+                            dtype=float)
+    rot = assemble_rotor(model)
+    f = gravity_load(model, rot.M)
+    n_rotor = rot.K.shape[0]
+    master_dofs = np.array([DOFS_PER_NODE * (n - 1) + d for n in nodes for d in (0, 1)])
+    slave_dofs = np.setdiff1d(np.arange(n_rotor), master_dofs)
+    K = rot.K
+    Kss = K[np.ix_(slave_dofs, slave_dofs)]
+    Ksm = K[np.ix_(slave_dofs, master_dofs)]
+    try:
+        cf = cho_factor(Kss)
+    except np.linalg.LinAlgError as exc:  # pragma: no cover - guarded by the node count
+        raise AnalysisInputError(
+            f"model {model.name!r}: the rotor is not statically supported by its bearings "
+            f"at nodes {nodes}") from exc
+    S = cho_solve(cf, Ksm)
+    qs0 = cho_solve(cf, f[slave_dofs])
+    Kmm = K[np.ix_(master_dofs, master_dofs)]
+    Kc = Kmm - Ksm.T @ S
+    fc = f[master_dofs] - Ksm.T @ qs0
+    # remove round-off: the condensed stiffness is symmetric
+    Kc = 0.5 * (Kc + Kc.T)
+    scale = np.abs(np.diag(Kmm)).max()
+    Kc[np.abs(Kc) < 1e-12 * scale] = 0.0
+    return _Prepared(
+        names=tuple(b.name for b in bearings),
+        types=tuple(_TYPE_NAME[int(t)] for t in btype),
+        nodes=tuple(int(b.node) for b in bearings), bearings=bearings,
+        btype=btype, jidx=jidx, ridx=ridx, sidx=sidx, films=films, ring_mass=ring_mass,
+        g=np.asarray(model.gravity.vector_m_s2, dtype=float), master_dofs=master_dofs,
+        slave_dofs=slave_dofs, Kc=np.ascontiguousarray(Kc), fc=np.ascontiguousarray(fc),
+        S=S, qs0=qs0, master_share=master_share, col_len=col_len, n_unknowns=len(col_len),
+        n_rotor=n_rotor, linear=tuple(linear))
+
+
+def _klin(prep: _Prepared, speeds: np.ndarray) -> np.ndarray:
+    out = np.zeros((len(speeds), len(prep.names), 2, 2))
+    for i, b in prep.linear:
+        if b.speeds_rad_s is None:
+            out[:, i] = np.asarray(b.stiffness_n_m, dtype=float)
+        else:
+            for s, w in enumerate(speeds):
+                out[s, i] = b.coefficients(float(w))[0]
+    return out
+
+
+def _ratio_guess(prep: _Prepared, options: FilmOptions) -> np.ndarray:
+    out = np.zeros(len(prep.names))
+    for i, b in enumerate(prep.bearings):
+        if isinstance(b, FloatingRingBearing):
+            out[i] = petroff_ring_speed_ratio(b, options)
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# solving
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class _Raw:
+    speeds: np.ndarray
+    U: np.ndarray
+    status: np.ndarray
+    iters: np.ndarray
+    resid: np.ndarray
+    fail_bf: np.ndarray
+    states: np.ndarray
+    K: np.ndarray
+    Cd: np.ndarray
+
+
+def _solve_raw(prep: _Prepared, speeds: np.ndarray, u_start: np.ndarray | None, tol: float,
+               max_iterations: int, options: FilmOptions) -> _Raw:
+    ns, nb, n = len(speeds), len(prep.names), prep.n_unknowns
+    U = np.empty((ns, n))
+    status = np.empty(ns, dtype=np.int64)
+    iters = np.empty(ns, dtype=np.int64)
+    resid = np.empty(ns)
+    fail_bf = np.empty((ns, 2), dtype=np.int64)
+    states = np.empty((ns, nb, 2, 8))
+    K = np.empty((ns, nb, 2, 2, 2))
+    Cd = np.empty((ns, nb, 2, 2, 2))
+    u0 = np.zeros(0) if u_start is None else np.asarray(u_start, dtype=float)
+    _k.equilibrium_sweep_kernel(
+        np.ascontiguousarray(speeds, dtype=float), u0, prep.Kc, prep.fc, prep.master_share,
+        prep.btype, prep.jidx, prep.ridx, prep.sidx, prep.films, prep.ring_mass,
+        _klin(prep, speeds), prep.g, int(options.couette_arc), int(options.torque_radius),
+        _ratio_guess(prep, options), prep.col_len, float(tol), int(max_iterations), _EPS_CAP,
+        U, status, iters, resid, fail_bf, states, K, Cd)
+    return _Raw(speeds, U, status, iters, resid, fail_bf, states, K, Cd)
+
+
+_FILM_LABEL = ("inner film", "outer film")
+
+
+def _film_label(prep: _Prepared, b: int, f: int) -> str:
+    return "film" if prep.types[b] == "plain" else _FILM_LABEL[f]
+
+
+def _film_key(prep: _Prepared, b: int, f: int) -> str:
+    return ("inner", "outer")[f]
+
+
+def _error_for(prep: _Prepared, raw: _Raw, i: int, sweep: EquilibriumSweep | None,
+               max_eccentricity: float) -> EquilibriumError | None:
+    """The EquilibriumError of speed index i, or None if the solution is acceptable."""
+    w = float(raw.speeds[i])
+    rpm = w * RPM_PER_RAD_S
+    st = int(raw.status[i])
+    if st == _k.ST_NO_CAPACITY:
+        b, f = (int(v) for v in raw.fail_bf[i])
+        name = prep.names[b]
+        label = _film_label(prep, b, f)
+        semi = prep.btype[b] == _k.B_FRB_SEMI and f == 1
+        why = ("the ring of a semi-floating bearing does not spin, so its outer film is a pure "
+               "squeeze film without static load capacity" if semi and w != 0.0 else
+               "its surfaces do not move (surface-speed sum 0), and a short film without "
+               "surface motion has no static load capacity")
+        return EquilibriumError(
+            f"no hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, {label} "
+            f"must carry a static load but {why}", bearing=name, film=_film_key(prep, b, f),
+            speed_rad_s=w, diagnostics={"status": "no_load_capacity"})
+    ecc = raw_eccentricities(prep, raw.U[i])
+    worst = np.nanargmax(ecc) if np.isfinite(ecc).any() else None
+    if st != _k.ST_OK:
+        diag = {"status": {1: "max_iterations", 2: "line_search", 3: "singular_jacobian",
+                           5: "non_finite"}.get(st, str(st)), "residual": float(raw.resid[i]),
+                "iterations": int(raw.iters[i])}
+        if worst is None:
+            return EquilibriumError(f"static equilibrium solver failed at {rpm:.6g} rpm "
+                                    f"({diag['status']})", speed_rad_s=w, diagnostics=diag)
+        b, f = divmod(int(worst), 2)
+        name = prep.names[b]
+        label = _film_label(prep, b, f)
+        e = float(ecc[b, f])
+        diag["eccentricity_ratio"] = e
+        if e > max_eccentricity:
+            msg = (f"no hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, "
+                   f"{label} cannot carry its load (the iteration drove its eccentricity ratio "
+                   f"to {e:.6g}, limit {max_eccentricity:g})")
+        else:
+            msg = (f"static equilibrium solver did not converge at {rpm:.6g} rpm "
+                   f"({diag['status']}, scaled residual {raw.resid[i]:.3g}); most eccentric: "
+                   f"bearing {name!r}, {label}, eccentricity ratio {e:.6g}")
+        return EquilibriumError(msg, bearing=name, film=_film_key(prep, b, f), speed_rad_s=w,
+                                diagnostics=diag)
+    if worst is not None and ecc.flat[worst] > max_eccentricity:
+        b, f = divmod(int(worst), 2)
+        name = prep.names[b]
+        label = _film_label(prep, b, f)
+        e = float(ecc[b, f])
+        load = float(np.hypot(*raw.states[i, b, f, 2:4]))
+        return EquilibriumError(
+            f"no acceptable hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, "
+            f"{label} cannot carry its load of {load:.4g} N: eccentricity ratio {e:.6g} exceeds "
+            f"the limit {max_eccentricity:g} (minimum film thickness "
+            f"{(1 - e) * prep.films[b, f, 2]:.3g} m)", bearing=name, film=_film_key(prep, b, f),
+            speed_rad_s=w, diagnostics={"status": "eccentricity_limit", "eccentricity_ratio": e,
+                                        "load_n": load})
+    return None
+
+
+def raw_eccentricities(prep: _Prepared, u: np.ndarray) -> np.ndarray:
+    """(nb, 2) film eccentricity ratios at the unknown vector u (NaN: no such film)."""
+    out = np.full((len(prep.names), 2), np.nan)
+    for b in range(len(prep.names)):
+        bt = prep.btype[b]
+        if bt == _k.B_LINEAR:
+            continue
+        j = u[prep.jidx[b]:prep.jidx[b] + 2]
+        if bt == _k.B_PLAIN:
+            out[b, 0] = np.hypot(*j) / prep.films[b, 0, 2]
+        else:
+            r = u[prep.ridx[b]:prep.ridx[b] + 2]
+            out[b, 0] = np.hypot(*(j - r)) / prep.films[b, 0, 2]
+            out[b, 1] = np.hypot(*r) / prep.films[b, 1, 2]
+    return out
+
+
+def _wrap_deg(a):
+    return (np.asarray(a) + 180.0) % 360.0 - 180.0
+
+
+def _assemble_sweep(prep: _Prepared, raw: _Raw, ok: np.ndarray, options: FilmOptions,
+                    model_name: str) -> EquilibriumSweep:
+    st = raw.states.copy()  # (ns, nb, 2, 8)
+    st[~ok] = np.nan
+    pos = st[..., 0:2]
+    force = st[..., 2:4]
+    ti, to = st[..., 4], st[..., 5]
+    wio = st[..., 6:8]
+    C = prep.films[None, :, :, 2]
+    e = np.hypot(pos[..., 0], pos[..., 1])
+    ecc = e / C
+    loc = np.degrees(np.arctan2(pos[..., 1], pos[..., 0]))
+    load = np.hypot(force[..., 0], force[..., 1])
+    load_dir = np.degrees(np.arctan2(-force[..., 1], -force[..., 0]))
+    wsum = wio[..., 0] + wio[..., 1]
+    with np.errstate(invalid="ignore"):
+        att = _wrap_deg((loc - load_dir) * np.sign(wsum))
+        att = np.where((load > 0) & (wsum != 0) & (e > 0), att, np.nan)
+    hmin = C * (1.0 - ecc)
+    power = -(ti * wio[..., 0] + to * wio[..., 1])
+    ns, nb = len(raw.speeds), len(prep.names)
+    U = raw.U.copy()
+    U[~ok] = np.nan
+    journal = np.stack([U[:, prep.jidx], U[:, prep.jidx + 1]], axis=-1)
+    ring = np.full((ns, nb, 2), np.nan)
+    ratio = np.full((ns, nb), np.nan)
+    bforce = np.full((ns, nb, 2), np.nan)
+    for b in range(nb):
+        bt = prep.btype[b]
+        if bt == _k.B_LINEAR:
+            kl = _klin(prep, raw.speeds)[:, b]
+            bforce[:, b] = -np.einsum("sij,sj->si", kl, journal[:, b])
+            continue
+        bforce[:, b] = force[:, b, 0]
+        if bt in (_k.B_FRB_FULL, _k.B_FRB_SEMI):
+            ring[:, b] = U[:, prep.ridx[b]:prep.ridx[b] + 2]
+            ratio[:, b] = U[:, prep.sidx[b]] if bt == _k.B_FRB_FULL else np.where(ok, 0.0, np.nan)
+    bload = np.hypot(bforce[..., 0], bforce[..., 1])
+    bpower = np.nansum(power, axis=2)
+    bpower = np.where(ok[:, None], bpower, np.nan)
+    qm = U[:, :len(prep.master_dofs)]
+    rotor = np.empty((ns, prep.n_rotor))
+    rotor[:, prep.master_dofs] = qm
+    rotor[:, prep.slave_dofs] = prep.qs0[None, :] - qm @ prep.S.T
+    return EquilibriumSweep(
+        speeds_rad_s=np.asarray(raw.speeds, dtype=float).copy(), names=prep.names, converged=ok,
+        iterations=raw.iters.copy(), residual=raw.resid.copy(), eccentricity_ratio=ecc,
+        attitude_angle_deg=att, line_of_centres_angle_deg=loc, min_film_thickness_m=hmin,
+        load_n=load, torque_inner_n_m=ti, torque_outer_n_m=to, power_loss_w=power,
+        film_position_m=pos, film_force_n=force, omega_film_rad_s=wio, journal_position_m=journal,
+        ring_position_m=ring, bearing_force_n=bforce, ring_speed_ratio=ratio,
+        bearing_load_n=bload, bearing_power_loss_w=bpower, rotor_displacement_m=rotor,
+        unknowns=U, options=options, model_name=model_name, _types=prep.types,
+        _nodes=prep.nodes)
+
+
+def _start_vector(prep: _Prepared, initial) -> np.ndarray | None:
+    if initial is None:
+        return None
+    u = initial.unknowns if isinstance(initial, Equilibrium) else np.asarray(initial, dtype=float)
+    if u.shape != (prep.n_unknowns,) or not np.all(np.isfinite(u)):
+        raise AnalysisInputError(
+            f"initial: expected an Equilibrium of this model or {prep.n_unknowns} finite "
+            f"unknowns, got shape {np.shape(u)}")
+    return u
+
+
+def _check_speeds(speeds) -> np.ndarray:
+    s = np.atleast_1d(np.asarray(speeds, dtype=float))
+    if s.ndim != 1 or not np.all(np.isfinite(s)):
+        raise AnalysisInputError(f"speeds must be a finite 1-D sequence of rad/s (got {speeds!r})")
+    return s
+
+
+def static_equilibrium(model: Model, speed_rad_s: float, *, initial=None,
+                       tol: float = DEFAULT_TOL, max_iterations: int = 50,
+                       max_eccentricity: float = DEFAULT_MAX_ECCENTRICITY,
+                       options: FilmOptions = FilmOptions()) -> Equilibrium:
+    """Static equilibrium of the rotor, rings and films at one rotor speed.
+
+    Parameters
+    ----------
+    model : Model
+    speed_rad_s : float
+        Rotor speed [rad/s] (counter-clockwise about +z when positive).
+    initial : Equilibrium or array, optional
+        Starting point (e.g. the equilibrium at a nearby speed); the solver falls back to its
+        own initial guess if Newton fails from it.
+    tol : float
+        Convergence tolerance on the scaled residual infinity norm (forces divided by the
+        largest bearing load, ring torques by the Petroff torque of the inner film).
+    max_iterations : int
+        Newton iterations per attempt.
+    max_eccentricity : float
+        Largest acceptable film eccentricity ratio; beyond it the film is deemed unable to carry
+        its load and EquilibriumError is raised.
+    options : FilmOptions
+        Torque modelling choices (they move the ring speed).
+
+    Returns
+    -------
+    Equilibrium
+
+    Raises
+    ------
+    EquilibriumError
+        No hydrodynamic equilibrium (zero speed with load, semi-floating outer film under load,
+        a load the film cannot carry, or no convergence); the message names the bearing, the
+        film and the speed in rpm.
+    AnalysisInputError
+        The rotor is not statically supported (bearings at fewer than two nodes), bad input.
+    """
+    prep = _prepare(model)
+    speeds = _check_speeds([speed_rad_s])
+    raw = _solve_raw(prep, speeds, _start_vector(prep, initial), tol, max_iterations, options)
+    err = _error_for(prep, raw, 0, None, max_eccentricity)
+    if err is not None:
+        raise err
+    ok = np.array([True])
+    return _assemble_sweep(prep, raw, ok, options, model.name).at(0)
+
+
+def equilibrium_sweep(model: Model, speeds_rad_s: Sequence[float], *, initial=None,
+                      tol: float = DEFAULT_TOL, max_iterations: int = 50,
+                      max_eccentricity: float = DEFAULT_MAX_ECCENTRICITY,
+                      options: FilmOptions = FilmOptions(),
+                      on_error: str = "raise") -> EquilibriumSweep:
+    """Static equilibria over many speeds, each continued from the previous solution.
+
+    Parameters
+    ----------
+    model : Model
+    speeds_rad_s : sequence of float
+        Rotor speeds [rad/s], in the order to be solved (monotonic is best for continuation).
+    initial, tol, max_iterations, max_eccentricity, options
+        As in `static_equilibrium`.
+    on_error : {'raise', 'nan'}
+        'raise': the first failed speed raises its EquilibriumError; 'nan': failed speeds are
+        NaN with ``converged[i] = False`` (the errors are logged).
+
+    Returns
+    -------
+    EquilibriumSweep
+    """
+    if on_error not in ("raise", "nan"):
+        raise AnalysisInputError(f"on_error must be 'raise' or 'nan' (got {on_error!r})")
+    prep = _prepare(model)
+    speeds = _check_speeds(speeds_rad_s)
+    raw = _solve_raw(prep, speeds, _start_vector(prep, initial), tol, max_iterations, options)
+    return _finish_sweep(prep, raw, max_eccentricity, options, on_error, model.name)
+
+
+def _finish_sweep(prep, raw, max_eccentricity, options, on_error, model_name) -> EquilibriumSweep:
+    pos = raw.states[..., 0:2]
+    with np.errstate(invalid="ignore"):
+        ecc = np.hypot(pos[..., 0], pos[..., 1]) / prep.films[None, :, :, 2]
+        worst = np.nanmax(np.where(np.isfinite(ecc), ecc, -1.0).reshape(len(raw.speeds), -1),
+                          axis=1, initial=0.0)
+    ok = (raw.status == _k.ST_OK) & (worst <= max_eccentricity)
+    for i in np.flatnonzero(~ok):
+        err = _error_for(prep, raw, int(i), None, max_eccentricity)
+        if err is None:  # pragma: no cover - every rejected speed has a reason
+            ok[i] = True
+            continue
+        if on_error == "raise":
+            raise err
+        log.warning("%s", err)
+    return _assemble_sweep(prep, raw, ok, options, model_name)

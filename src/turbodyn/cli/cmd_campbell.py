@@ -1,0 +1,97 @@
+"""`turbodyn campbell MODEL --speeds-rpm START:STOP:COUNT [--modes K] [--harmonics 1,2] [--json]
+[--out DIR]`: Campbell diagram, critical speeds and instability onset."""
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from ..errors import AnalysisInputError
+from .cmd_modes import RAD_S_PER_RPM, json_ready, positive_int, write_outputs
+from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
+                     parse_speeds_rpm)
+
+
+def register(subparsers) -> None:
+    """Add the ``campbell`` subcommand to `subparsers` (of ``argparse``)."""
+    p = subparsers.add_parser(
+        "campbell", help="Campbell diagram: modes vs speed (tracked by shape), critical speeds, "
+                         "instability onset",
+        description="Damped natural frequencies and log decrements against rotor speed, modes "
+                    "tracked from speed to speed by shape (MAC); crossings with the harmonic "
+                    "lines (critical speeds); lowest speed with a negative log decrement.")
+    add_model_arguments(p)
+    p.add_argument("--speeds-rpm", required=True, metavar="START:STOP:COUNT",
+                   help="rotor speeds [rpm]: START:STOP:COUNT (inclusive) or a list A,B,C")
+    p.add_argument("--modes", default="12", metavar="K", help="tracked modes (default 12)")
+    p.add_argument("--harmonics", default="1", metavar="H1,H2",
+                   help="excitation orders of the lines whose crossings are critical speeds "
+                        "(default 1)")
+    add_output_arguments(p)
+    p.set_defaults(func=run)
+
+
+def parse_harmonics(text: str) -> tuple[float, ...]:
+    try:
+        h = tuple(float(x) for x in text.split(",") if x.strip())
+    except ValueError:
+        h = ()
+    if not h or any(not np.isfinite(x) or x <= 0 for x in h):
+        raise AnalysisInputError(f"--harmonics: expected positive numbers separated by commas "
+                                 f"(got {text!r})")
+    return h
+
+
+def summary(ds) -> dict:
+    """The JSON document of ``turbodyn campbell --json``."""
+    modes = [{"mode": int(k),
+              "frequency_hz": ds["frequency_hz"].sel(mode=k).values,
+              "log_decrement": ds["log_decrement"].sel(mode=k).values,
+              "whirl": ds["whirl"].sel(mode=k).values.astype(str).tolist()}
+             for k in ds["mode"].values]
+    crit = [{"speed_rpm": ds["critical_speeds_rpm"].values[i],
+             "frequency_hz": ds["critical_frequency_hz"].values[i],
+             "mode": int(ds["critical_mode"].values[i]),
+             "harmonic": ds["critical_harmonic"].values[i],
+             "whirl": str(ds["critical_whirl"].values[i])} for i in range(ds.sizes["critical"])]
+    a = ds.attrs
+    return json_ready({
+        "model": a["model_name"], "speeds_rpm": ds["speed_rpm"].values,
+        "harmonics": np.atleast_1d(a["harmonics"]), "modes": modes,
+        "critical_speeds_rpm": ds["critical_speeds_rpm"].values, "critical_speeds": crit,
+        "instability_onset_rpm": a["instability_onset_rpm"],
+        "instability_onset_frequency_hz": a["instability_onset_frequency_hz"],
+        "instability_onset_mode": a["instability_onset_mode"],
+        "instability_note": a["instability_note"],
+    })
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..analysis.campbell import campbell
+
+    rpm = parse_speeds_rpm(args.speeds_rpm)
+    n_modes = positive_int(args.modes, "--modes")
+    harmonics = parse_harmonics(args.harmonics)
+    model = load_model_from_args(args)
+    ds = campbell(model, rpm * RAD_S_PER_RPM, n_modes, harmonics)
+    if args.out:
+        write_outputs(args.out, "campbell", ds, model,
+                      {"analysis": "campbell", "speeds_rpm": args.speeds_rpm, "n_modes": n_modes,
+                       "harmonics": list(harmonics)},
+                      [("campbell", "campbell", "plot_campbell", {"harmonics": harmonics})])
+    doc = summary(ds)
+    if args.json:
+        emit_json(doc)
+    else:
+        print(f"model {model.name}: Campbell diagram, {rpm.size} speeds "
+              f"{rpm[0]:g}..{rpm[-1]:g} rpm, {ds.sizes['mode']} tracked modes")
+        print("critical speeds:")
+        for c in doc["critical_speeds"]:
+            print(f"  {c['speed_rpm']:12.1f} rpm  mode {c['mode']:>2}  {c['harmonic']:g}X  "
+                  f"{c['whirl']}")
+        if not doc["critical_speeds"]:
+            print("  none in the speed range")
+        onset = doc["instability_onset_rpm"]
+        print(f"instability onset: {'none' if onset is None else f'{onset:.1f} rpm'} "
+              f"({doc['instability_note']})")
+    return 0

@@ -1,0 +1,123 @@
+"""`turbodyn equilibrium MODEL --speed-rpm N [--json] [--set PATH=VALUE ...]`.
+
+The static equilibrium of the rotor on its film bearings under gravity at one speed
+(`turbodyn.bearings.equilibrium.static_equilibrium`): per bearing the load, the ring speed ratio,
+the power loss and, per film, the eccentricity ratio, the attitude angle and the minimum film
+thickness. No equilibrium (e.g. at 0 rpm, where a film without surface motion carries no static
+load) raises `~turbodyn.errors.EquilibriumError`, whose message names the bearing, the film and
+the speed; `turbodyn.cli.main` prints it and exits with status 3. A bad speed exits with 2.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any
+
+from ..errors import AnalysisInputError
+from .common import add_model_arguments, emit_json, load_model_from_args
+
+RAD_S_PER_RPM = math.pi / 30.0
+
+
+def register(subparsers) -> None:
+    """Add the ``equilibrium`` subcommand to `subparsers` (of ``argparse``)."""
+    p = subparsers.add_parser(
+        "equilibrium", help="static equilibrium of the film bearings at one speed",
+        description="Solve the static equilibrium of the rotor, the floating rings and the "
+                    "films under gravity at one rotor speed and print, per bearing, the load, "
+                    "the ring speed ratio, the power loss and per film the eccentricity ratio, "
+                    "attitude angle and minimum film thickness.")
+    add_model_arguments(p)
+    p.add_argument("--speed-rpm", dest="speed_rpm", required=True, metavar="N",
+                   help="rotor speed [rpm], > 0")
+    p.add_argument("--json", action="store_true", help="write the result to stdout as JSON")
+    p.set_defaults(func=run)
+
+
+def parse_speed_rpm(text: str) -> float:
+    """One rotor speed [rpm]: a finite number >= 0 (AnalysisInputError otherwise)."""
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        raise AnalysisInputError(f"--speed-rpm: expected a number of rpm (got {text!r})") from None
+    if not math.isfinite(v) or v < 0:
+        raise AnalysisInputError(f"--speed-rpm: must be a finite speed >= 0 rpm (got {text!r})")
+    return v
+
+
+def _film(f) -> dict[str, float] | None:
+    if f is None:
+        return None
+    return {"eccentricity_ratio": float(f.eccentricity_ratio),
+            "attitude_angle_deg": float(f.attitude_angle_deg),
+            "min_film_thickness_um": float(f.min_film_thickness_m) * 1e6,
+            "load_n": float(f.load_n),
+            "power_loss_w": float(f.power_loss_w)}
+
+
+def result_dict(model, eq, speed_rpm: float) -> dict[str, Any]:
+    """The JSON document of ``turbodyn equilibrium --json`` from an `Equilibrium`."""
+    bearings = []
+    for b in model.bearings:
+        st = eq.bearings[b.name]
+        bearings.append({
+            "name": b.name,
+            "type": st.type,
+            "node": int(st.node),
+            "ring_speed_ratio": (None if st.ring_speed_ratio is None
+                                 else float(st.ring_speed_ratio)),
+            "power_loss_w": float(st.power_loss_w),
+            "load_n": float(st.load_n),
+            "inner": _film(st.inner),
+            "outer": _film(st.outer),
+        })
+    return {"model": model.name, "speed_rpm": float(speed_rpm),
+            "iterations": int(eq.iterations), "residual": float(eq.residual),
+            "bearings": bearings}
+
+
+def _g(x, digits: int = 4) -> str:
+    return "–" if x is None else f"{x:.{digits}g}"
+
+
+def format_result(d: dict[str, Any]) -> str:
+    """The result dict as a readable table."""
+    lines = [f"static equilibrium of model {d['model']} at {d['speed_rpm']:g} rpm "
+             f"({d['iterations']} Newton iterations, scaled residual {d['residual']:.2g})", ""]
+    head = (f"{'bearing':<10}{'node':>5}{'load [N]':>11}{'ring speed':>12}{'power [W]':>11}   "
+            f"{'film':<6}{'eccentricity':>13}{'attitude [deg]':>16}{'h_min [um]':>12}")
+    lines += [head, "-" * len(head)]
+    for b in d["bearings"]:
+        films = [(k, b[k]) for k in ("inner", "outer") if b[k] is not None] or [("", None)]
+        for i, (name, f) in enumerate(films):
+            left = (f"{b['name']:<10}{b['node']:>5}{_g(b['load_n']):>11}"
+                    f"{_g(b['ring_speed_ratio']):>12}{_g(b['power_loss_w']):>11}" if i == 0
+                    else " " * 49)
+            if f is None:
+                lines.append(left + "   (no film)")
+            else:
+                lines.append(left + f"   {name:<6}{f['eccentricity_ratio']:>13.4f}"
+                             f"{f['attitude_angle_deg']:>16.2f}"
+                             f"{f['min_film_thickness_um']:>12.3f}")
+    lines += ["",
+              "ring speed: ring speed / journal speed; power: film power loss of the bearing;",
+              "eccentricity ratio e / C; attitude angle: from the load line to the line of "
+              "centres,",
+              "in the direction of rotation; h_min = C (1 - eccentricity ratio)"]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Solve the equilibrium at ``--speed-rpm`` and print it (JSON or table)."""
+    from ..bearings.equilibrium import static_equilibrium
+
+    speed_rpm = parse_speed_rpm(args.speed_rpm)
+    model = load_model_from_args(args)
+    eq = static_equilibrium(model, speed_rpm * RAD_S_PER_RPM)
+    d = result_dict(model, eq, speed_rpm)
+    if args.json:
+        emit_json(d)
+    else:
+        sys.stdout.write(format_result(d) + "\n")
+    return 0

@@ -1,0 +1,379 @@
+"""The summary page of the seed study (``summary.md``): the four cases side by side, our natural
+frequencies against the dissertation's Tables 4-1..4-4, and the per-case figures.
+
+`write_summary(study)` writes the overlay figures into ``<out>/summary/`` and the page into
+``<out>/summary.md``; every figure is embedded by a path relative to the page.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from . import markdown as md
+from .dissertation_tables import SOURCE, TEXT_DIFFERENCES
+
+#: a table 'reproduced' when the median |relative difference| at the best speed is below this
+GOOD_MATCH = 0.05
+#: speeds [rpm] of the equilibrium columns of the overview tables
+EQ_SPEEDS_RPM = (30e3, 100e3, 160e3)
+
+
+def _interp(ds, var: str, rpm: float, bearing: int) -> float:
+    x = np.asarray(ds["speed_rpm"].values, dtype=float)
+    y = ds[var].transpose("speed", "bearing").values[:, bearing]
+    if rpm < x[0] or rpm > x[-1]:
+        return math.nan
+    return float(np.interp(rpm, x, y))
+
+
+def _onset(cb) -> tuple[float, float]:
+    a = cb.attrs
+    return float(a.get("instability_onset_rpm", math.nan)), float(
+        a.get("instability_onset_frequency_hz", math.nan))
+
+
+def _criticals(cb, harmonic: float = 1.0) -> list[tuple[float, float, str, int]]:
+    if "critical_speeds_rpm" not in cb or cb["critical_speeds_rpm"].size == 0:
+        return []
+    s = cb["critical_speeds_rpm"].values
+    f = cb["critical_frequency_hz"].values
+    h = cb["critical_harmonic"].values if "critical_harmonic" in cb else np.ones_like(s)
+    wh = cb["critical_whirl"].values.astype(str) if "critical_whirl" in cb else [""] * s.size
+    m = cb["critical_mode"].values if "critical_mode" in cb else [-1] * s.size
+    return [(float(s[i]), float(f[i]), str(wh[i]), int(m[i])) for i in range(s.size)
+            if float(h[i]) == harmonic]
+
+
+def _unstable_ranges(cb) -> str:
+    """Speed ranges [krpm] where the system has an unstable eigenvalue (grid resolution)."""
+    if "system_stable" not in cb:
+        return "–"
+    rpm = cb["speed_rpm"].values
+    un = ~cb["system_stable"].values.astype(bool)
+    if not un.any():
+        return "none"
+    if un.all():
+        return "whole range"
+    out, i = [], 0
+    while i < un.size:
+        if un[i]:
+            j = i
+            while j + 1 < un.size and un[j + 1]:
+                j += 1
+            out.append(f"{rpm[i] / 1e3:.0f}–{rpm[j] / 1e3:.0f}")
+            i = j + 1
+        else:
+            i += 1
+    return ", ".join(out) + " krpm"
+
+
+def _figure_block(path: Path, root: Path, alt: str, caption: str | None = None) -> str:
+    s = md.figure(path, root, alt)
+    return s + (f"\n\n*{caption}*" if caption else "")
+
+
+def _png(files: list[Path]) -> Path | None:
+    for p in files:
+        if p.suffix == ".png":
+            return p
+    return None
+
+
+# ----------------------------------------------------------------------------- sections
+def _overview(study, root: Path) -> str:
+    rows = []
+    for r in study.cases:
+        onset, fon = _onset(r.campbell)
+        crit = _criticals(r.campbell)
+        crit_s = ", ".join(f"{s / 1e3:.1f} ({w[0] if w else '?'})" for s, _, w, _ in crit) or "none"
+        rows.append([f"**{r.case.label}**", f"Table {r.case.table.table}",
+                     md.fmt_rpm(onset), f"{md.fmt(fon, 3)} Hz" if math.isfinite(fon) else "–",
+                     _unstable_ranges(r.campbell), crit_s])
+    t1 = md.table(["case", "dissertation", "instability onset", "whirl frequency at onset",
+                   "unstable speed ranges", "1X critical speeds [krpm] (whirl f/b/m)"], rows,
+                  align="llrrll")
+    names = [str(b) for b in study.cases[0].equilibrium["bearing"].values]
+    head = ["case", "bearing"]
+    for s in EQ_SPEEDS_RPM:
+        head += [f"ε in / out @ {s / 1e3:g} k", f"Ω_r/Ω_j @ {s / 1e3:g} k"]
+    head += [f"power loss @ {EQ_SPEEDS_RPM[-1] / 1e3:g} k [W]"]
+    rows2 = []
+    for r in study.cases:
+        eq = r.equilibrium
+        for j, b in enumerate(names):
+            row = [r.case.label if j == 0 else "", b]
+            for s in EQ_SPEEDS_RPM:
+                row += [f"{md.fmt(_interp(eq, 'inner_eccentricity_ratio', s, j), 3)} / "
+                        f"{md.fmt(_interp(eq, 'outer_eccentricity_ratio', s, j), 3)}",
+                        md.fmt(_interp(eq, "ring_speed_ratio", s, j), 3)]
+            row.append(md.fmt(_interp(eq, "power_loss_w", EQ_SPEEDS_RPM[-1], j), 3))
+            rows2.append(row)
+    t2 = md.table(head, rows2, align="ll" + "r" * (len(head) - 2))
+    return (
+        "## The four cases at a glance\n\n"
+        "Linear stability and critical speeds (Campbell analysis, all eigenvalues of the "
+        "linearised rotor + ring system; critical speeds: crossings of the tracked branches with "
+        "the 1X line):\n\n" + t1 + "\n\n"
+        "Static equilibrium of the floating ring bearings under gravity (eccentricity ratios of "
+        "the inner and outer films, ring speed ratio):\n\n" + t2 + "\n")
+
+
+def _comparison_figures(study, root: Path, figs: dict) -> str:
+    parts = ["## Comparing the cases\n"]
+    if "campbell_overlay" in figs:
+        parts.append(_figure_block(
+            figs["campbell_overlay"], root, "Campbell overlay",
+            "Damped natural frequencies of the low branches of all four cases (thick: unstable) "
+            "and the smallest logarithmic decrement of the tracked modes."))
+    if "equilibrium_overlay" in figs:
+        parts.append(_figure_block(
+            figs["equilibrium_overlay"], root, "Equilibrium overlay",
+            "Eccentricity ratios, ring speed ratio and power loss of both bearings in all four "
+            "cases (solid FRB1, dashed FRB2)."))
+    rsr = []
+    for r in study.cases:
+        v = r.equilibrium["ring_speed_ratio"].values
+        rsr.append(f"{r.case.label}: {np.nanmin(v):.3f}–{np.nanmax(v):.3f}")
+    parts.append("Ring speed ratio over the sweep — " + "; ".join(rsr) + ". The concentric "
+                 "(Petroff) value is 0.338 for every case: both films of a ring take the same "
+                 "viscosity, so the viscosity cancels from the torque balance, and only the "
+                 "eccentricities (the load against the film's load capacity) move the ring speed.")
+    return "\n\n".join(parts) + "\n"
+
+
+def _match_statement(r) -> str:
+    m = r.match
+    lo, hi = m.near_best(1.1)
+    ok = m.best_score <= GOOD_MATCH
+    s = (f"**{r.case.label} (Table {r.case.table.table})**: best-matching speed "
+         f"**{md.fmt_rpm(m.best_speed_rpm)}** (median |relative difference| "
+         f"{100 * m.best_score:.1f} %; within 10 % of that score from "
+         f"{lo / 1e3:.0f} to {hi / 1e3:.0f} krpm).")
+    if not ok:
+        s += (f" No speed of the grid reproduces the table: the best median difference is "
+              f"{100 * m.best_score:.1f} % (> {100 * GOOD_MATCH:.0f} %).")
+    mu = r.match_undamped
+    s += (f" With undamped frequencies |λ|/2π instead: {md.fmt_rpm(mu.best_speed_rpm)}, "
+          f"{100 * mu.best_score:.1f} %.")
+    return s
+
+
+def _match_table(r) -> str:
+    m = r.match
+    cb = r.campbell
+    i = m.best
+    wh = cb["whirl"].transpose("speed", "mode").values.astype(str)[i]
+    ld = cb["log_decrement"].transpose("speed", "mode").values[i]
+    modes = [int(x) for x in cb["mode"].values]
+    shared = {row for g in m.shared_modes() for row in g}
+    rows = []
+    for k, (t, ours, kk, rel) in enumerate(zip(m.table_hz, m.best_matched_hz,
+                                               m.best_matched_mode, m.best_rel_diff)):
+        if kk >= 0:
+            lab = f"{md.fmt(ours, 5)} (M{modes[kk]}, {wh[kk] or '?'}, δ {md.fmt(ld[kk], 2)})"
+        else:
+            lab = "–"
+        rows.append([str(k + 1), md.fmt(t, 6), lab + (" †" if k in shared else ""),
+                     md.fmt_pct(rel)])
+    return md.table(["row", "dissertation [Hz]",
+                     f"ours at {m.best_speed_rpm / 1e3:.0f} krpm [Hz] (branch, whirl, log dec)",
+                     "difference"], rows, align="rrlr")
+
+
+def _dissertation_section(study, root: Path, figs: dict) -> str:
+    parts = [
+        "## Natural frequencies against the dissertation (Tables 4-1..4-4)\n",
+        f"Source: {SOURCE}. The dissertation does not say at which rotor speed its natural "
+        "frequencies hold. For every speed of our grid each tabled value is matched to our "
+        "nearest mode (nearest on a log-frequency scale; damped frequencies Im λ / 2π of the "
+        "tracked Campbell branches) and the speed is scored by the median of the absolute "
+        "relative differences over the eight tabled modes; the best-matching speed minimises "
+        "that score.\n"]
+    parts += ["- " + _match_statement(r) for r in study.cases]
+    if "table_match" in figs:
+        parts.append("\n" + _figure_block(
+            figs["table_match"], root, "Match to the dissertation tables",
+            "Left: the matching score against rotor speed (dot: best speed). Right: ours / "
+            "dissertation for each tabled row at the best speed."))
+    for r in study.cases:
+        parts.append(f"\n### Table {r.case.table.table}: {r.case.label}\n\n" + _match_table(r))
+        note = TEXT_DIFFERENCES.get(r.case.table.table)
+        if note:
+            parts.append(f"\nNote on the source: {note}.")
+        if r.match.shared_modes():
+            parts.append("\n† several tabled rows matched the same computed mode.")
+    parts.append(_reasons(study))
+    return "\n".join(parts) + "\n"
+
+
+def _reasons(study) -> str:
+    best = [r.match.best_speed_rpm for r in study.cases]
+    scores = [r.match.best_score for r in study.cases]
+    same = max(best) - min(best) <= 0.1 * max(best)
+    # how the tables order the cases vs how ours do (lowest rows: the bearing-dominated modes)
+    lines = [
+        "\n### Why the frequencies differ\n",
+        f"The best-matching speeds are {', '.join(f'{b / 1e3:.0f}' for b in best)} krpm for "
+        f"Tables 4-1..4-4 ({'about the same speed' if same else 'not one common speed'}); the "
+        f"median differences there are {', '.join(f'{100 * s:.0f} %' for s in scores)}. "
+        "The remaining differences have identifiable causes:",
+        "",
+        "- **Unknown operating point.** The dissertation gives neither the rotor speed nor the "
+        "unbalance of its tables; the bearing coefficients, and with them every bearing-"
+        "dominated mode, change strongly with speed. The best-matching speed above is a fit, "
+        "not a datum.",
+        "- **Eccentricities.** The dissertation takes the film eccentricities from a design "
+        "formula (its Eqs. 3.10–3.11, after Mokhtar 1981) that needs a friction coefficient and "
+        "a load it never states; we solve the static equilibrium of the whole rotor under "
+        "gravity with the film forces and the ring force and torque balances. The eccentricity "
+        "sets the film stiffness and damping, so the low (bearing) modes differ.",
+        "- **Printed film equations.** Its pressure equations (3.6a,b) lack the angular "
+        "factors and its squeeze terms (3.3c,d) have a sign slip (PHYSICS_NOTES section 1); "
+        "coefficients derived from them, and its chain-rule stiffness expressions (3.12–3.15) "
+        "with further sign slips, cannot be reproduced. We use the closed-form short-bearing "
+        "film (Capone) linearised as K = −∂F/∂q, C = −∂F/∂q̇.",
+        "- **Ring data and treatment.** Table 3-3's ring polar inertia (33.641e-6 kg m²) is "
+        "~100× the geometric value of a 7.2 g ring; it does not enter the linear analysis (see "
+        "below), but it suggests the ring data or its treatment differ (e.g. rings rigidly "
+        "attached, or rotating with a fixed ratio).",
+        "- **The rotor modes agree better than the bearing modes.** Rows 5–8 (bending modes "
+        "above 500 Hz) depend mostly on the shaft and disks, which both models share; rows 1–4 "
+        "depend on the films. The 0.4 Hz row has no counterpart in a linearised floating-ring "
+        "model with spinning rings (its lowest oscillating modes are tens of Hz); it may be a "
+        "near-rigid-body or ring mode of the dissertation's own formulation.",
+    ]
+    return "\n".join(lines)
+
+
+def _sensitivity(study) -> str:
+    s = study.sensitivity
+    de = s.get("max_equilibrium_difference", {})
+    zero = (s["max_rel_frequency_difference"] == 0 and s["max_log_decrement_difference"] == 0
+            and all(v == 0 for v in de.values()))
+    eq_txt = ", ".join(f"{k} {v:.3g}" for k, v in de.items()) or "not compared"
+    verdict = ("identical to the last bit" if zero else
+               f"at most {100 * s['max_rel_frequency_difference']:.2g} % in frequency")
+    return (
+        "## Sensitivity: ring polar inertia\n\n"
+        f"Case {s['case']}, speeds {', '.join(f'{v / 1e3:g}' for v in s['speeds_rpm'])} krpm: "
+        f"geometric ring polar inertia {s['geometric_kg_m2']:.3g} kg m² (default) against the "
+        f"Table 3-3 value {s['table_kg_m2']:.5g} kg m². Largest differences: damped frequencies "
+        f"{s['max_rel_frequency_difference']:.3g} (relative), log decrements "
+        f"{s['max_log_decrement_difference']:.3g}, equilibrium: {eq_txt}. The results are "
+        f"{verdict}: in the linear analysis the ring has only its two lateral DOFs; its spin is "
+        "set by the static torque balance (inertia-free), so the polar inertia matters only in "
+        "nonlinear run-ups (ring spin-up and speed fluctuations).\n")
+
+
+def _case_section(r, root: Path) -> str:
+    c, f = r.case, r.files
+    out = [f"### {c.label} (`{c.name}/`, dissertation Table {c.table.table}, "
+           f"section {c.table.section})\n"]
+
+    def fig(key, alt, caption=None):
+        p = _png(f.get(key, []))
+        if p is not None:
+            out.append(_figure_block(p, root, alt, caption) + "\n")
+
+    fig("fig_campbell", f"Campbell {c.name}",
+        "Campbell diagram: branches coloured by whirl (forward / backward / mixed), unstable "
+        "points crossed, 1X line, critical speeds and instability onset; log decrement below.")
+    # natural frequencies at the detail speeds
+    rows = []
+    speeds = list(r.modes)
+    n = max(ds.sizes["mode"] for ds in r.modes.values())
+    n = min(n, 10)
+    for k in range(n):
+        row = [str(k + 1)]
+        for s in speeds:
+            ds = r.modes[s]
+            if k < ds.sizes["mode"]:
+                row.append(f"{md.fmt(ds['frequency_hz'].values[k], 5)} "
+                           f"{str(ds['whirl'].values[k])[0]} "
+                           f"{'' if bool(ds['stable'].values[k]) else '(unstable)'}".strip())
+            else:
+                row.append("–")
+        rows.append(row)
+    out.append("Damped natural frequencies [Hz] of the lowest modes (f forward, b backward, "
+               "m mixed whirl; full sweep in "
+               + md.link(f["natural_frequencies"][0], root, "natural_frequencies.csv") + "):\n")
+    out.append(md.table(["mode"] + [f"{s / 1e3:g} krpm" for s in speeds], rows) + "\n")
+    for s in speeds:
+        k = f"{s / 1e3:g}krpm"
+        fig(f"fig_modes_{k}", f"Mode shapes {k}")
+        fig(f"fig_orbits_{k}", f"Mode orbits {k}")
+    fig("fig_bode_x", "Bode x", "Unbalance response, x (horizontal), all four nodes.")
+    fig("fig_bode_y", "Bode y", "Unbalance response, y (vertical), all four nodes.")
+    fig("fig_response_orbits", "Response orbits")
+    fig("fig_equilibrium", "Equilibrium",
+        "Static equilibrium: film eccentricity ratios (inner solid, outer dashed), ring speed "
+        "ratio, power loss and minimum film thickness of both bearings.")
+    data = [md.link(p, root, p.name) for key in ("equilibrium", "campbell", "unbalance")
+            for p in f.get(key, [])]
+    data += [md.link(p, root, p.name) for key in sorted(f) if key.startswith("modes_")
+             for p in f[key]]
+    out.append("Data: " + ", ".join(data) + ".\n")
+    return "\n".join(out)
+
+
+def _figures(study, sdir: Path) -> dict:
+    from ..plot._style import save_figure
+    from .figures import plot_campbell_overlay, plot_equilibrium_overlay, plot_table_match
+    figs = {}
+    cases = {r.case.label: r.campbell for r in study.cases}
+    figs["campbell_overlay"] = save_figure(plot_campbell_overlay(cases), sdir / "campbell_overlay",
+                                           formats=("png",))[0]
+    eqs = {r.case.label: r.equilibrium for r in study.cases}
+    figs["equilibrium_overlay"] = save_figure(plot_equilibrium_overlay(eqs, petroff_ratio=0.338),
+                                              sdir / "equilibrium_overlay", formats=("png",))[0]
+    ms = {f"Table {r.case.table.table}: {r.case.label}": r.match for r in study.cases}
+    figs["table_match"] = save_figure(plot_table_match(ms), sdir / "table_match",
+                                      formats=("png",))[0]
+    return figs
+
+
+def write_summary(study) -> Path:
+    """Write the overlay figures and ``summary.md`` of a `StudyResult`; return the page path."""
+    root = Path(study.out_dir)
+    sdir = root / "summary"
+    sdir.mkdir(parents=True, exist_ok=True)
+    figs = _figures(study, sdir)
+    st = study.settings
+    sp = np.asarray(st["speeds_rpm"], dtype=float)
+    when = _dt.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    cmd = f"turbodyn study seed --out {root.name}"
+    if st.get("quick"):
+        cmd += " --quick"
+    parts = [
+        "# Seed study: the dissertation's four oil-viscosity cases\n",
+        f"Turbocharger rotor of the seed dissertation (Singh 2015, Tables 3-1..3-3) on two "
+        f"full-floating ring bearings, model `{st['source']}`"
+        + (f" with {', '.join(f'`{o}`' for o in st['extra_overrides'])}" if st["extra_overrides"]
+           else "") + ". "
+        f"Four cases (FRB1 / FRB2 viscosity, both films of a bearing alike): "
+        + ", ".join(r.case.label for r in study.cases) + ". "
+        f"Speed grid {sp[0]:.0f}–{sp[-1]:.0f} rpm, {sp.size} speeds"
+        + (" (quick grid)" if st.get("quick") else "") + f"; mode shapes and orbits at "
+        + ", ".join(f"{s / 1e3:g}" for s in st["detail_speeds_rpm"]) + " krpm. "
+        f"turbodyn {__version__}, {when}, {study.runtime_s:.0f} s.\n",
+        "Contents: [the cases at a glance](#the-four-cases-at-a-glance) · "
+        "[comparison](#comparing-the-cases) · "
+        "[dissertation tables](#natural-frequencies-against-the-dissertation-tables-41.44) · "
+        "[ring inertia](#sensitivity-ring-polar-inertia) · [per case](#per-case-results)\n",
+        _overview(study, root),
+        _comparison_figures(study, root, figs),
+        _dissertation_section(study, root, figs),
+        _sensitivity(study),
+        "## Per-case results\n",
+    ]
+    parts += [_case_section(r, root) for r in study.cases]
+    parts.append("## Reproduce\n\n```bash\n" + cmd + "\n```\n\nEvery NetCDF file carries its "
+                 "provenance (the model TOML, the case overrides and viscosities, the turbodyn "
+                 "version) in its attributes.\n")
+    page = root / "summary.md"
+    page.write_text("\n".join(parts), encoding="utf-8")
+    return page

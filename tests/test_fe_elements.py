@@ -1,0 +1,119 @@
+"""Properties of the Timoshenko rotor matrices, checked against hand calculations.
+
+References: rigid-body kinematics (a free rotor's stiffness does no work on rigid motions),
+the mass and polar inertia of cylinders, and the Timoshenko cantilever under a tip load,
+w = P L^3 / (3 E I) + P L / (kappa G A), psi = P L^2 / (2 E I) (exact: the element stiffness
+is exact for a uniform beam without distributed load, so any mesh reproduces it).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from turbodyn.fe.assemble import DOFS_PER_NODE, assemble_rotor, element_sections, rotor_mass_properties
+from turbodyn.fe.timoshenko import cowper_shear_coefficient, element_matrices
+from turbodyn.model.components import Disk, Material, Model, PointMass, ShaftSection
+
+STEEL = Material("steel", 7810.0, 211e9, 81.2e9)
+ALU = Material("alu", 2700.0, 70e9, 26e9)
+
+
+def free_rotor() -> Model:
+    """Stepped, partly hollow, two materials, disks and a point mass; no bearings."""
+    sections = (ShaftSection(0.12, 0.04, 0.0, STEEL, 3),
+                ShaftSection(0.20, 0.06, 0.02, STEEL, 4),
+                ShaftSection(0.08, 0.03, 0.01, ALU, 2))
+    disks = (Disk("a", 1, 1.3, 0.004, 0.0025), Disk("b", 6, 2.1, 0.011, 0.006))
+    return Model("free", sections, disks=disks, point_masses=(PointMass("p", 10, 0.4),))
+
+
+def rigid_motions(model: Model) -> np.ndarray:
+    """Columns: translation x, translation y, rotation in the x-z plane (x = z, beta = 1),
+    rotation in the y-z plane (y = z, alpha = -dy/dz = -1)."""
+    z = model.node_positions_m
+    n = model.n_nodes
+    R = np.zeros((DOFS_PER_NODE * n, 4))
+    R[0::4, 0] = 1.0
+    R[1::4, 1] = 1.0
+    R[0::4, 2] = z
+    R[3::4, 2] = 1.0
+    R[1::4, 3] = z
+    R[2::4, 3] = -1.0
+    return R
+
+
+def test_element_matrix_symmetries():
+    for sec in element_sections(free_rotor()):
+        M, K, G = element_matrices(sec)
+        np.testing.assert_allclose(M, M.T, rtol=0, atol=1e-14 * np.abs(M).max())
+        np.testing.assert_allclose(K, K.T, rtol=0, atol=1e-14 * np.abs(K).max())
+        np.testing.assert_allclose(G, -G.T, rtol=0, atol=1e-14 * np.abs(G).max())
+        assert np.linalg.eigvalsh(M).min() > 0
+
+
+def test_free_rotor_has_exactly_four_rigid_modes():
+    model = free_rotor()
+    r = assemble_rotor(model)
+    np.testing.assert_allclose(r.M, r.M.T, atol=1e-14 * np.abs(r.M).max())
+    np.testing.assert_allclose(r.K, r.K.T, atol=1e-14 * np.abs(r.K).max())
+    np.testing.assert_allclose(r.G, -r.G.T, atol=1e-14 * np.abs(r.G).max())
+    assert np.linalg.eigvalsh(r.M).min() > 0
+    R = rigid_motions(model)
+    # the stiffness does no work on rigid motions: K R = 0 (relative to the size of K)
+    assert np.abs(r.K @ R).max() <= 1e-9 * np.abs(r.K).max()
+    # and these are the only ones: 4 zero eigenvalues, all others clearly positive
+    lam = np.linalg.eigvalsh(r.K)
+    scale = lam.max()
+    assert np.sum(np.abs(lam) < 1e-10 * scale) == 4
+    assert lam.min() > -1e-10 * scale
+    assert np.sort(lam)[4] > 1e-6 * scale
+
+
+def test_total_mass_and_polar_inertia_by_hand():
+    model = free_rotor()
+    r = assemble_rotor(model)
+    R = rigid_motions(model)
+    mass = 0.0
+    ip = 0.0
+    for s in model.sections:
+        mass += s.material.density_kg_m3 * np.pi / 4 * (s.outer_diameter_m**2
+                                                        - s.inner_diameter_m**2) * s.length_m
+        ip += s.material.density_kg_m3 * np.pi / 32 * (s.outer_diameter_m**4
+                                                       - s.inner_diameter_m**4) * s.length_m
+    mass += 1.3 + 2.1 + 0.4
+    ip += 0.004 + 0.011
+    # kinetic energy of a rigid translation: r^T M r = total mass, in both planes
+    assert R[:, 0] @ r.M @ R[:, 0] == pytest.approx(mass, rel=1e-12)
+    assert R[:, 1] @ r.M @ R[:, 1] == pytest.approx(mass, rel=1e-12)
+    # gyroscopic coupling of the two rigid rotations: (alpha = 1, y = -z)^T G (beta = 1, x = z)
+    ra, rb = -R[:, 3], R[:, 2]
+    assert ra @ r.G @ rb == pytest.approx(ip, rel=1e-12)
+    props = rotor_mass_properties(model)
+    assert props["mass_kg"] == pytest.approx(mass, rel=1e-12)
+    assert props["polar_inertia_kg_m2"] == pytest.approx(ip, rel=1e-12)
+
+
+@pytest.mark.parametrize("elements", [1, 5])
+@pytest.mark.parametrize("inner_diameter", [0.0, 0.03])
+def test_cantilever_tip_deflection_and_rotation(elements, inner_diameter):
+    L, do, P = 0.4, 0.05, 1000.0
+    model = Model("cantilever", (ShaftSection(L, do, inner_diameter, STEEL, elements),))
+    r = assemble_rotor(model)
+    free = np.arange(DOFS_PER_NODE, r.K.shape[0])  # clamp node 1: drop its 4 DOFs
+    K = r.K[np.ix_(free, free)]
+    A = np.pi / 4 * (do**2 - inner_diameter**2)
+    I = np.pi / 64 * (do**4 - inner_diameter**4)
+    kappa = cowper_shear_coefficient(STEEL.poisson_ratio, do, inner_diameter)
+    E, G = STEEL.youngs_modulus_pa, STEEL.shear_modulus_pa
+    w = P * L**3 / (3 * E * I) + P * L / (kappa * G * A)
+    psi = P * L**2 / (2 * E * I)
+    tip = DOFS_PER_NODE * (model.n_nodes - 1) - DOFS_PER_NODE  # first DOF of the tip node
+    for direction, rot, sign in ((0, 3, 1.0), (1, 2, -1.0)):  # x -> beta = +dx/dz; y -> alpha
+        f = np.zeros(K.shape[0])
+        f[tip + direction] = P
+        q = np.linalg.solve(K, f)
+        assert q[tip + direction] == pytest.approx(w, rel=1e-10)
+        assert q[tip + rot] == pytest.approx(sign * psi, rel=1e-10)
+        # the other plane stays at rest
+        other = 1 - direction
+        assert abs(q[tip + other]) <= 1e-12 * w
