@@ -50,14 +50,20 @@ N_MODES = 6
 SEED_TOML = os.path.join(HERE, "seed_linear.toml")
 
 
-def timeit(fn, repeats: int) -> tuple[float, list[float]]:
+def timeit(fn, repeats: int) -> tuple[float, list[float], float]:
+    """(median wall [s], all walls, median process CPU time [s]) after one warm-up call.
+
+    CPU time (all threads of this process) is reported too: on a shared machine it is less
+    sensitive than wall time to other processes' load.
+    """
     fn()  # warm-up (imports, numba/JIT, allocator)
-    ts = []
+    ts, cs = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         fn()
         ts.append(time.perf_counter() - t0)
-    return statistics.median(ts), ts
+        cs.append(time.process_time() - c0)
+    return statistics.median(ts), ts, statistics.median(cs)
 
 
 # --------------------------------------------------------------------------- in-process
@@ -66,16 +72,18 @@ def bench_campbell(repeats_td: int, repeats_ross: int) -> dict:
 
     model = peer_models.turbodyn_seed()
     rotor = peer_models.ross_seed()
-    td, td_all = timeit(lambda: campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES), repeats_td)
-    rs, rs_all = timeit(lambda: rotor.run_campbell(CAMPBELL_SPEEDS, frequencies=N_MODES),
-                        repeats_ross)
+    td, td_all, td_cpu = timeit(lambda: campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES),
+                                repeats_td)
+    rs, rs_all, rs_cpu = timeit(lambda: rotor.run_campbell(CAMPBELL_SPEEDS, frequencies=N_MODES),
+                                repeats_ross)
     # sanity: both track the same lowest frequencies at 0 rpm
     ds = campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES)
     cr = rotor.run_campbell(CAMPBELL_SPEEDS[:2], frequencies=N_MODES)
     f_td = np.sort(ds["eigenvalue_imag_rad_s"].values[0])
     f_rs = np.sort(np.asarray(cr.wd)[0])
     return {"turbodyn_s": td, "ross_s": rs, "turbodyn_all_s": td_all, "ross_all_s": rs_all,
-            "speedup": rs / td, "n_speeds": CAMPBELL_SPEEDS.size,
+            "speedup": rs / td, "turbodyn_cpu_s": td_cpu, "ross_cpu_s": rs_cpu,
+            "speedup_cpu": rs_cpu / td_cpu, "n_speeds": CAMPBELL_SPEEDS.size,
             "lowest_wd_0rpm_turbodyn": f_td.tolist(), "lowest_wd_0rpm_ross": f_rs.tolist()}
 
 
@@ -94,10 +102,11 @@ def bench_unbalance(repeats_td: int, repeats_ross: int) -> dict:
         rotor._run_freq_response.cache_clear()
         return rotor.run_unbalance_response(nodes, mags, [0.0, 0.0], UNBALANCE_SPEEDS)
 
-    td, td_all = timeit(lambda: unbalance_response(model, UNBALANCE_SPEEDS), repeats_td)
-    rs, rs_all = timeit(ross_run, repeats_ross)
+    td, td_all, td_cpu = timeit(lambda: unbalance_response(model, UNBALANCE_SPEEDS), repeats_td)
+    rs, rs_all, rs_cpu = timeit(ross_run, repeats_ross)
     return {"turbodyn_s": td, "ross_s": rs, "turbodyn_all_s": td_all, "ross_all_s": rs_all,
-            "speedup": rs / td, "n_speeds": UNBALANCE_SPEEDS.size}
+            "speedup": rs / td, "turbodyn_cpu_s": td_cpu, "ross_cpu_s": rs_cpu,
+            "speedup_cpu": rs_cpu / td_cpu, "n_speeds": UNBALANCE_SPEEDS.size}
 
 
 # --------------------------------------------------------------------------- subprocesses
@@ -191,19 +200,23 @@ def machine() -> dict:
     except OSError:
         pass
     return {"nproc": os.cpu_count(), "affinity": len(os.sched_getaffinity(0)), "cpu": cpu,
-            "platform": platform.platform()}
+            "platform": platform.platform(), "loadavg_start": os.getloadavg()}
 
 
 def markdown(res: dict) -> str:
     L = ["| benchmark | ROSS [s] | turbodyn [s] | speedup | goal |", "|---|---|---|---|---|"]
     c = res.get("campbell")
     if c:
-        L.append(f"| Campbell, {c['n_speeds']} speeds 0..200k rpm, {N_MODES} modes | "
-                 f"{c['ross_s']:.3f} | {c['turbodyn_s']:.4f} | {c['speedup']:.0f}x | >= 50x |")
+        L.append(f"| Campbell, {c['n_speeds']} speeds 0..200k rpm, {N_MODES} modes: wall | "
+                 f"{c['ross_s']:.2f} | {c['turbodyn_s']:.3f} | {c['speedup']:.0f}x | >= 50x |")
+        L.append(f"| Campbell: process CPU time | {c['ross_cpu_s']:.2f} | {c['turbodyn_cpu_s']:.3f} "
+                 f"| {c['speedup_cpu']:.0f}x | |")
     u = res.get("unbalance")
     if u and "error" not in u:
-        L.append(f"| unbalance response, {u['n_speeds']} speeds 0..200k rpm | {u['ross_s']:.3f} "
-                 f"| {u['turbodyn_s']:.4f} | {u['speedup']:.0f}x | >= 50x |")
+        L.append(f"| unbalance response, {u['n_speeds']} speeds 0..200k rpm: wall | "
+                 f"{u['ross_s']:.2f} | {u['turbodyn_s']:.3f} | {u['speedup']:.0f}x | >= 50x |")
+        L.append(f"| unbalance: process CPU time | {u['ross_cpu_s']:.2f} | {u['turbodyn_cpu_s']:.3f} "
+                 f"| {u['speedup_cpu']:.0f}x | |")
     elif u:
         L.append(f"| unbalance response | - | - | - | {u['error']} |")
     s = res.get("startup", {})
@@ -219,6 +232,11 @@ def markdown(res: dict) -> str:
         L.append(f"| first analysis: import + model + modes() (inside / whole process) | "
                  f"{fr['inner_s']:.2f} / {fr['wall_s']:.2f} | {ft['inner_s']:.3f} / "
                  f"{ft['wall_s']:.3f} | {fr['wall_s'] / ft['wall_s']:.0f}x | < 1.5 s |")
+    for key, label in (("import turbodyn (.venv)", "`import turbodyn`, main .venv"),
+                       ("first analysis turbodyn (.venv)", "first analysis, main .venv")):
+        if key in s:
+            L.append(f"| {label} (inside / whole process) | - | {s[key]['inner_s']:.3f} / "
+                     f"{s[key]['wall_s']:.3f} | - | |")
     return "\n".join(L)
 
 
@@ -239,6 +257,7 @@ def main(argv=None) -> int:
         res["unbalance"] = bench_unbalance(rep_td, rep_rs)
     if "startup" in only:
         res["startup"] = bench_startup(3)
+    res["machine"]["loadavg_end"] = os.getloadavg()
     if a.json:
         with open(a.json, "w") as f:
             json.dump(res, f, indent=1, default=float)

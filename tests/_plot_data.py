@@ -116,7 +116,8 @@ def unbalance_dataset(n_speed: int = 200, n_node: int = 3) -> xr.Dataset:
     w = rpm / RPM
     amp = np.zeros((n_speed, n_node, 2))
     ph = np.zeros((n_speed, n_node, 2))
-    for d, (w1, w2) in enumerate(((2 * np.pi * 60, 2 * np.pi * 150), (2 * np.pi * 70, 2 * np.pi * 160))):
+    pairs = ((2 * np.pi * 60, 2 * np.pi * 150), (2 * np.pi * 70, 2 * np.pi * 160))
+    for d, (w1, w2) in enumerate(pairs):
         for j in range(n_node):
             h = 0.0j
             for wn, zeta, phi in ((w1, 0.05, 1.0), (w2, 0.04, np.cos(np.pi * j / (n_node - 1)))):

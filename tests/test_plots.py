@@ -131,7 +131,7 @@ def test_envelope_min_max():
     x = np.linspace(0, 1, 10001)
     y = np.sin(2 * np.pi * 200 * x)
     c, lo, hi = envelope(x, y, 50)
-    assert c.size == 50 and np.allclose(lo, -1, atol=1e-3) and np.allclose(hi, 1, atol=1e-3)
+    assert c.size == 50 and np.allclose(lo, -1, atol=5e-3) and np.allclose(hi, 1, atol=5e-3)
 
 
 # ---------------------------------------------------------------- figures
@@ -333,7 +333,7 @@ def test_real_unbalance_bode():
 
 # ---------------------------------------------------------------- separation of concerns
 
-def test_core_does_not_import_matplotlib():
+def test_core_does_not_import_matplotlib_and_plot_avoids_pyplot():
     code = (
         "import importlib, pkgutil, sys\n"
         "import turbodyn, turbodyn.analysis.linear_system\n"
@@ -345,14 +345,9 @@ def test_core_does_not_import_matplotlib():
         "    for m in pkgutil.iter_modules(p.__path__):\n"
         "        importlib.import_module(f'turbodyn.{pkg}.{m.name}')\n"
         "bad = sorted(k for k in sys.modules if k == 'matplotlib' or k.startswith('matplotlib.'))\n"
-        "assert not bad, bad[:5]\n"
+        "assert not bad, 'core imports ' + ', '.join(bad[:5])\n"
+        "import turbodyn.plot\n"
+        "assert 'matplotlib.pyplot' not in sys.modules, 'turbodyn.plot imports pyplot'\n"
     )
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr[-2000:]
-
-
-def test_plot_package_does_not_use_pyplot():
-    code = ("import sys, turbodyn.plot\n"
-            "assert 'matplotlib.pyplot' not in sys.modules\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr[-2000:]

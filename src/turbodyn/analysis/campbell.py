@@ -7,8 +7,9 @@ Method
    eigenproblems are solved in one batched `numpy.linalg.eig` call.
 2. Tracking: at each speed the lowest ``2 n_modes + 2`` oscillating modes are candidates. The
    ``n_modes`` branches start as the lowest modes at the first speed and are continued from speed
-   to speed by shape: the modal assurance criterion
-   MAC(a, b) = |a^H b|^2 / (|a|^2 |b|^2) of the complex node (and ring) translations between the
+   to speed by shape: the mass-weighted modal assurance criterion
+   MAC(a, b) = |a^H M b|^2 / ((a^H M a)(b^H M b)) of the complex displacement shapes (all DOFs:
+   translations, rotations and rings, made commensurate by the mass matrix) between the
    branch's shape at the previous speed and every candidate, assigned one-to-one with the
    Hungarian method (`scipy.optimize.linear_sum_assignment`, cost 1 - MAC plus a small
    frequency-difference tie-breaker). Crossing modes therefore keep their identity, and forward
@@ -17,9 +18,11 @@ Method
    grid, located by linear interpolation and refined (`refine=True`) with Brent's method: at each
    trial speed the system is rebuilt and the branch's eigenpair is continued from the nearer grid
    speed by Newton's method on (A - lambda I) x = 0 (no full eigen decomposition, no mode swap).
-4. Instability onset: the lowest speed at which the largest real part of ALL eigenvalues (not only
-   the tracked ones; real ones included) becomes positive, bracketed on the grid and located by
-   Brent's method (bisection safeguarded), recomputing the eigenvalues at every trial speed.
+4. Instability onset: the lowest grid speed at which any eigenvalue (ALL of them, not only the
+   tracked ones; real ones included) has Re > STABILITY_RTOL |lambda| brackets the onset; the
+   eigenvalue that is unstable there is followed back by Newton continuation (the system rebuilt
+   at every trial speed) and the speed where its real part crosses zero is located by Brent's
+   method (bisection safeguarded).
 """
 from __future__ import annotations
 
@@ -27,6 +30,7 @@ import logging
 
 import numpy as np
 import xarray as xr
+from scipy.linalg import matrix_balance
 from scipy.optimize import brentq, linear_sum_assignment
 
 from ..errors import AnalysisInputError
@@ -54,10 +58,12 @@ def check_harmonics(harmonics) -> tuple[float, ...]:
     return h
 
 
-def _unit(shapes: np.ndarray) -> np.ndarray:
-    """Columns (axis -2 = DOFs) scaled to unit 2-norm; zero columns stay zero."""
-    nrm = np.linalg.norm(shapes, axis=-2, keepdims=True)
-    return shapes / np.where(nrm > 0, nrm, 1.0)
+def _mass_unit(shapes: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Shapes (axis -2 = DOFs) scaled to unit mass norm, and M times them."""
+    ms = M @ shapes
+    nrm = np.sqrt(np.maximum(np.real(np.sum(np.conj(shapes) * ms, axis=-2, keepdims=True)), 0.0))
+    nrm = np.where(nrm > 0, nrm, 1.0)
+    return shapes / nrm, ms / nrm
 
 
 class _Solver:
@@ -86,33 +92,40 @@ class _Solver:
         return newton_eigenpair(self.state_matrix(speed), lam0, np.concatenate([v0, lam0 * v0]))
 
 
-def newton_eigenpair(A: np.ndarray, lam: complex, x: np.ndarray, *, max_iter: int = 20,
-                     rtol: float = 1e-13) -> tuple[complex, np.ndarray]:
+def newton_eigenpair(A: np.ndarray, lam: complex, x: np.ndarray, *, max_iter: int = 30
+                     ) -> tuple[complex, np.ndarray]:
     """Newton's method on (A - lam I) x = 0, c^H x = 1 (c the start vector).
 
     Converges quadratically to the eigenpair nearest the start; used to follow one branch to a
-    nearby speed without a full eigen decomposition. Raises `_LostBranch` if it does not converge.
+    nearby speed without a full eigen decomposition. A is balanced first (as LAPACK does) so that
+    graded matrices (stiff shafts) keep full accuracy. Converged when the eigenvalue update is
+    below 1e-14 |lam|, or has stagnated at rounding level (below 1e-9 |lam| and no longer
+    halving). Raises `_LostBranch` otherwise.
     """
     n = A.shape[0]
-    x = np.asarray(x, dtype=complex)
-    x = x / np.vdot(x, x) ** 0.5
-    c = x.copy()
+    Ab, (sc, perm) = matrix_balance(A, permute=False, separate=True)
+    xb = np.asarray(x, dtype=complex) / sc  # x = D xb with A_b = D^-1 A D
+    xb = xb / np.linalg.norm(xb)
+    c = xb.copy()
     J = np.zeros((n + 1, n + 1), dtype=complex)
-    J[:n, :n] = A
+    J[:n, :n] = Ab
     J[n, :n] = np.conj(c)
     diag = np.arange(n)
-    Adiag = np.diag(A).astype(complex)
+    adiag = np.diag(Ab).astype(complex)
+    r = np.empty(n + 1, dtype=complex)
+    prev = np.inf
     for _ in range(max_iter):
-        J[diag, diag] = Adiag - lam
-        J[:n, n] = -x
-        r = np.empty(n + 1, dtype=complex)
-        r[:n] = A @ x - lam * x
-        r[n] = np.vdot(c, x) - 1.0
+        J[diag, diag] = adiag - lam
+        J[:n, n] = -xb
+        r[:n] = Ab @ xb - lam * xb
+        r[n] = np.vdot(c, xb) - 1.0
         d = np.linalg.solve(J, -r)
-        x = x + d[:n]
+        xb = xb + d[:n]
         lam = lam + d[n]
-        if abs(d[n]) <= rtol * abs(lam) and np.linalg.norm(d[:n]) <= 1e-10:
-            return complex(lam), x
+        step = abs(d[n])
+        if step <= 1e-14 * abs(lam) or (step <= 1e-9 * abs(lam) and step > 0.5 * prev):
+            return complex(lam), sc * xb
+        prev = step
     raise _LostBranch
 
 
@@ -120,8 +133,11 @@ class _LostBranch(Exception):
     pass
 
 
-def _track(lam_c: np.ndarray, sh_c: np.ndarray, valid: np.ndarray, m: int):
-    """Assign candidates to m branches speed by speed. Returns (perm (S, m), mac (S, m))."""
+def _track(lam_c: np.ndarray, sh_c: np.ndarray, msh_c: np.ndarray, valid: np.ndarray, m: int):
+    """Assign candidates to m branches speed by speed. Returns (perm (S, m), mac (S, m)).
+
+    sh_c: mass-normalised candidate shapes (S, n, nc); msh_c: M times them.
+    """
     S = sh_c.shape[0]
     perm = np.zeros((S, m), dtype=int)
     macs = np.ones((S, m))
@@ -129,7 +145,7 @@ def _track(lam_c: np.ndarray, sh_c: np.ndarray, valid: np.ndarray, m: int):
     if S == 1:
         return perm, macs
     # MAC and frequency tie-breaker between every candidate at speed i-1 and at speed i, batched
-    mac_x = np.abs(np.einsum("sti,stj->sij", np.conj(sh_c[:-1]), sh_c[1:])) ** 2
+    mac_x = np.abs(np.einsum("sti,stj->sij", np.conj(sh_c[:-1]), msh_c[1:])) ** 2
     f = np.where(valid, lam_c.imag, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
         df = np.abs(f[1:, None, :] - f[:-1, :, None]) / (np.abs(f[1:, None, :])
@@ -147,7 +163,7 @@ def _track(lam_c: np.ndarray, sh_c: np.ndarray, valid: np.ndarray, m: int):
             k = np.nonzero(stale)[0]
             ref = sh_c[last[k], :, perm[last[k], k]]
             mac = mac.copy()
-            mac[k] = np.abs(np.conj(ref) @ sh_c[i]) ** 2
+            mac[k] = np.abs(np.conj(ref) @ msh_c[i]) ** 2
             cost = cost.copy()
             cost[k] = np.where(valid[i], 1.0 - mac[k], 10.0)
         rows, cols = linear_sum_assignment(cost)
@@ -210,12 +226,12 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
         raise AnalysisInputError(f"model {model.name!r}: no oscillating modes at the first speed")
     nc = min(n, 2 * m + 2)
     lam_c, vec_c, valid = select_modes(lam_all, vec_all, nc)
-    sh_c = _unit(vec_c[:, trans, :])
-    perm, macs = _track(lam_c, sh_c, valid, m)
+    sh_c, msh_c = _mass_unit(vec_c, sysm.M)
+    perm, macs = _track(lam_c, sh_c, msh_c, valid, m)
     lam = np.take_along_axis(lam_c, perm, axis=1)
     ok = np.take_along_axis(valid, perm, axis=1)
     lam = np.where(ok, lam, np.nan + 0j)
-    sh = np.take_along_axis(sh_c, perm[:, None, :], axis=2)  # (S, T, m)
+    sh = np.take_along_axis(vec_c[:, trans, :], perm[:, None, :], axis=2)  # (S, T, m)
     xy = np.moveaxis(sh.reshape(speeds.size, -1, 2, m), -1, 1)  # (S, m, nodes+rings, 2)
     sense = mode_whirl_sense(xy[..., 0], xy[..., 1])
     sense = np.where(ok, sense, 0)
@@ -262,7 +278,7 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
         },
         attrs=_base_attrs(model, "campbell") | {
             "n_modes": m, "harmonics": np.asarray(harmonics), "refine": int(refine),
-            "tracking": "MAC of node and ring translations, Hungarian assignment",
+            "tracking": "mass-weighted MAC of the displacement shapes, Hungarian assignment",
         } | onset,
     )
     return ds
@@ -314,6 +330,41 @@ def _refine_critical(solver, a, b, h, pair_a, pair_b, guess):
         return float(guess)
 
 
+def _bisect_onset(solver: _Solver, a: float, b: float) -> tuple[float, complex]:
+    """Speed in [a, b] where the eigenvalue that is unstable at b crosses Re = 0.
+
+    That eigenvalue is followed from b towards a by Newton continuation (marching in small
+    steps), so modes that are marginal everywhere (undamped, Re at rounding level) cannot
+    create spurious roots; its real part is then zeroed by Brent's method. Falls back to the
+    tolerance criterion on all eigenvalues if the continuation fails.
+    """
+    A = solver.state_matrix(b)
+    lam, vec = np.linalg.eig(A)
+    j = int(np.argmax(lam.real - STABILITY_RTOL * np.abs(lam)))
+    known = [(b, complex(lam[j]), vec[:, j])]
+    try:
+        for x in np.linspace(b, a, 9)[1:]:  # march to a in 8 steps
+            lam_x, v_x = newton_eigenpair(solver.state_matrix(x), known[-1][1], known[-1][2])
+            known.append((float(x), lam_x, v_x))
+
+        def f(x):
+            _, l0, v0 = min(known, key=lambda t: abs(t[0] - x))
+            lx, vx = newton_eigenpair(solver.state_matrix(x), l0, v0)
+            known.append((float(x), lx, vx))
+            return lx.real
+
+        if not known[-1][1].real < 0 < known[0][1].real:
+            raise _LostBranch
+        s = float(brentq(f, a, b, xtol=1e-10 * max(b, 1.0), rtol=1e-13, maxiter=100))
+        return s, min(known, key=lambda t: abs(t[0] - s))[1]
+    except (_LostBranch, np.linalg.LinAlgError):
+        log.debug("onset continuation failed in [%g, %g] rad/s: bisecting all eigenvalues", a, b)
+        s = float(brentq(lambda x: float(_max_real(solver.eigvals(x))), a, b,
+                         xtol=1e-10 * max(b, 1.0), rtol=1e-13, maxiter=100))
+        lam_s = solver.eigvals(s)
+        return s, complex(lam_s[int(np.argmax(lam_s.real - STABILITY_RTOL * np.abs(lam_s)))])
+
+
 def _instability_onset(speeds, lam_all, lam_tracked, solver) -> dict:
     """Lowest speed where the largest real part of all eigenvalues crosses zero."""
     mr = _max_real(lam_all)
@@ -330,18 +381,18 @@ def _instability_onset(speeds, lam_all, lam_tracked, solver) -> dict:
                 "this speed")
     else:
         a, b = float(speeds[i0 - 1]), float(speeds[i0])
-        s = float(brentq(lambda x: _max_real(solver.eigvals(x)), a, b,
-                         xtol=1e-9 * max(b, 1.0), rtol=1e-12, maxiter=100))
+        s, crit = _bisect_onset(solver, a, b)
         note = "onset located by Brent's method between two sweep speeds"
-    lam_s = solver.eigvals(s) if i0 > 0 else lam_all[0]
-    j = int(np.argmax(lam_s.real - STABILITY_RTOL * np.abs(lam_s)))
-    freq = abs(lam_s[j].imag) / (2 * np.pi)
-    # which tracked branch: the one whose eigenvalue at the first unstable grid speed is nearest
-    lt = lam_tracked[i0]
-    lam_i0 = lam_all[i0][np.argmax(lam_all[i0].real - STABILITY_RTOL * np.abs(lam_all[i0]))]
-    d = np.abs(lt - (lam_i0.real + 1j * abs(lam_i0.imag)))
-    mode = int(np.nanargmin(d)) + 1 if np.any(np.isfinite(d)) and np.nanmin(d) <= 1e-6 * (
-        abs(lam_i0) + 1.0) else -1
+    if i0 == 0:
+        lam0 = lam_all[0][lam_all[0].imag >= 0]
+        crit = lam0[int(np.argmax(lam0.real - STABILITY_RTOL * np.abs(lam0)))]
+    crit = complex(crit.real, abs(crit.imag))
+    freq = crit.imag / (2 * np.pi)
+    # which tracked branch: the one nearest the critical eigenvalue at the nearest grid speed
+    ig = int(np.argmin(np.abs(speeds - s)))
+    d = np.abs(lam_tracked[ig] - crit)
+    mode = (int(np.nanargmin(d)) + 1 if np.any(np.isfinite(d))
+            and np.nanmin(d) <= 0.05 * abs(crit) else -1)
     res.update({"instability_onset_rpm": s * RPM_PER_RAD_S, "instability_onset_rad_s": s,
                 "instability_onset_frequency_hz": freq, "instability_onset_mode": mode,
                 "instability_note": note})

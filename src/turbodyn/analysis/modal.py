@@ -95,21 +95,48 @@ class StackedSystems:
     speeds_rad_s: np.ndarray
 
 
-def film_coefficients(model: Model, speeds: np.ndarray) -> list[Mapping[str, BearingCoefficients]]:
-    """Film bearing coefficients at every speed (one mapping name -> coefficients per speed).
+FilmArrays = Mapping[str, Mapping[str, tuple[np.ndarray, np.ndarray]]]
+"""name -> film ('inner' | 'outer') -> (K, C), each of shape (S, 2, 2)."""
 
-    Uses `turbodyn.bearings.linearize.bearing_coefficients_sweep` when available (equilibria
-    continued from speed to speed), else `bearing_coefficients` speed by speed.
+
+def film_coefficients(model: Model, speeds: np.ndarray) -> FilmArrays:
+    """Film bearing coefficients at every speed, as arrays over the speeds.
+
+    Uses `turbodyn.bearings.linearize.bearing_coefficients_sweep` when available (one compiled
+    pass, each equilibrium continued from the previous speed), else `bearing_coefficients`
+    speed by speed. An EquilibriumError (no equilibrium at some speed) propagates.
     """
     from ..bearings import linearize  # film physics, imported only when needed
 
-    speeds = np.asarray(speeds, dtype=float)
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if hasattr(linearize, "bearing_coefficients_sweep"):
-        out = linearize.bearing_coefficients_sweep(model, speeds)
-        if isinstance(out, Mapping):  # name -> per-speed sequence
-            out = [{k: v[i] for k, v in out.items()} for i in range(speeds.size)]
-        return list(out)
-    return [linearize.bearing_coefficients(model, float(s)) for s in speeds]
+        sweep = linearize.bearing_coefficients_sweep(model, speeds)
+        out = {}
+        for b, name in enumerate(sweep.names):
+            bearing = model.bearing(name)
+            if isinstance(bearing, LinearBearing):
+                continue
+            films = ("inner", "outer") if isinstance(bearing, FloatingRingBearing) else ("inner",)
+            out[name] = {f: (sweep.stiffness_n_m[:, b, i], sweep.damping_n_s_m[:, b, i])
+                         for i, f in enumerate(films)}
+        return out
+    return per_speed_to_arrays(model, [linearize.bearing_coefficients(model, float(s))
+                                       for s in speeds])
+
+
+def per_speed_to_arrays(model: Model, coefs: Sequence[Mapping[str, BearingCoefficients]]
+                        ) -> FilmArrays:
+    """A sequence (one per speed) of name -> BearingCoefficients, stacked into FilmArrays."""
+    out = {}
+    for b in model.bearings:
+        if isinstance(b, LinearBearing):
+            continue
+        films = ("inner", "outer") if isinstance(b, FloatingRingBearing) else ("inner",)
+        out[b.name] = {f: (
+            np.stack([np.asarray(getattr(c[b.name], f).stiffness_n_m, dtype=float) for c in coefs]),
+            np.stack([np.asarray(getattr(c[b.name], f).damping_n_s_m, dtype=float) for c in coefs]))
+            for f in films}
+    return out
 
 
 def _tabulated(b: LinearBearing, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -127,16 +154,9 @@ def _tabulated(b: LinearBearing, speeds: np.ndarray) -> tuple[np.ndarray, np.nda
     return k.reshape(S, 2, 2), c.reshape(S, 2, 2)
 
 
-def _stack_film(coefs: Sequence[Mapping[str, BearingCoefficients]], name: str, film: str,
-                ) -> tuple[np.ndarray, np.ndarray]:
-    k = np.stack([np.asarray(getattr(c[name], film).stiffness_n_m, dtype=float) for c in coefs])
-    d = np.stack([np.asarray(getattr(c[name], film).damping_n_s_m, dtype=float) for c in coefs])
-    return k, d
-
-
 def linear_systems(model: Model, speeds_rad_s, *, rotor: RotorMatrices | None = None,
-                   coefficients: Sequence[Mapping[str, BearingCoefficients]] | None = None,
-                   ) -> StackedSystems:
+                   coefficients: FilmArrays | Sequence[Mapping[str, BearingCoefficients]]
+                   | None = None) -> StackedSystems:
     """M, C(Omega), K(Omega) at many speeds, vectorised over the speeds.
 
     Same assembly as `turbodyn.analysis.linear_system.linear_system` (tested equal), but the
@@ -148,9 +168,10 @@ def linear_systems(model: Model, speeds_rad_s, *, rotor: RotorMatrices | None = 
     speeds_rad_s : array_like, shape (S,)
     rotor : RotorMatrices, optional
         From `assemble_rotor(model)`; assembled here when not given.
-    coefficients : sequence of mappings, optional
-        Film bearing coefficients per speed (name -> BearingCoefficients); computed with
-        `film_coefficients` when the model has film bearings and none are given.
+    coefficients : FilmArrays or sequence of mappings, optional
+        Film bearing coefficients: arrays over the speeds (as `film_coefficients` returns), or
+        one mapping name -> BearingCoefficients per speed; computed with `film_coefficients`
+        when the model has film bearings and none are given.
     """
     speeds = np.atleast_1d(np.asarray(speeds_rad_s, dtype=float))
     rotor = rotor if rotor is not None else assemble_rotor(model)
@@ -162,8 +183,11 @@ def linear_systems(model: Model, speeds_rad_s, *, rotor: RotorMatrices | None = 
     C = np.zeros((S, n, n))
     K[:, :nr, :nr] = rotor.K
     C[:, :nr, :nr] = speeds[:, None, None] * rotor.G
-    if coefficients is None and needs_film_coefficients(model):
-        coefficients = film_coefficients(model, speeds)
+    if needs_film_coefficients(model):
+        if coefficients is None:
+            coefficients = film_coefficients(model, speeds)
+        elif not isinstance(coefficients, Mapping):
+            coefficients = per_speed_to_arrays(model, coefficients)
     for b in model.bearings:
         j = slice(DOFS_PER_NODE * (b.node - 1), DOFS_PER_NODE * (b.node - 1) + 2)
         if isinstance(b, LinearBearing):
@@ -171,15 +195,15 @@ def linear_systems(model: Model, speeds_rad_s, *, rotor: RotorMatrices | None = 
             K[:, j, j] += kb
             C[:, j, j] += cb
         elif isinstance(b, PlainJournalBearing):
-            kb, cb = _stack_film(coefficients, b.name, "inner")
+            kb, cb = coefficients[b.name]["inner"]
             K[:, j, j] += kb
             C[:, j, j] += cb
         elif isinstance(b, FloatingRingBearing):
             r0 = dofs.ring_dof(b.name, "x")
             r = slice(r0, r0 + 2)
             M[r, r] += b.ring_mass_kg * np.eye(2)
-            ki, ci = _stack_film(coefficients, b.name, "inner")
-            ko, co = _stack_film(coefficients, b.name, "outer")
+            ki, ci = coefficients[b.name]["inner"]
+            ko, co = coefficients[b.name]["outer"]
             for mat, fi, fo in ((K, ki, ko), (C, ci, co)):
                 mat[:, j, j] += fi
                 mat[:, j, r] -= fi

@@ -198,7 +198,9 @@ def film_jacobian(x, y, vx, vy, omega_inner, omega_outer, radius, length, cleara
     """
     e, c0, s0, eps, k = _frame(x, y, clearance)
     if not eps < 1.0:
-        out[:, :] = np.nan
+        for i in range(4):
+            for j in range(7):
+                out[i, j] = np.nan
         return False
     C = clearance
     vr = c0 * vx + s0 * vy
@@ -425,8 +427,10 @@ def equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, k
     """
     nm = Kc.shape[0]
     n = u.shape[0]
-    r[:] = 0.0
-    J[:, :] = 0.0
+    for i in range(n):
+        r[i] = 0.0
+        for j in range(n):
+            J[i, j] = 0.0
     for i in range(nm):
         s = -fc[i]
         for j in range(nm):
@@ -603,9 +607,11 @@ def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, kl
             step *= 0.5
             continue
         first = False
-        u[:] = ut
-        r[:] = rt
-        J[:, :] = Jt
+        for i in range(n):
+            u[i] = ut[i]
+            r[i] = rt[i]
+            for j in range(n):
+                J[i, j] = Jt[i, j]
         f0 = _merit(r, row_scale)
         res = _scaled_norm(r, row_scale)
         if res <= tol:
@@ -728,7 +734,10 @@ def film_states(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, out):
 
     ``out`` has shape (nb, 2, 8); the outer film of a single-film bearing is NaN.
     """
-    out[:, :, :] = np.nan
+    for b in range(out.shape[0]):
+        for f in range(out.shape[1]):
+            for j in range(out.shape[2]):
+                out[b, f, j] = np.nan
     for b in range(btype.shape[0]):
         bt = btype[b]
         if bt == B_LINEAR:
@@ -763,8 +772,12 @@ def film_coefficients(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, K, C
     bearing has no such film.
     """
     work = np.empty((4, 7))
-    K[:, :, :, :] = 0.0
-    Cd[:, :, :, :] = 0.0
+    for b in range(K.shape[0]):
+        for f in range(2):
+            for i in range(2):
+                for j in range(2):
+                    K[b, f, i, j] = 0.0
+                    Cd[b, f, i, j] = 0.0
     ok_all = True
     for b in range(btype.shape[0]):
         bt = btype[b]
@@ -810,7 +823,8 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
     have_prev = u_start.shape[0] == n
     prev = np.zeros(n)
     if have_prev:
-        prev[:] = u_start
+        for j in range(n):
+            prev[j] = u_start[j]
     for i in range(ns):
         om = omegas[i]
         _scales(om, fc, btype, jidx, ridx, sidx, films, ring_mass, g, col_len, row_scale,
@@ -820,7 +834,8 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
         resid[i] = np.inf
         fail_bf[i, 0] = -1
         fail_bf[i, 1] = -1
-        U[i, :] = np.nan
+        for j in range(n):
+            U[i, j] = np.nan
         total_it = 0
         for attempt in range(2):
             if attempt == 0:
@@ -843,11 +858,13 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
             status[i] = st
             iters[i] = total_it
             resid[i] = res
-            U[i, :] = u
+            for j in range(n):
+                U[i, j] = u[j]
             if st == ST_OK:
                 break
         if status[i] == ST_OK:
-            prev[:] = U[i]
+            for j in range(n):
+                prev[j] = U[i, j]
             have_prev = True
         film_states(U[i], btype, jidx, ridx, sidx, films, om, arc, rmode, states[i])
         film_coefficients(U[i], btype, jidx, ridx, sidx, films, om, arc, rmode, K[i], Cd[i])

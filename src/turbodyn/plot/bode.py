@@ -71,7 +71,7 @@ def plot_bode(ds, nodes=None, *, directions: Sequence[str] = ("x", "y"),
               speed_unit: str = "auto", amplitude_unit: str = "um", unwrap: bool = False,
               critical_speeds_rpm=None, decades: float | None = 4.0,
               title: str | None = None,
-              figsize: tuple[float, float] = (8.0, 6.2)) -> Figure:
+              figsize: tuple[float, float] = (7.5, 6.8)) -> Figure:
     """Magnitude (log scale) and phase of the unbalance response per node and direction.
 
     Colour per node; x solid, y dashed. `unwrap=True` unwraps the phase along speed instead of
@@ -119,7 +119,7 @@ def plot_bode(ds, nodes=None, *, directions: Sequence[str] = ("x", "y"),
     if critical_speeds_rpm is not None and np.size(critical_speeds_rpm):
         handles.append(Line2D([], [], color=HARMONIC_COLOR, lw=0.9, ls=":",
                               label="critical speed"))
-    fig.legend(handles=handles, loc="outside right upper")
+    fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 4))
     fig.suptitle(title if title is not None else _title(ds, "Unbalance response"))
     return fig
 
@@ -128,7 +128,7 @@ def plot_bode(ds, nodes=None, *, directions: Sequence[str] = ("x", "y"),
 def plot_response_amplitude(ds, nodes=None, *, speed_unit: str = "auto", unit: str = "um",
                             log: bool = True, critical_speeds_rpm=None,
                             title: str | None = None,
-                            figsize: tuple[float, float] = (8.0, 4.2)) -> Figure:
+                            figsize: tuple[float, float] = (7.5, 4.6)) -> Figure:
     """Orbit semi-major axis of the unbalance response against speed, one line per node."""
     rpm = speed_rpm_of(ds)
     div, xlabel = speed_scale(np.nanmax(rpm), speed_unit)
@@ -149,6 +149,6 @@ def plot_response_amplitude(ds, nodes=None, *, speed_unit: str = "auto", unit: s
     ax.set_xlim(np.nanmin(xs), np.nanmax(xs))
     ax.set_xlabel(xlabel)
     ax.set_ylabel(f"Orbit semi-major axis [{lunit}]")
-    fig.legend(loc="outside right upper")
+    fig.legend(loc="outside lower center", ncols=min(len(sel), 4))
     fig.suptitle(title if title is not None else _title(ds, "Unbalance response amplitude"))
     return fig

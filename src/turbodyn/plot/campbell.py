@@ -15,8 +15,9 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ._style import (CRITICAL_STYLE, HARMONIC_COLOR, ONSET_COLOR, UNSTABLE_FILL, UNSTABLE_STYLE, fmt_speed,
-                     new_figure, speed_rpm_of, speed_scale, styled, whirl_color, whirl_handles)
+from ._style import (CRITICAL_STYLE, HARMONIC_COLOR, ONSET_COLOR, UNSTABLE_FILL, UNSTABLE_STYLE,
+                     fmt_speed, new_figure, speed_rpm_of, speed_scale, styled, whirl_color,
+                     whirl_handles)
 
 
 def whirl_segments(x: np.ndarray, y: np.ndarray, whirl: np.ndarray) -> tuple[list, list]:

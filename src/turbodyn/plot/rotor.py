@@ -156,7 +156,7 @@ def plot_rotor(model: Model, *, length_unit: str = "auto", show_nodes: bool = Tr
             blabel = f"{b.name}\n(plain journal)"
             ylab = -rh - th
         else:  # linear bearing: spring to ground
-            k, _ = b.coefficients(0.0) if isinstance(b, LinearBearing) else (None, None)
+            k, cb = b.coefficients(0.0) if isinstance(b, LinearBearing) else (None, None)
             length = max(2.0 * rs, 0.5 * max(ymax, r_shaft * 3))
             width = max(0.02 * L, 0.6 * rs)
             _spring(ax, zb / u, -rs / u, length / u, width / u, SPRING_COLOR)
@@ -171,6 +171,11 @@ def plot_rotor(model: Model, *, length_unit: str = "auto", show_nodes: bool = Tr
                 blabel = f"{b.name}\nk = {kyy / 1e6:.3g} MN/m"
             else:
                 blabel = f"{b.name}\nkxx = {kxx / 1e6:.3g} MN/m\nkyy = {kyy / 1e6:.3g} MN/m"
+            cyy = float(np.asarray(cb)[1, 1]) if cb is not None else 0.0
+            if np.isfinite(kyy) and cyy > 0:
+                blabel += f"\nc = {cyy / 1e3:.3g} kN s/m"
+            if b.speeds_rad_s is not None:
+                blabel += "\n(at standstill)"
             ylab = -rs - length - 0.4 * width
         if annotate:
             ax.annotate(blabel, (zb / u, ylab / u), xytext=(0, -4), textcoords="offset points",

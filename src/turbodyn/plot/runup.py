@@ -134,7 +134,8 @@ def plot_runup(ds, *, bearings=None, speed_unit: str = "auto", x: str = "auto",
     names = [str(b) for b in ds["bearing"].values]
     colors = series_colors(len(names))
     fig = new_figure(*figsize)
-    rows = [("ring_speed_ratio", "Ring speed ratio [–]", r"Ring speed ratio $\Omega_\mathrm{ring}/\Omega$"),
+    rows = [("ring_speed_ratio", "Ring speed ratio [–]",
+             r"Ring speed ratio $\Omega_\mathrm{ring}/\Omega$"),
             ("inner_eccentricity_ratio", "Eccentricity ratio [–]", "Inner film (journal in ring)"),
             ("outer_eccentricity_ratio", "Eccentricity ratio [–]", "Outer film (ring in housing)")]
     rows = [r for r in rows if r[0] in ds]
@@ -208,7 +209,8 @@ def _windows(ds, speeds_rpm, revolutions: float) -> list[tuple[int, int, float]]
 
 @styled
 def plot_journal_orbits(ds, speeds_rpm: Sequence[float] | None = None, *, bearings=None,
-                        revolutions: float = 20.0, model=None, films: Sequence[str] = ("inner", "outer"),
+                        revolutions: float = 20.0, model=None,
+                        films: Sequence[str] = ("inner", "outer"),
                         unit: str = "um", title: str | None = None) -> Figure:
     """Film orbits of each bearing (rows) in windows of `revolutions` rotor turns around the
     rotor speeds `speeds_rpm` (columns; default four speeds over the run).

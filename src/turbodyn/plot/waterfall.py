@@ -22,7 +22,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-from ._style import OKABE_ITO, fmt_speed, length_scale, new_figure, speed_scale, styled
+from ._style import OKABE_ITO, length_scale, new_figure, speed_scale, styled
 
 FILM_STYLE = {
     "inner_whirl_fraction": dict(color=OKABE_ITO["sky_blue"], ls=(0, (6, 2, 1.5, 2)), lw=1.6,

@@ -10,6 +10,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.ticker import FuncFormatter
 
 from ..plot._style import (UNSTABLE_FILL, new_figure, series_colors, speed_rpm_of, speed_scale,
                            styled)
@@ -38,7 +39,8 @@ def plot_campbell_overlay(cases: Mapping[str, object], *, max_frequency_hz: floa
     div, xlabel = speed_scale(rpm_max)
     handles = []
     ld_lo, ld_hi = 0.0, 0.0
-    for (label, ds), col in zip(cases.items(), colors):
+    widths = _widths(len(cases))
+    for (label, ds), col, lw in zip(cases.items(), colors, widths):
         xs = speed_rpm_of(ds) / div
         f = ds["frequency_hz"].transpose("speed", "mode").values
         ld = ds["log_decrement"].transpose("speed", "mode").values
@@ -46,12 +48,12 @@ def plot_campbell_overlay(cases: Mapping[str, object], *, max_frequency_hz: floa
         for k in range(f.shape[1]):
             if not np.any(np.isfinite(f[:, k])) or np.nanmin(f[:, k]) > max_frequency_hz:
                 continue
-            ax.plot(xs, f[:, k], color=col, lw=1.1, alpha=0.9)
+            ax.plot(xs, f[:, k], color=col, lw=0.45 * lw, alpha=0.9)
             fu = np.where(unstable[:, k], f[:, k], np.nan)
-            ax.plot(xs, fu, color=col, lw=3.2, alpha=0.55, solid_capstyle="butt")
+            ax.plot(xs, fu, color=col, lw=1.3 * lw, alpha=0.5, solid_capstyle="butt")
         with np.errstate(invalid="ignore"):
             mind = np.nanmin(np.where(np.isfinite(ld), ld, np.nan), axis=1)
-        axl.plot(xs, mind, color=col, lw=1.6)
+        axl.plot(xs, mind, color=col, lw=0.7 * lw)
         fin = mind[np.isfinite(mind)]
         if fin.size:
             ld_lo, ld_hi = min(ld_lo, float(fin.min())), max(ld_hi, float(fin.max()))
@@ -93,7 +95,8 @@ def plot_equilibrium_overlay(cases: Mapping[str, object], *, petroff_ratio: floa
     rpm_max = max(float(np.nanmax(speed_rpm_of(ds))) for ds in cases.values())
     div, xlabel = speed_scale(rpm_max)
     bearings: list[str] = []
-    for (label, ds), col in zip(cases.items(), colors):
+    widths = _widths(len(cases))
+    for (label, ds), col, lw in zip(cases.items(), colors, widths):
         xs = speed_rpm_of(ds) / div
         names = [str(b) for b in ds["bearing"].values]
         for b in names:
@@ -104,7 +107,7 @@ def plot_equilibrium_overlay(cases: Mapping[str, object], *, petroff_ratio: floa
                 continue
             v = ds[var].transpose("speed", "bearing").values
             for j, b in enumerate(names):
-                ax.plot(xs, v[:, j], color=col, lw=1.5,
+                ax.plot(xs, v[:, j], color=col, lw=lw,
                         ls=BEARING_STYLE[bearings.index(b) % len(BEARING_STYLE)])
             ax.set_ylabel(ylabel)
     if petroff_ratio is not None:
@@ -118,7 +121,7 @@ def plot_equilibrium_overlay(cases: Mapping[str, object], *, petroff_ratio: floa
         ax.set_xlim(0, rpm_max / div)
     for ax in axes[0]:
         ax.set_ylim(0, 1)
-    handles = [Line2D([], [], color=c, lw=1.8, label=l) for l, c in zip(cases, colors)]
+    handles = [Line2D([], [], color=c, lw=w, label=l) for l, c, w in zip(cases, colors, widths)]
     handles += [Line2D([], [], color="#333333", lw=1.5, ls=BEARING_STYLE[i % 4], label=b)
                 for i, b in enumerate(bearings)]
     fig.legend(handles=handles, loc="outside lower center", ncols=3)
@@ -147,6 +150,8 @@ def plot_table_match(matches: Mapping[str, TableMatch], *, title: str | None = N
         axr.plot(x, ratio, "o", color=col, ms=6, mec="black", mew=0.5,
                  label=f"{label} @ {m.best_speed_rpm / 1e3:.0f} krpm")
     ax.set_yscale("log")
+    ax.yaxis.set_major_formatter(FuncFormatter(_pct_label))
+    ax.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
     ax.set_xlabel(xlabel)
     ax.set_ylabel("Median |relative difference| [%]")
     ax.set_title("Match to the dissertation tables vs rotor speed", fontsize=10.5)
@@ -154,6 +159,7 @@ def plot_table_match(matches: Mapping[str, TableMatch], *, title: str | None = N
     axr.axhline(1.0, color="black", lw=0.9)
     axr.axhspan(0.9, 1.1, color="#009E73", alpha=0.10, lw=0)
     axr.set_yscale("log")
+    axr.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
     axr.set_xticks(np.arange(1, n_rows + 1))
     axr.set_xlabel("Tabled mode (Tables 4-1..4-4, row)")
     axr.set_ylabel("Ours / dissertation [–]")
@@ -161,9 +167,18 @@ def plot_table_match(matches: Mapping[str, TableMatch], *, title: str | None = N
     handles = [Line2D([], [], color=c, lw=1.8, label=l) for l, c in zip(matches, colors)]
     handles.append(Line2D([], [], color="#777777", marker="o", mec="black", ls="none",
                           label="best-matching speed"))
-    fig.legend(handles=handles, loc="outside lower center", ncols=5)
+    fig.legend(handles=handles, loc="outside lower center", ncols=3)
     fig.suptitle(title or "Our natural frequencies against the dissertation's Tables 4-1..4-4")
     return fig
+
+
+def _pct_label(v, _pos) -> str:
+    return f"{v:g} %"
+
+
+def _widths(n: int) -> list[float]:
+    """Line widths that decrease case by case, so that coinciding curves stay visible."""
+    return list(np.linspace(3.4, 1.2, n)) if n > 1 else [1.6]
 
 
 def speeds_label(speeds_rpm: Sequence[float]) -> str:

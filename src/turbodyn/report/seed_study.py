@@ -47,7 +47,11 @@ TABLE_RING_POLAR_INERTIA_KG_M2 = 33.641e-6
 N_MODES = 20
 #: frequency range shown in the per-case Campbell diagram (covers Tables 4-1..4-4)
 CAMPBELL_MAX_HZ = 3400.0
+#: zoom of the per-case Campbell diagram on the film-dominated modes
+CAMPBELL_LOW_MAX_HZ = 400.0
 FIGURE_FORMATS = ("png",)
+#: the tabled rows by kind: rows 1-4 film (bearing) dominated, rows 5-8 rotor bending modes
+ROW_GROUPS = {"rows 1-4": slice(0, 4), "rows 5-8": slice(4, 8)}
 
 
 @dataclass(frozen=True)
@@ -90,6 +94,7 @@ class CaseResult:
     modes: dict[float, xr.Dataset]
     match: TableMatch
     match_undamped: TableMatch
+    match_groups: dict[str, TableMatch]
     model_summary: dict
     files: dict[str, list[Path]] = field(default_factory=dict)
     runtime_s: float = 0.0
@@ -201,8 +206,10 @@ def run_case(case: Case, out_dir: str | os.PathLike, speeds_rpm: Sequence[float]
     t = case.table
     match = match_table(rpm, all_frequencies(cb), t.frequencies_hz)
     match_u = match_table(rpm, all_frequencies(cb, "natural_frequency_hz"), t.frequencies_hz)
+    groups = {name: match_table(rpm, all_frequencies(cb), t.frequencies_hz[rows])
+              for name, rows in ROW_GROUPS.items()}
 
-    res = CaseResult(case, cdir, rpm, detail, eq, cb, ub, md, match, match_u,
+    res = CaseResult(case, cdir, rpm, detail, eq, cb, ub, md, match, match_u, groups,
                      model_summary(model))
     files = res.files
     files["equilibrium"] = _save(eq, cdir / "equilibrium", model,
@@ -254,6 +261,10 @@ def _case_figures(res: CaseResult, model: Model) -> dict[str, list[Path]]:
     out["fig_campbell"] = _savefig(plot_campbell(
         res.campbell, max_frequency_hz=CAMPBELL_MAX_HZ,
         title=f"Campbell diagram: {c.label}"), d / "campbell")
+    out["fig_campbell_low"] = _savefig(plot_campbell(
+        res.campbell, max_frequency_hz=CAMPBELL_LOW_MAX_HZ, log_decrement_limits=(-4.0, 4.0),
+        label_criticals=False,
+        title=f"Campbell diagram below {CAMPBELL_LOW_MAX_HZ:g} Hz: {c.label}"), d / "campbell_low")
     for s, ds in res.modes.items():
         k = f"{s / 1e3:g}krpm"
         n = min(8, ds.sizes["mode"])
@@ -266,7 +277,7 @@ def _case_figures(res: CaseResult, model: Model) -> dict[str, list[Path]]:
     for direction in ("x", "y"):
         out[f"fig_bode_{direction}"] = _savefig(plot_bode(
             res.unbalance, directions=(direction,),
-            title=f"Unbalance response, {direction} direction: {c.label}"),
+            title=f"Unbalance response in {direction}: {c.label}"),
             d / f"bode_{direction}")
     out["fig_response_orbits"] = _savefig(plot_response_orbits(
         res.unbalance, res.detail_speeds_rpm,

@@ -145,20 +145,33 @@ def _comparison_figures(study, root: Path, figs: dict) -> str:
     return "\n\n".join(parts) + "\n"
 
 
+def _group_median(m, rows: slice) -> float:
+    return float(np.nanmedian(np.abs(m.best_rel_diff[rows])))
+
+
 def _match_statement(r) -> str:
     m = r.match
     lo, hi = m.near_best(1.1)
-    ok = m.best_score <= GOOD_MATCH
+    g = r.match_groups
+    rng = (f"{lo / 1e3:.0f}–{hi / 1e3:.0f} krpm" if hi > lo
+           else f"only this grid speed")
     s = (f"**{r.case.label} (Table {r.case.table.table})**: best-matching speed "
-         f"**{md.fmt_rpm(m.best_speed_rpm)}** (median |relative difference| "
-         f"{100 * m.best_score:.1f} %; within 10 % of that score from "
-         f"{lo / 1e3:.0f} to {hi / 1e3:.0f} krpm).")
-    if not ok:
-        s += (f" No speed of the grid reproduces the table: the best median difference is "
-              f"{100 * m.best_score:.1f} % (> {100 * GOOD_MATCH:.0f} %).")
+         f"**{md.fmt_rpm(m.best_speed_rpm)}**, median |relative difference| "
+         f"{100 * m.best_score:.1f} % over the eight rows (score within 10 % of the best: "
+         f"{rng}). There, rows 5–8 (rotor bending modes) differ by a median "
+         f"{100 * _group_median(m, slice(4, 8)):.1f} %, rows 1–4 (film-dominated modes) by "
+         f"{100 * _group_median(m, slice(0, 4)):.0f} %.")
+    if "rows 1-4" in g:
+        gb = g["rows 1-4"]
+        s += (f" Rows 1–4 alone match best at {md.fmt_rpm(gb.best_speed_rpm)} "
+              f"(median {100 * gb.best_score:.0f} %)")
+        if gb.best_score > GOOD_MATCH:
+            s += ": **no speed reproduces them**."
+        else:
+            s += "."
     mu = r.match_undamped
-    s += (f" With undamped frequencies |λ|/2π instead: {md.fmt_rpm(mu.best_speed_rpm)}, "
-          f"{100 * mu.best_score:.1f} %.")
+    s += (f" With undamped frequencies |λ|/2π instead of damped ones: "
+          f"{md.fmt_rpm(mu.best_speed_rpm)}, {100 * mu.best_score:.1f} %.")
     return s
 
 
@@ -210,41 +223,58 @@ def _dissertation_section(study, root: Path, figs: dict) -> str:
     return "\n".join(parts) + "\n"
 
 
+def _lowest_mode(r) -> tuple[float, float]:
+    """Our lowest damped frequency [Hz] and its log dec at the best-matching speed."""
+    cb, i = r.campbell, r.match.best
+    f = cb["frequency_hz"].transpose("speed", "mode").values[i]
+    ld = cb["log_decrement"].transpose("speed", "mode").values[i]
+    k = int(np.nanargmin(f))
+    return float(f[k]), float(ld[k])
+
+
 def _reasons(study) -> str:
     best = [r.match.best_speed_rpm for r in study.cases]
-    scores = [r.match.best_score for r in study.cases]
-    same = max(best) - min(best) <= 0.1 * max(best)
-    # how the tables order the cases vs how ours do (lowest rows: the bearing-dominated modes)
+    rotor = [_group_median(r.match, slice(4, 8)) for r in study.cases]
+    film = [_group_median(r.match, slice(0, 4)) for r in study.cases]
+    same = max(best) - min(best) <= 0.05 * max(best)
+    rbest = [r.match_groups["rows 5-8"].best_speed_rpm for r in study.cases]
+    f1, ld1 = _lowest_mode(study.cases[0])
     lines = [
-        "\n### Why the frequencies differ\n",
-        f"The best-matching speeds are {', '.join(f'{b / 1e3:.0f}' for b in best)} krpm for "
-        f"Tables 4-1..4-4 ({'about the same speed' if same else 'not one common speed'}); the "
-        f"median differences there are {', '.join(f'{100 * s:.0f} %' for s in scores)}. "
-        "The remaining differences have identifiable causes:",
+        "\n### What matches, what does not, and why\n",
+        f"Best-matching speeds: {', '.join(f'{b / 1e3:.0f}' for b in best)} krpm for Tables "
+        f"4-1..4-4 ({'one common speed' if same else 'not one common speed'}). At that speed "
+        f"the **rotor bending modes (rows 5–8, 540–3055 Hz) agree within a median "
+        f"{100 * max(rotor):.1f} %** in every case, while the **film-dominated modes (rows 1–4, "
+        f"0.4–152 Hz) differ by a median {100 * min(film):.0f}–{100 * max(film):.0f} %**: the "
+        f"tables are not reproduced there. Rows 5–8 are gyroscopically split forward/backward "
+        f"pairs whose frequencies move with speed, so they fix the best-matching speed (rows 5–8 "
+        f"alone: {', '.join(f'{b / 1e3:.0f}' for b in rbest)} krpm).",
+        "",
+        "Reasons for the differences in rows 1–4:",
         "",
         "- **Unknown operating point.** The dissertation gives neither the rotor speed nor the "
-        "unbalance of its tables; the bearing coefficients, and with them every bearing-"
-        "dominated mode, change strongly with speed. The best-matching speed above is a fit, "
-        "not a datum.",
-        "- **Eccentricities.** The dissertation takes the film eccentricities from a design "
-        "formula (its Eqs. 3.10–3.11, after Mokhtar 1981) that needs a friction coefficient and "
-        "a load it never states; we solve the static equilibrium of the whole rotor under "
-        "gravity with the film forces and the ring force and torque balances. The eccentricity "
-        "sets the film stiffness and damping, so the low (bearing) modes differ.",
-        "- **Printed film equations.** Its pressure equations (3.6a,b) lack the angular "
-        "factors and its squeeze terms (3.3c,d) have a sign slip (PHYSICS_NOTES section 1); "
-        "coefficients derived from them, and its chain-rule stiffness expressions (3.12–3.15) "
-        "with further sign slips, cannot be reproduced. We use the closed-form short-bearing "
-        "film (Capone) linearised as K = −∂F/∂q, C = −∂F/∂q̇.",
+        "unbalance of its tables; the film coefficients, and with them every film-dominated "
+        "mode, change strongly with speed. The best-matching speed above is a fit, not a datum.",
+        "- **Eccentricities from a design formula.** The dissertation takes the film "
+        "eccentricities from a formula (its Eqs. 3.10–3.11, after Mokhtar 1981) that needs a "
+        "friction coefficient and a load it never states; we solve the static equilibrium of the "
+        "whole rotor under gravity with the film forces and the ring force and torque balances. "
+        "With the seed's mass distribution the compressor-side bearing FRB1 carries almost no "
+        "static load (about 0.2 N against 5.3 N on FRB2), so its films run nearly concentric; "
+        "a design formula with an assumed load gives very different film stiffness and damping.",
+        "- **Printed film equations.** Its pressure equations (3.6a, b) lack the angular factors "
+        "and its squeeze terms (3.3c, d) have a sign slip (PHYSICS_NOTES section 1), and its "
+        "chain-rule stiffness and damping expressions (3.12–3.15) carry further sign slips; "
+        "coefficients derived from them cannot be reproduced. We use the closed-form "
+        "short-bearing film (Capone; half-Sommerfeld) linearised as K = −∂F/∂q, "
+        "C = −∂F/∂q̇.",
         "- **Ring data and treatment.** Table 3-3's ring polar inertia (33.641e-6 kg m²) is "
-        "~100× the geometric value of a 7.2 g ring; it does not enter the linear analysis (see "
-        "below), but it suggests the ring data or its treatment differ (e.g. rings rigidly "
-        "attached, or rotating with a fixed ratio).",
-        "- **The rotor modes agree better than the bearing modes.** Rows 5–8 (bending modes "
-        "above 500 Hz) depend mostly on the shaft and disks, which both models share; rows 1–4 "
-        "depend on the films. The 0.4 Hz row has no counterpart in a linearised floating-ring "
-        "model with spinning rings (its lowest oscillating modes are tens of Hz); it may be a "
-        "near-rigid-body or ring mode of the dissertation's own formulation.",
+        "about 100× the geometric value of a 7.2 g ring; it does not enter the linear analysis "
+        "(next section), but it hints that the rings were modelled differently (e.g. without "
+        "their own lateral DOFs, or with a prescribed speed).",
+        f"- **The 0.4 Hz row** has no counterpart: our lowest oscillating mode at the best speed "
+        f"is {f1:.3g} Hz with log decrement {ld1:.3g} (a heavily damped film mode); a 0.4 Hz "
+        "mode suggests a near-rigid-body or numerical mode of the dissertation's formulation.",
     ]
     return "\n".join(lines)
 
@@ -282,6 +312,9 @@ def _case_section(r, root: Path) -> str:
     fig("fig_campbell", f"Campbell {c.name}",
         "Campbell diagram: branches coloured by whirl (forward / backward / mixed), unstable "
         "points crossed, 1X line, critical speeds and instability onset; log decrement below.")
+    fig("fig_campbell_low", f"Campbell low {c.name}",
+        f"The same below 400 Hz, where the film-dominated modes are (log decrement clipped "
+        f"to ±4).")
     # natural frequencies at the detail speeds
     rows = []
     speeds = list(r.modes)
@@ -362,7 +395,7 @@ def write_summary(study) -> Path:
         f"turbodyn {__version__}, {when}, {study.runtime_s:.0f} s.\n",
         "Contents: [the cases at a glance](#the-four-cases-at-a-glance) · "
         "[comparison](#comparing-the-cases) · "
-        "[dissertation tables](#natural-frequencies-against-the-dissertation-tables-41.44) · "
+        "[dissertation tables](#natural-frequencies-against-the-dissertation-tables-41-44) · "
         "[ring inertia](#sensitivity-ring-polar-inertia) · [per case](#per-case-results)\n",
         _overview(study, root),
         _comparison_figures(study, root, figs),
