@@ -7,7 +7,9 @@ Rotor: the seed rotor on linear bearings k = 1 MN/m, c = 100 N s/m (benchmarks/s
     .venv-ross/bin/python benchmarks/bench_linear.py --quick    # fewer repeats
     .venv-ross/bin/python benchmarks/bench_linear.py --markdown # table for docs/benchmarks.md
 
-Timed (median of repeats, after one untimed warm-up run of each):
+Timed in this process, interleaved (each round: ROSS once, turbodyn 3 times, so both see the
+same background load on a shared machine), after one untimed warm-up run of each; medians of
+wall time and of process CPU time:
   campbell   401 speeds 0..200,000 rpm, 6 modes: ROSS `Rotor.run_campbell(speeds)` (default
              frequencies=6) vs turbodyn `campbell(model, speeds, n_modes=6)` (defaults:
              harmonics (1,), refine=True: critical speeds refined by Brent's method, instability
@@ -15,8 +17,8 @@ Timed (median of repeats, after one untimed warm-up run of each):
   unbalance  1000 speeds 0..200,000 rpm, 5 um offset on both disks: ROSS
              `run_unbalance_response([0, 3], [m_c e, m_t e], [0, 0], speeds)` vs turbodyn
              `unbalance_response(model, speeds)`. ROSS caches `_run_freq_response` (lru_cache on
-             the rotor and speed tuple): a fresh rotor is built and the cache cleared before
-             each ROSS run, so no run is served from the cache.
+             the rotor and speed tuple): the cache is cleared before each ROSS run, so no run is
+             served from the cache.
   import     fresh interpreter (subprocess), `import X` timed inside it with perf_counter;
              median of 3 (after one warm-up process that fills the OS file cache and the
              __pycache__ / numba caches).
@@ -34,6 +36,7 @@ import statistics
 import subprocess
 import sys
 import time
+import warnings
 
 import numpy as np
 
@@ -50,44 +53,55 @@ N_MODES = 6
 SEED_TOML = os.path.join(HERE, "seed_linear.toml")
 
 
-def timeit(fn, repeats: int) -> tuple[float, list[float], float]:
-    """(median wall [s], all walls, median process CPU time [s]) after one warm-up call.
+def _timed(fn) -> tuple[float, float]:
+    c0, t0 = time.process_time(), time.perf_counter()
+    fn()
+    return time.perf_counter() - t0, time.process_time() - c0
 
-    CPU time (all threads of this process) is reported too: on a shared machine it is less
-    sensitive than wall time to other processes' load.
+
+def timeit_pair(fn_td, fn_ross, repeats_ross: int, td_per_ross: int = 3) -> dict:
+    """Interleaved timings of turbodyn and ROSS, after one warm-up call of each.
+
+    Each round runs ROSS once and turbodyn `td_per_ross` times, so that both see the same
+    background load (the machine may be shared). Wall time (perf_counter) and process CPU time
+    (all threads of this process; less sensitive to other processes' load) are both kept.
+    Returns medians, all samples and the speedups (ratio of medians).
     """
-    fn()  # warm-up (imports, numba/JIT, allocator)
-    ts, cs = [], []
-    for _ in range(repeats):
-        c0, t0 = time.process_time(), time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-        cs.append(time.process_time() - c0)
-    return statistics.median(ts), ts, statistics.median(cs)
+    fn_td()
+    fn_ross()
+    tw, tc, rw, rc = [], [], [], []
+    for _ in range(repeats_ross):
+        w, c = _timed(fn_ross)
+        rw.append(w)
+        rc.append(c)
+        for _ in range(td_per_ross):
+            w, c = _timed(fn_td)
+            tw.append(w)
+            tc.append(c)
+    med = statistics.median
+    return {"turbodyn_s": med(tw), "ross_s": med(rw), "turbodyn_cpu_s": med(tc),
+            "ross_cpu_s": med(rc), "speedup": med(rw) / med(tw), "speedup_cpu": med(rc) / med(tc),
+            "turbodyn_all_s": tw, "ross_all_s": rw, "turbodyn_cpu_all_s": tc, "ross_cpu_all_s": rc}
 
 
 # --------------------------------------------------------------------------- in-process
-def bench_campbell(repeats_td: int, repeats_ross: int) -> dict:
+def bench_campbell(repeats_ross: int) -> dict:
     from turbodyn.analysis.campbell import campbell
 
     model = peer_models.turbodyn_seed()
     rotor = peer_models.ross_seed()
-    td, td_all, td_cpu = timeit(lambda: campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES),
-                                repeats_td)
-    rs, rs_all, rs_cpu = timeit(lambda: rotor.run_campbell(CAMPBELL_SPEEDS, frequencies=N_MODES),
-                                repeats_ross)
+    t = timeit_pair(lambda: campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES),
+                    lambda: rotor.run_campbell(CAMPBELL_SPEEDS, frequencies=N_MODES), repeats_ross)
     # sanity: both track the same lowest frequencies at 0 rpm
     ds = campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES)
     cr = rotor.run_campbell(CAMPBELL_SPEEDS[:2], frequencies=N_MODES)
     f_td = np.sort(ds["eigenvalue_imag_rad_s"].values[0])
     f_rs = np.sort(np.asarray(cr.wd)[0])
-    return {"turbodyn_s": td, "ross_s": rs, "turbodyn_all_s": td_all, "ross_all_s": rs_all,
-            "speedup": rs / td, "turbodyn_cpu_s": td_cpu, "ross_cpu_s": rs_cpu,
-            "speedup_cpu": rs_cpu / td_cpu, "n_speeds": CAMPBELL_SPEEDS.size,
+    return t | {"n_speeds": CAMPBELL_SPEEDS.size,
             "lowest_wd_0rpm_turbodyn": f_td.tolist(), "lowest_wd_0rpm_ross": f_rs.tolist()}
 
 
-def bench_unbalance(repeats_td: int, repeats_ross: int) -> dict:
+def bench_unbalance(repeats_ross: int) -> dict:
     try:
         from turbodyn.analysis.unbalance import unbalance_response
     except ImportError as e:
@@ -97,16 +111,16 @@ def bench_unbalance(repeats_td: int, repeats_ross: int) -> dict:
     nodes = [node - 1 for _, node, _, _, _ in peer_models.SEED_DISKS]
     mags = [m * peer_models.SEED_UNBALANCE_OFFSET_M for _, _, m, _, _ in peer_models.SEED_DISKS]
 
-    def ross_run():
-        rotor = peer_models.ross_seed()
-        rotor._run_freq_response.cache_clear()
-        return rotor.run_unbalance_response(nodes, mags, [0.0, 0.0], UNBALANCE_SPEEDS)
+    rotor = peer_models.ross_seed()
 
-    td, td_all, td_cpu = timeit(lambda: unbalance_response(model, UNBALANCE_SPEEDS), repeats_td)
-    rs, rs_all, rs_cpu = timeit(ross_run, repeats_ross)
-    return {"turbodyn_s": td, "ross_s": rs, "turbodyn_all_s": td_all, "ross_all_s": rs_all,
-            "speedup": rs / td, "turbodyn_cpu_s": td_cpu, "ross_cpu_s": rs_cpu,
-            "speedup_cpu": rs_cpu / td_cpu, "n_speeds": UNBALANCE_SPEEDS.size}
+    def ross_run():
+        rotor._run_freq_response.cache_clear()  # lru_cache (class level): never serve a hit
+        with warnings.catch_warnings():  # singular at 0 rad/s (free axial and torsion DOFs)
+            warnings.simplefilter("ignore")
+            return rotor.run_unbalance_response(nodes, mags, [0.0, 0.0], UNBALANCE_SPEEDS)
+
+    t = timeit_pair(lambda: unbalance_response(model, UNBALANCE_SPEEDS), ross_run, repeats_ross)
+    return t | {"n_speeds": UNBALANCE_SPEEDS.size}
 
 
 # --------------------------------------------------------------------------- subprocesses
@@ -248,13 +262,13 @@ def main(argv=None) -> int:
     p.add_argument("--only", choices=("campbell", "unbalance", "startup"), action="append")
     a = p.parse_args(argv)
     quiet_import_ross()
-    rep_td, rep_rs = (3, 1) if a.quick else (7, 3)
+    rep_rs = 1 if a.quick else 3  # ROSS runs; turbodyn runs 3x as often, interleaved
     only = set(a.only or ("campbell", "unbalance", "startup"))
     res = {"machine": machine(), "versions": versions()}
     if "campbell" in only:
-        res["campbell"] = bench_campbell(rep_td, rep_rs)
+        res["campbell"] = bench_campbell(rep_rs)
     if "unbalance" in only:
-        res["unbalance"] = bench_unbalance(rep_td, rep_rs)
+        res["unbalance"] = bench_unbalance(rep_rs)
     if "startup" in only:
         res["startup"] = bench_startup(3)
     res["machine"]["loadavg_end"] = os.getloadavg()

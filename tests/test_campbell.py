@@ -168,7 +168,8 @@ def test_critical_speed_map_limits():
 @pytest.mark.parametrize("kwargs,message", [
     ({"speeds_rad_s": [0.0, 10.0, 5.0]},
      "speeds_rad_s: speeds must be strictly increasing (got 10.0 then 5.0)"),
-    ({"speeds_rad_s": [-5.0, 10.0]}, "speeds_rad_s: speeds must be finite and >= 0 rad/s (got -5.0)"),
+    ({"speeds_rad_s": [-5.0, 10.0]},
+     "speeds_rad_s: speeds must be finite and >= 0 rad/s (got -5.0)"),
     ({"speeds_rad_s": [0.0, 10.0], "n_modes": 0}, "n_modes: must be an integer >= 1 (got 0)"),
     ({"speeds_rad_s": [0.0, 10.0], "harmonics": (1, -2)},
      "harmonics: must be positive numbers (got (1, -2))"),
@@ -191,3 +192,29 @@ def test_critical_map_invalid_input(kwargs, message):
     with pytest.raises(AnalysisInputError) as exc:
         critical_speed_map(model, **kwargs)
     assert str(exc.value) == message
+
+
+def test_critical_map_needs_two_bearing_nodes():
+    import dataclasses
+    model = load_model("friswell_5_9_1")
+    one = dataclasses.replace(model, bearings=model.bearings[:1])
+    with pytest.raises(AnalysisInputError) as exc:
+        critical_speed_map(one)
+    assert str(exc.value) == ("model 'friswell_5_9_1': a critical speed map needs bearings at "
+                              "two or more distinct nodes to support the rotor (got bearing "
+                              "nodes [1])")
+
+
+def test_floating_ring_seed_rotor_is_unstable_from_the_start():
+    """Linearised, a floating-ring rotor is unstable over almost its whole speed range
+    (PHYSICS_NOTES 3); the film coefficients come from the equilibrium sweep."""
+    pytest.importorskip("turbodyn.bearings.linearize")
+    model = load_model("seed")
+    speeds = np.linspace(20000, 200000, 31) * np.pi / 30
+    ds = campbell(model, speeds, n_modes=6)
+    assert ds.attrs["instability_onset_rpm"] == pytest.approx(20000.0)
+    assert ds.attrs["instability_note"].startswith("unstable already at the first speed")
+    assert not ds["system_stable"].values.any()
+    assert np.all(np.isfinite(ds["frequency_hz"].values))
+    unstable = ~ds["stable"].values
+    assert unstable.any() and set(ds["whirl"].values[unstable]) == {"forward"}

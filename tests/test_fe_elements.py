@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from turbodyn.fe.assemble import DOFS_PER_NODE, assemble_rotor, element_sections, rotor_mass_properties
+from turbodyn.fe.assemble import (DOFS_PER_NODE, assemble_rotor, element_sections,
+                                  rotor_mass_properties)
 from turbodyn.fe.timoshenko import cowper_shear_coefficient, element_matrices
 from turbodyn.model.components import Disk, Material, Model, PointMass, ShaftSection
 
@@ -117,3 +118,62 @@ def test_cantilever_tip_deflection_and_rotation(elements, inner_diameter):
         # the other plane stays at rest
         other = 1 - direction
         assert abs(q[tip + other]) <= 1e-12 * w
+
+
+def test_static_deflection_of_a_simply_supported_beam_under_gravity():
+    """Uniform load w = rho A g on supports of stiffness k: at midspan
+    y = -(5 w L^4 / (384 E I) + w L^2 / (8 kappa G A) + w L / (2 k)), at the ends the section
+    rotation alpha = -dy/dz = +w L^3 / (24 E I); each bearing pushes up with w L / 2. The
+    interdependent Timoshenko element with the consistent load is nodally exact (its shape
+    functions solve the homogeneous beam equations)."""
+    from turbodyn.analysis.static import static_deflection
+    from turbodyn.model.components import Gravity, LinearBearing
+
+    L, d, k = 1.2, 0.04, 1e8
+    model = Model("ss", (ShaftSection(L, d, 0.0, STEEL, 8),),
+                  bearings=tuple(LinearBearing(f"b{n}", n, k * np.eye(2), np.zeros((2, 2)))
+                                 for n in (1, 9)), gravity=Gravity(True, 9.81, (0.0, -1.0)))
+    ds = static_deflection(model)
+    A, I = np.pi / 4 * d**2, np.pi / 64 * d**4
+    kappa = cowper_shear_coefficient(STEEL.poisson_ratio, d, 0.0)
+    E, G = STEEL.youngs_modulus_pa, STEEL.shear_modulus_pa
+    w = STEEL.density_kg_m3 * A * 9.81
+    mid = 5 * w * L**4 / (384 * E * I) + w * L**2 / (8 * kappa * G * A) + w * L / (2 * k)
+    y = ds["displacement_m"].sel(direction="y").values
+    assert y[4] == pytest.approx(-mid, rel=1e-10)
+    assert ds["rotation_rad"].sel(node=1, rotation="alpha").item() == pytest.approx(
+        w * L**3 / (24 * E * I), rel=1e-10)
+    np.testing.assert_allclose(ds["displacement_m"].sel(direction="x"), 0.0, atol=1e-20)
+    np.testing.assert_allclose(ds["bearing_force_n"].sel(direction="y"), [w * L / 2] * 2,
+                               rtol=1e-10)
+    assert ds["bearing_force_n"].sum().item() == pytest.approx(ds.attrs["weight_n"], rel=1e-10)
+    for v in ds.variables.values():
+        assert v.dtype.kind in "OU" or "units" in v.attrs
+
+
+def test_static_deflection_input_errors():
+    from turbodyn.analysis.static import static_deflection
+    from turbodyn.errors import AnalysisInputError
+    from turbodyn.model.io import load_model
+
+    with pytest.raises(AnalysisInputError) as exc:
+        static_deflection(free_rotor())
+    assert str(exc.value) == ("model 'free': has no bearings; a static deflection needs the "
+                              "rotor supported")
+    with pytest.raises(AnalysisInputError) as exc:
+        static_deflection(load_model("seed"), 0.0)
+    assert str(exc.value) == ("speed_rad_s: model 'seed' has film bearings, which carry no load "
+                              "at standstill; give a rotor speed > 0 rad/s (got 0.0)")
+
+
+def test_film_bearing_static_equilibrium_is_delegated_and_balances_the_weight():
+    pytest.importorskip("turbodyn.bearings.equilibrium")
+    from turbodyn.analysis.static import static_deflection
+    from turbodyn.model.io import load_model
+
+    ds = static_deflection(load_model("seed"), 100000 * np.pi / 30)
+    force = ds["bearing_force_n"].sum("bearing").values
+    assert force[1] == pytest.approx(ds.attrs["weight_n"], rel=1e-8)  # rings carry their own
+    assert abs(force[0]) < 1e-8 * ds.attrs["weight_n"]
+    assert ds["eccentricity_ratio"].dims == ("bearing", "film")
+    assert np.all((ds["ring_speed_ratio"].values > 0.2) & (ds["ring_speed_ratio"].values < 0.5))

@@ -113,3 +113,15 @@ def test_forward_above_backward_and_whirl_labels():
         assert np.all(nw == ds["whirl"].values[k])
         np.testing.assert_allclose(ds["semi_minor"].values[k], ds["semi_major"].values[k],
                                    rtol=1e-8)
+
+
+def test_5_9_2_builtin_48_elements_within_ross_tolerance():
+    """The built-in 5.9.2 has 48 elements (as in ROSS's test_examples, which allows 1e-3): the
+    refined mesh lowers the 5th lateral mode from 679.49 (6 elements) to 679.30 rad/s."""
+    model = load_model("friswell_5_9_2")
+    assert model.n_nodes == 49
+    for rpm, printed in ((0, RAD_S[("5_9_2", 0)]), (4000, RAD_S[("5_9_2", 4000)])):
+        w = modes(model, rpm * RPM, n_modes=5)["frequency_hz"].values * 2 * np.pi
+        np.testing.assert_allclose(w, printed, rtol=1e-3)
+        if rpm == 0:
+            assert w[4] == pytest.approx(679.30, abs=0.005)

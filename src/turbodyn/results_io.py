@@ -144,11 +144,15 @@ def load_dataset(path) -> xr.Dataset:
             values = values.astype(bool)
         elif values.dtype == object:
             values = values.astype(str)
+        elif values.dtype == np.int32:  # written as int32: netCDF3 has no 64-bit integers
+            values = values.astype(np.int64)
         out[name] = (var.dims, values, attrs)
     for name in list(out.coords):
         c = out.coords[name]
         if c.dtype == object:
             out.coords[name] = (c.dims, c.values.astype(str), c.attrs)
+        elif c.dtype == np.int32:
+            out.coords[name] = (c.dims, c.values.astype(np.int64), c.attrs)
     return out
 
 
@@ -169,15 +173,15 @@ def _fmt(v) -> str:
     return str(v)
 
 
-def dataset_to_csv(ds: xr.Dataset, path) -> list[Path]:
+def dataset_to_csv(ds: xr.Dataset, path, primary: tuple[str, ...] | None = None) -> list[Path]:
     """Write the data variables of `ds` as tidy CSV tables.
 
-    Variables are grouped by their dimensions. The group with the most variables goes to `path`,
-    every other group to ``<stem>_<dim>_<dim>.csv`` beside it. Each table has one column per
-    dimension (its coordinate values, or the index for a dimension without coordinate), the
-    non-index coordinates along those dimensions (e.g. ``speed_rpm``, ``z_m``), then the
-    variables; complex variables as ``*_real`` and ``*_imag``. 0-d variables are skipped (they
-    are attributes of the NetCDF file).
+    Variables are grouped by their dimensions. The `primary` group (default: the one with the
+    most variables) goes to `path`, every other group to ``<stem>_<dim>_<dim>.csv`` beside it.
+    Each table has one column per dimension (its coordinate values, or the index for a
+    dimension without coordinate), the non-index coordinates along those dimensions (e.g.
+    ``speed_rpm``, ``z_m``), then the variables; complex variables as ``*_real`` and
+    ``*_imag``. 0-d variables are skipped (they are attributes of the NetCDF file).
 
     Returns
     -------
@@ -192,7 +196,7 @@ def dataset_to_csv(ds: xr.Dataset, path) -> list[Path]:
             groups.setdefault(tuple(var.dims), []).append(name)
     if not groups:
         return []
-    order = sorted(groups, key=lambda d: (-len(groups[d]), len(d)))
+    order = sorted(groups, key=lambda d: (d != tuple(primary or ()), -len(groups[d]), len(d)))
     written = []
     for i, dims in enumerate(order):
         target = path if i == 0 else path.with_name(f"{path.stem}_{'_'.join(dims)}{path.suffix}")

@@ -38,7 +38,7 @@ from ..fe.assemble import RotorMatrices, assemble_rotor
 from ..model.components import Model
 from .modal import (RPM_PER_RAD_S, STABILITY_RTOL, _base_attrs, check_film_speeds,
                     check_n_modes, check_speeds, eigen_stack, linear_systems, modal_quantities,
-                    select_modes, stable_mask, translation_indices)
+                    oscillating, select_modes, stable_mask, translation_indices)
 from .whirl import mode_whirl_sense, sense_to_label
 
 log = logging.getLogger(__name__)
@@ -52,7 +52,8 @@ def check_harmonics(harmonics) -> tuple[float, ...]:
     try:
         h = tuple(float(x) for x in np.atleast_1d(harmonics))
     except (TypeError, ValueError):
-        raise AnalysisInputError(f"harmonics: must be positive numbers (got {harmonics!r})") from None
+        raise AnalysisInputError(
+            f"harmonics: must be positive numbers (got {harmonics!r})") from None
     if not h or any(not np.isfinite(x) or x <= 0 for x in h):
         raise AnalysisInputError(f"harmonics: must be positive numbers (got {harmonics!r})")
     return h
@@ -145,7 +146,7 @@ def _track(lam_c: np.ndarray, sh_c: np.ndarray, msh_c: np.ndarray, valid: np.nda
     if S == 1:
         return perm, macs
     # MAC and frequency tie-breaker between every candidate at speed i-1 and at speed i, batched
-    mac_x = np.abs(np.einsum("sti,stj->sij", np.conj(sh_c[:-1]), msh_c[1:])) ** 2
+    mac_x = np.abs(np.conj(sh_c[:-1]).transpose(0, 2, 1) @ msh_c[1:]) ** 2
     f = np.where(valid, lam_c.imag, np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
         df = np.abs(f[1:, None, :] - f[:-1, :, None]) / (np.abs(f[1:, None, :])
@@ -218,7 +219,7 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
     n = sysm.dofs.n_dof
     nodes_i, rings_i = translation_indices(sysm.dofs)
     trans = np.concatenate([nodes_i.ravel(), rings_i.ravel()])
-    n_osc0 = int(np.count_nonzero(lam_all[0].imag > 0))
+    n_osc0 = int(np.count_nonzero(oscillating(lam_all[0])))
     m = min(n_modes, n_osc0)
     if m < n_modes:
         log.warning("n_modes=%d requested; %d oscillating modes at the first speed", n_modes, m)

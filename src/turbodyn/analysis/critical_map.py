@@ -43,12 +43,12 @@ def whirl_projection(n_nodes: int, sense: int) -> np.ndarray:
     Columns per node: (a, b) with x = a, y = -sense i a, alpha = sense i b, beta = b.
     """
     P = np.zeros((DOFS_PER_NODE * n_nodes, 2 * n_nodes), dtype=complex)
-    for k in range(n_nodes):  # N small blocks of 4 x 2; no per-DOF loop in the solve
-        r, c = DOFS_PER_NODE * k, 2 * k
-        P[r, c] = 1.0
-        P[r + 1, c] = -1j * sense
-        P[r + 2, c + 1] = 1j * sense
-        P[r + 3, c + 1] = 1.0
+    r = DOFS_PER_NODE * np.arange(n_nodes)
+    c = 2 * np.arange(n_nodes)
+    P[r, c] = 1.0
+    P[r + 1, c] = -1j * sense
+    P[r + 2, c + 1] = 1j * sense
+    P[r + 3, c + 1] = 1.0
     return P / np.sqrt(2.0)
 
 
@@ -82,8 +82,10 @@ def critical_speed_map(model: Model, stiffness_n_m=None, n_modes: int = 4) -> xr
                                  f"stiffnesses > 0 N/m (got {stiffness_n_m!r})")
     n_modes = check_n_modes(n_modes)
     nodes = sorted({b.node for b in model.bearings})
-    if not nodes:
-        raise AnalysisInputError(f"model {model.name!r}: has no bearings to give the stiffness to")
+    if len(nodes) < 2:
+        raise AnalysisInputError(
+            f"model {model.name!r}: a critical speed map needs bearings at two or more distinct "
+            f"nodes to support the rotor (got bearing nodes {nodes})")
     rotor = assemble_rotor(model)
     n = model.n_nodes
     sel = np.zeros(DOFS_PER_NODE * n)
@@ -99,12 +101,7 @@ def critical_speed_map(model: Model, stiffness_n_m=None, n_modes: int = 4) -> xr
         res = np.full((ks.size, n_modes), np.nan)
         for i, k in enumerate(ks):  # one small Hermitian eigenproblem per stiffness
             Kk = K0 + k * Ks
-            try:
-                mu = eigh(B, 0.5 * (Kk + Kk.conj().T), eigvals_only=True)
-            except np.linalg.LinAlgError:
-                raise AnalysisInputError(
-                    f"model {model.name!r}: the rotor is not supported statically with its "
-                    f"bearings at node(s) {nodes} (need two or more distinct nodes)") from None
+            mu = eigh(B, 0.5 * (Kk + Kk.conj().T), eigvals_only=True)
             mu = np.sort(mu[mu > 0])[::-1]
             w = 1.0 / np.sqrt(mu[:n_modes])
             res[i, :w.size] = w

@@ -6,9 +6,11 @@ first-order form
     d/dt [q, q'] = A [q, q'],   A = [[0, I], [-M^-1 K, -M^-1 C]],
 
 whose eigenvalues lambda = Re + i Im come in complex-conjugate pairs for the oscillating modes.
-One of each pair is kept (Im > 0), sorted by the damped frequency Im / 2 pi. Real eigenvalues
-(overdamped motions, e.g. the very stiff, strongly damped ring modes of floating-ring bearings)
-are not modes: `modes` reports them in a separate variable `overdamped_eigenvalue_1_s`.
+One of each pair is kept (Im > 1e-7 |lambda|), sorted by the damped frequency Im / 2 pi. Real
+eigenvalues (overdamped motions, e.g. the stiff, strongly damped ring modes of floating-ring
+bearings) are not modes: `modes` reports them in a separate variable
+`overdamped_eigenvalue_1_s`, and `campbell` leaves them out of the tracked branches (they do
+count for the stability of the system).
 
 The module also holds the batched machinery used by `campbell` and `unbalance`: the system
 matrices at many speeds (`linear_systems`, stacked, with the rotor assembled once) and a
@@ -38,6 +40,19 @@ ROTATIONS = ("alpha", "beta")
 STABILITY_RTOL = 1e-8
 #: |Re(lambda)| below this fraction of |lambda| is rounding noise: zero damping
 ROUNDING_RTOL = 1e-10
+#: eigenvalues with |Im| <= OSCILLATION_RTOL |lambda| are real (overdamped): LAPACK returns a
+#: double real root as a conjugate pair with Im ~ 1e-15 |lambda|
+OSCILLATION_RTOL = 1e-7
+
+
+def oscillating(lam: np.ndarray) -> np.ndarray:
+    """True for the oscillating member (Im > 0) of each complex-conjugate pair."""
+    return lam.imag > OSCILLATION_RTOL * np.abs(lam)
+
+
+def overdamped(lam: np.ndarray) -> np.ndarray:
+    """True for the real (overdamped) eigenvalues, numerically split double roots included."""
+    return np.abs(lam.imag) <= OSCILLATION_RTOL * np.abs(lam)
 
 
 # --------------------------------------------------------------------------- input checks
@@ -242,12 +257,12 @@ def eigen_stack(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> tuple[np.ndarray
 
 def select_modes(lam: np.ndarray, vec: np.ndarray, count: int
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The `count` oscillating modes (Im > 0) of lowest damped frequency at every speed.
+    """The `count` oscillating modes (`oscillating`) of lowest damped frequency at every speed.
 
     Returns eigenvalues (S, count), shapes (S, n, count) and a validity mask (S, count): a
     speed with fewer oscillating modes than `count` pads with NaN eigenvalues and zero shapes.
     """
-    key = np.where(lam.imag > 0, lam.imag, np.inf)
+    key = np.where(oscillating(lam), lam.imag, np.inf)
     order = np.argsort(key, axis=-1, kind="stable")[:, :count]
     valid = np.isfinite(np.take_along_axis(key, order, axis=-1))
     lam_s = np.where(valid, np.take_along_axis(lam, order, axis=-1), np.nan + 0j)
@@ -313,15 +328,15 @@ def modes(model: Model, speed_rad_s: float, n_modes: int | None = None) -> xr.Da
     sysm = linear_systems(model, [speed])
     lam, vec = eigen_stack(sysm.M, sysm.C, sysm.K)
     lam, vec = lam[0], vec[0]
-    osc = lam.imag > 0
-    overdamped = np.sort(lam.real[lam.imag == 0])
+    osc = oscillating(lam)
+    real_roots = np.sort(lam.real[overdamped(lam)])
     n_osc = int(np.count_nonzero(osc))
     count = n_osc if n_modes is None else min(n_modes, n_osc)
     if n_modes is not None and n_modes > n_osc:
         log.warning("n_modes=%d requested but the system has %d oscillating modes", n_modes, n_osc)
     lam_s, vec_s, _ = select_modes(lam[None], vec[None], count)
     lam_s, vec_s = lam_s[0], vec_s[0]
-    return _modes_dataset(model, sysm.dofs, speed, lam_s, vec_s, overdamped)
+    return _modes_dataset(model, sysm.dofs, speed, lam_s, vec_s, real_roots)
 
 
 def _modes_dataset(model: Model, dofs: DofMap, speed: float, lam: np.ndarray, vec: np.ndarray,

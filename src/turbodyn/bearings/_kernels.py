@@ -93,7 +93,8 @@ def _arc_quadratic(eps, k, u1, s1):
     k3 = k2 * k
     isc = 2.0 * eps * u1 * u1 * u1 / (d * d)
     iss = (dgam - 2.0 * eps * k * s1 * p / (d * d)) / (2.0 * k3)
-    icc = ((0.5 + eps * eps) * dgam + eps * k * s1 * p / (d * d) - 4.0 * eps * k * s1 / d) / (k3 * k2)
+    icc = ((0.5 + eps * eps) * dgam + eps * k * s1 * p / (d * d)
+           - 4.0 * eps * k * s1 / d) / (k3 * k2)
     return dgam, isc, iss, icc
 
 
@@ -349,9 +350,10 @@ def ocvirk_eccentricity(load_ratio):
 # ring] + [ring speed ratio Omega_r / Omega of every full-floating ring]. Per bearing b:
 # jidx[b] index of its journal x in u, ridx[b] of its ring x (-1: none), sidx[b] of its ring
 # speed ratio (-1: none). films[b, f, :] = (R, L, C, mu) of film f (0 inner, 1 outer).
-# Residual rows: master rows  Kc u_m - fc - sum(F_bearing on journal)     [N]
-#                ring rows    F_outer(ring) - F_inner(journal - ring) + m_r g   [N]
-#                torque rows  torque on the ring from both films               [N m]
+# Residual rows: master rows  Kc u_m - fc - (bearing forces on the journal)           [N]
+#                ring rows    -(F_outer(ring) - F_inner(journal - ring) + m_r g)       [N]
+#                torque rows  net film torque on the ring                            [N m]
+# Rotor DOFs other than the bearing journals are condensed out beforehand (equilibrium.py).
 
 
 @njit(cache=True)

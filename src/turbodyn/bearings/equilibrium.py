@@ -485,7 +485,7 @@ def _film_key(prep: _Prepared, b: int, f: int) -> str:
     return ("inner", "outer")[f]
 
 
-def _error_for(prep: _Prepared, raw: _Raw, i: int, sweep: EquilibriumSweep | None,
+def _error_for(prep: _Prepared, raw: _Raw, i: int,
                max_eccentricity: float) -> EquilibriumError | None:
     """The EquilibriumError of speed index i, or None if the solution is acceptable."""
     w = float(raw.speeds[i])
@@ -680,11 +680,7 @@ def static_equilibrium(model: Model, speed_rad_s: float, *, initial=None,
     prep = _prepare(model)
     speeds = _check_speeds([speed_rad_s])
     raw = _solve_raw(prep, speeds, _start_vector(prep, initial), tol, max_iterations, options)
-    err = _error_for(prep, raw, 0, None, max_eccentricity)
-    if err is not None:
-        raise err
-    ok = np.array([True])
-    return _assemble_sweep(prep, raw, ok, options, model.name).at(0)
+    return _finish_sweep(prep, raw, max_eccentricity, options, "raise", model.name).at(0)
 
 
 def equilibrium_sweep(model: Model, speeds_rad_s: Sequence[float], *, initial=None,
@@ -717,7 +713,8 @@ def equilibrium_sweep(model: Model, speeds_rad_s: Sequence[float], *, initial=No
     return _finish_sweep(prep, raw, max_eccentricity, options, on_error, model.name)
 
 
-def _finish_sweep(prep, raw, max_eccentricity, options, on_error, model_name) -> EquilibriumSweep:
+def _check_raw(prep: _Prepared, raw: _Raw, max_eccentricity: float, on_error: str) -> np.ndarray:
+    """Converged-and-acceptable mask of the speeds; raises the first error if on_error='raise'."""
     pos = raw.states[..., 0:2]
     with np.errstate(invalid="ignore"):
         ecc = np.hypot(pos[..., 0], pos[..., 1]) / prep.films[None, :, :, 2]
@@ -725,11 +722,16 @@ def _finish_sweep(prep, raw, max_eccentricity, options, on_error, model_name) ->
                           axis=1, initial=0.0)
     ok = (raw.status == _k.ST_OK) & (worst <= max_eccentricity)
     for i in np.flatnonzero(~ok):
-        err = _error_for(prep, raw, int(i), None, max_eccentricity)
+        err = _error_for(prep, raw, int(i), max_eccentricity)
         if err is None:  # pragma: no cover - every rejected speed has a reason
             ok[i] = True
             continue
         if on_error == "raise":
             raise err
         log.warning("%s", err)
+    return ok
+
+
+def _finish_sweep(prep, raw, max_eccentricity, options, on_error, model_name) -> EquilibriumSweep:
+    ok = _check_raw(prep, raw, max_eccentricity, on_error)
     return _assemble_sweep(prep, raw, ok, options, model_name)

@@ -22,8 +22,8 @@ from ..analysis.linear_system import BearingCoefficients, FilmCoefficients
 from ..model.components import Model
 from . import _kernels as _k
 from .equilibrium import (DEFAULT_MAX_ECCENTRICITY, DEFAULT_TOL, Equilibrium, EquilibriumSweep,
-                          _check_speeds, _finish_sweep, _prepare, _solve_raw, _start_vector,
-                          static_equilibrium)
+                          _check_raw, _check_speeds, _finish_sweep, _prepare, _solve_raw,
+                          _start_vector)
 from .film import FilmOptions
 
 __all__ = ["bearing_coefficients", "bearing_coefficients_sweep", "CoefficientSweep"]
@@ -121,10 +121,11 @@ def bearing_coefficients(model: Model, speed_rad_s: float,
         raise AnalysisInputError(
             f"equilibrium was solved at {equilibrium.speed_rad_s:.6g} rad/s, not at the requested "
             f"{float(speed_rad_s):.6g} rad/s")
-    if equilibrium is None:
-        equilibrium = static_equilibrium(model, speed_rad_s, tol=tol,
-                                         max_eccentricity=max_eccentricity, options=options)
     prep = _prepare(model)
+    if equilibrium is None:  # lean path: no result objects
+        raw = _solve_raw(prep, _check_speeds([speed_rad_s]), None, tol, 50, options)
+        _check_raw(prep, raw, max_eccentricity, "raise")
+        return _as_dict(prep.names, prep.types, raw.K[0], raw.Cd[0])
     nb = len(prep.names)
     K = np.empty((nb, 2, 2, 2))
     Cd = np.empty((nb, 2, 2, 2))

@@ -70,6 +70,10 @@ def run(args: argparse.Namespace) -> int:
     from ..analysis.campbell import campbell
 
     rpm = parse_speeds_rpm(args.speeds_rpm)
+    if rpm.size > 1 and np.any(np.diff(rpm) <= 0):
+        i = int(np.argmax(np.diff(rpm) <= 0))
+        raise AnalysisInputError(f"--speeds-rpm: speeds must be strictly increasing for mode "
+                                 f"tracking (got {rpm[i]:g} then {rpm[i + 1]:g})")
     n_modes = positive_int(args.modes, "--modes")
     harmonics = parse_harmonics(args.harmonics)
     model = load_model_from_args(args)
@@ -78,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
         write_outputs(args.out, "campbell", ds, model,
                       {"analysis": "campbell", "speeds_rpm": args.speeds_rpm, "n_modes": n_modes,
                        "harmonics": list(harmonics)},
-                      [("campbell", "campbell", "plot_campbell", {"harmonics": harmonics})])
+                      [("campbell", "campbell", "plot_campbell", {"harmonics": harmonics})],
+                      primary=("speed", "mode"))
     doc = summary(ds)
     if args.json:
         emit_json(doc)

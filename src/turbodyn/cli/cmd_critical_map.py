@@ -70,7 +70,8 @@ def run(args: argparse.Namespace) -> int:
         write_outputs(args.out, "critical_map", ds, model,
                       {"analysis": "critical_map", "stiffness_n_m": args.stiffness_n_m,
                        "n_modes": n_modes},
-                      [("critical_map", "critical_map", "plot_critical_map", {})])
+                      [("critical_map", "critical_map", "plot_critical_map", {})],
+                      primary=("stiffness", "mode"))
     if args.json:
         emit_json(summary(ds))
     else:

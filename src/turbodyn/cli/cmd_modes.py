@@ -1,4 +1,5 @@
-"""`turbodyn modes MODEL --speed-rpm N [--modes K] [--json] [--out DIR]`: complex modes at one speed.
+"""`turbodyn modes MODEL --speed-rpm N [--modes K] [--json] [--out DIR]`: complex modes at one
+speed.
 
 Also holds the output helpers shared by the linear-analysis commands (`write_outputs`,
 `json_ready`, `single_speed_rpm`).
@@ -87,17 +88,19 @@ def _save_figure_function() -> Callable | None:
 
 
 def write_outputs(out_dir: str | Path, stem: str, ds, model, settings: dict,
-                  figures: Sequence[tuple[str, str, str, dict]] = ()) -> list[Path]:
+                  figures: Sequence[tuple[str, str, str, dict]] = (),
+                  primary: tuple[str, ...] | None = None) -> list[Path]:
     """Write CSV tables, the NetCDF dataset and figures for one analysis into `out_dir`.
 
     figures: (file stem, plot module, function name, keyword arguments); each function takes
-    the dataset and returns a Figure. Returns the paths written.
+    the dataset and returns a Figure. primary: the dimensions of the main CSV table
+    (``<stem>.csv``). Returns the paths written.
     """
     from ..results_io import dataset_to_csv, save_dataset
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    written = list(dataset_to_csv(ds, out / f"{stem}.csv"))
+    written = list(dataset_to_csv(ds, out / f"{stem}.csv", primary))
     written.append(save_dataset(ds, out / f"{stem}.nc", model=model, settings=settings))
     if figures:
         save = _save_figure_function()
@@ -154,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
         write_outputs(args.out, "modes", ds, model,
                       {"analysis": "modes", "speed_rpm": rpm, "n_modes": n_modes},
                       [("modes_shapes", "modes", "plot_mode_shapes", {}),
-                       ("modes_orbits", "orbits", "plot_mode_orbits", {})])
+                       ("modes_orbits", "orbits", "plot_mode_orbits", {})], primary=("mode",))
     if args.json:
         emit_json(summary(ds))
     else:

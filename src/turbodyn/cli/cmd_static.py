@@ -53,7 +53,8 @@ def run(args: argparse.Namespace) -> int:
     model = load_model_from_args(args)
     ds = static_deflection(model, rpm * RAD_S_PER_RPM)
     if args.out:
-        write_outputs(args.out, "static", ds, model, {"analysis": "static", "speed_rpm": rpm})
+        write_outputs(args.out, "static", ds, model, {"analysis": "static", "speed_rpm": rpm},
+                      primary=("node", "direction"))
     doc = summary(ds)
     if args.json:
         emit_json(doc)

@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
                       {"analysis": "unbalance", "speeds_rpm": args.speeds_rpm},
                       [("unbalance_bode", "bode", "plot_bode", {}),
                        ("unbalance_orbits", "orbits", "plot_response_orbits",
-                        {"speeds_rpm": [peak]})])
+                        {"speeds_rpm": [peak]})], primary=("speed", "node", "direction"))
     if args.json:
         emit_json(doc)
     else:

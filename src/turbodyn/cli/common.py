@@ -41,6 +41,8 @@ def parse_speeds_rpm(text: str, field: str = "--speeds-rpm") -> np.ndarray:
             speeds = np.linspace(start, stop, count)
         else:
             speeds = np.array([float(s) for s in text.split(",") if s.strip()])
+    except AnalysisInputError:  # (a ValueError too) keep the COUNT message
+        raise
     except ValueError:
         raise AnalysisInputError(
             f"{field}: expected START:STOP:COUNT or a comma-separated list of speeds in rpm "

@@ -50,6 +50,11 @@ CAMPBELL_MAX_HZ = 3400.0
 #: zoom of the per-case Campbell diagram on the film-dominated modes
 CAMPBELL_LOW_MAX_HZ = 400.0
 FIGURE_FORMATS = ("png",)
+#: modes drawn in the mode shape / orbit figures (the dissertation tabulates eight)
+FIGURE_MODES = 8
+#: with --quick: one detail speed, four modes per figure
+QUICK_DETAIL_SPEEDS_RPM = (100000.0,)
+QUICK_FIGURE_MODES = 4
 #: the tabled rows by kind: rows 1-4 film (bearing) dominated, rows 5-8 rotor bending modes
 ROW_GROUPS = {"rows 1-4": slice(0, 4), "rows 5-8": slice(4, 8)}
 
@@ -92,6 +97,7 @@ class CaseResult:
     campbell: xr.Dataset
     unbalance: xr.Dataset
     modes: dict[float, xr.Dataset]
+    all_modes: "AllModes"
     match: TableMatch
     match_undamped: TableMatch
     match_groups: dict[str, TableMatch]
@@ -173,15 +179,51 @@ def _savefig(fig, path: Path) -> list[Path]:
     return paths
 
 
-def all_frequencies(campbell: xr.Dataset, kind: str = "frequency_hz") -> np.ndarray:
-    """(S, m) frequencies of every tracked branch (NaN where lost), for the table match."""
-    return campbell[kind].transpose("speed", "mode").values
+@dataclass(frozen=True)
+class AllModes:
+    """Every oscillating mode at every speed, sorted by damped frequency (NaN-padded).
+
+    Unlike the Campbell branches (tracked from the first speed), this holds modes that only
+    become oscillating at higher speeds too: the right set to match a table against.
+    """
+
+    speeds_rpm: np.ndarray
+    frequency_hz: np.ndarray          # (S, n) damped, Im(lambda) / 2 pi
+    natural_frequency_hz: np.ndarray  # (S, n) |lambda| / 2 pi
+    log_decrement: np.ndarray         # (S, n)
+    whirl: np.ndarray                 # (S, n) 'forward' | 'backward' | 'mixed' | ''
+
+
+def all_modes(model: Model, speeds_rad_s: np.ndarray) -> AllModes:
+    """Eigenvalues and whirl of all oscillating modes at every speed (batched)."""
+    from ..analysis.modal import eigen_stack, linear_systems, modal_quantities, translation_indices
+    from ..analysis.whirl import mode_whirl_sense, sense_to_label
+
+    w = np.asarray(speeds_rad_s, dtype=float)
+    sysm = linear_systems(model, w)
+    lam, vec = eigen_stack(sysm.M, sysm.C, sysm.K)
+    key = np.where(lam.imag > 0, lam.imag, np.inf)
+    order = np.argsort(key, axis=-1, kind="stable")
+    lam = np.take_along_axis(lam, order, axis=-1)
+    vec = np.take_along_axis(vec, order[:, None, :], axis=-1)
+    osc = np.take_along_axis(key, order, axis=-1) < np.inf
+    n = int(osc.sum(axis=1).max())
+    lam, vec, osc = lam[:, :n], vec[:, :, :n], osc[:, :n]
+    lam = np.where(osc, lam, complex(np.nan, np.nan))  # (nan + 0j has Im = 0)
+    q = modal_quantities(lam)
+    nodes_i, rings_i = translation_indices(sysm.dofs)
+    idx = np.concatenate([nodes_i, rings_i])  # (points, 2)
+    xy = vec[:, idx, :]  # (S, points, 2, n)
+    sense = mode_whirl_sense(np.moveaxis(xy[:, :, 0, :], -1, 1), np.moveaxis(xy[:, :, 1, :], -1, 1))
+    whirl = np.where(osc, sense_to_label(sense), "")
+    return AllModes(w / RAD_S_PER_RPM, q["frequency_hz"], q["natural_frequency_hz"],
+                    q["log_decrement"], whirl)
 
 
 def run_case(case: Case, out_dir: str | os.PathLike, speeds_rpm: Sequence[float],
              detail_speeds_rpm: Sequence[float] = DEFAULT_DETAIL_SPEEDS_RPM, *,
              source: str = "seed", extra_overrides: Sequence[str] = (),
-             figures: bool = True) -> CaseResult:
+             figures: bool = True, figure_modes: int = FIGURE_MODES) -> CaseResult:
     """Run the analyses of one case and write its files to ``out_dir/<case.name>/``."""
     from ..analysis.campbell import campbell
     from ..analysis.modal import modes
@@ -204,12 +246,13 @@ def run_case(case: Case, out_dir: str | os.PathLike, speeds_rpm: Sequence[float]
     md = {s: modes(model, s * RAD_S_PER_RPM) for s in detail}
 
     t = case.table
-    match = match_table(rpm, all_frequencies(cb), t.frequencies_hz)
-    match_u = match_table(rpm, all_frequencies(cb, "natural_frequency_hz"), t.frequencies_hz)
-    groups = {name: match_table(rpm, all_frequencies(cb), t.frequencies_hz[rows])
+    am = all_modes(model, w)
+    match = match_table(rpm, am.frequency_hz, t.frequencies_hz)
+    match_u = match_table(rpm, am.natural_frequency_hz, t.frequencies_hz)
+    groups = {name: match_table(rpm, am.frequency_hz, t.frequencies_hz[rows])
               for name, rows in ROW_GROUPS.items()}
 
-    res = CaseResult(case, cdir, rpm, detail, eq, cb, ub, md, match, match_u, groups,
+    res = CaseResult(case, cdir, rpm, detail, eq, cb, ub, md, am, match, match_u, groups,
                      model_summary(model))
     files = res.files
     files["equilibrium"] = _save(eq, cdir / "equilibrium", model,
@@ -221,35 +264,34 @@ def run_case(case: Case, out_dir: str | os.PathLike, speeds_rpm: Sequence[float]
     for s, ds in md.items():
         files[f"modes_{s:g}"] = _save(ds, cdir / f"modes_{s / 1e3:g}krpm", model,
                                       _provenance(model, case, "modes", extra_overrides))
-    files["natural_frequencies"] = [_natural_frequency_table(cb, cdir / "natural_frequencies.csv")]
+    files["natural_frequencies"] = [_natural_frequency_table(am, cdir / "natural_frequencies.csv")]
     if figures:
-        files.update(_case_figures(res, model))
+        files.update(_case_figures(res, figure_modes))
     res.runtime_s = time.perf_counter() - t0
     log.info("case %s done in %.1f s", case.name, res.runtime_s)
     return res
 
 
-def _natural_frequency_table(cb: xr.Dataset, path: Path) -> Path:
-    """CSV: one row per speed; per mode the damped frequency [Hz], log dec and whirl."""
-    rpm = cb["speed_rpm"].values
-    f = cb["frequency_hz"].transpose("speed", "mode").values
-    ld = cb["log_decrement"].transpose("speed", "mode").values
-    wh = cb["whirl"].transpose("speed", "mode").values.astype(str)
-    modes_ = [int(m) for m in cb["mode"].values]
+def _natural_frequency_table(am: AllModes, path: Path) -> Path:
+    """CSV: one row per speed; per mode (sorted by frequency) the damped frequency [Hz], log
+    decrement and whirl of every oscillating mode (empty where a speed has fewer)."""
+    n = am.frequency_hz.shape[1]
     head = ["speed_rpm"]
-    for m in modes_:
+    for m in range(1, n + 1):
         head += [f"mode{m}_frequency_hz", f"mode{m}_log_decrement", f"mode{m}_whirl"]
     lines = [",".join(head)]
-    for i in range(rpm.size):
-        row = [f"{rpm[i]:.6g}"]
-        for k in range(len(modes_)):
-            row += [f"{f[i, k]:.8g}", f"{ld[i, k]:.6g}", wh[i, k]]
+    for i, rpm in enumerate(am.speeds_rpm):
+        row = [f"{rpm:.6g}"]
+        for k in range(n):
+            f = am.frequency_hz[i, k]
+            row += ([f"{f:.8g}", f"{am.log_decrement[i, k]:.6g}", str(am.whirl[i, k])]
+                    if np.isfinite(f) else ["", "", ""])
         lines.append(",".join(row))
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
 
 
-def _case_figures(res: CaseResult, model: Model) -> dict[str, list[Path]]:
+def _case_figures(res: CaseResult, n_modes: int = 8) -> dict[str, list[Path]]:
     from ..plot.bode import plot_bode
     from ..plot.campbell import plot_campbell
     from ..plot.modes import plot_mode_shapes
@@ -267,7 +309,7 @@ def _case_figures(res: CaseResult, model: Model) -> dict[str, list[Path]]:
         title=f"Campbell diagram below {CAMPBELL_LOW_MAX_HZ:g} Hz: {c.label}"), d / "campbell_low")
     for s, ds in res.modes.items():
         k = f"{s / 1e3:g}krpm"
-        n = min(8, ds.sizes["mode"])
+        n = min(n_modes, ds.sizes["mode"])
         out[f"fig_modes_{k}"] = _savefig(plot_mode_shapes(
             ds, list(ds["mode"].values[:n]), ncols=4,
             title=f"Mode shapes at {s / 1e3:g} krpm: {c.label}"), d / f"mode_shapes_{k}")
@@ -312,7 +354,7 @@ def ring_inertia_sensitivity(source: str = "seed", case: Case | None = None,
         n = min(fa.size, fb.size)
         df = max(df, float(np.max(np.abs(fa[:n] - fb[:n]) / np.abs(fa[:n]))))
         la, lb = a["log_decrement"].values[:n], b["log_decrement"].values[:n]
-        dl = max(df, float(np.max(np.abs(la - lb))))
+        dl = max(dl, float(np.max(np.abs(la - lb))))
     ea, eb = equilibrium_dataset(base, w), equilibrium_dataset(alt, w)
     de = {}
     for v in ("inner_eccentricity_ratio", "outer_eccentricity_ratio", "ring_speed_ratio",
@@ -328,12 +370,13 @@ def ring_inertia_sensitivity(source: str = "seed", case: Case | None = None,
 
 # ----------------------------------------------------------------------------- the study
 def _run_case_job(args):
-    case, out_dir, speeds, detail, source, extra = args
-    return run_case(case, out_dir, speeds, detail, source=source, extra_overrides=extra)
+    case, out_dir, speeds, detail, source, extra, n_modes = args
+    return run_case(case, out_dir, speeds, detail, source=source, extra_overrides=extra,
+                    figure_modes=n_modes)
 
 
 def run_seed_study(out_dir: str | os.PathLike, speeds_rpm: Sequence[float] | None = None,
-                   detail_speeds_rpm: Sequence[float] = DEFAULT_DETAIL_SPEEDS_RPM, *,
+                   detail_speeds_rpm: Sequence[float] | None = None, *,
                    quick: bool = False, source: str = "seed", extra_overrides: Sequence[str] = (),
                    jobs: int | None = None, cases: Sequence[Case] = CASES) -> StudyResult:
     """Run the four viscosity cases, the ring-inertia check, and write ``summary.md``.
@@ -343,7 +386,8 @@ def run_seed_study(out_dir: str | os.PathLike, speeds_rpm: Sequence[float] | Non
     out_dir : folder for the results (created)
     speeds_rpm : rotor speed grid [rpm]; default 1 000..200 000 rpm, 200 speeds
         (`QUICK_SPEEDS_RPM`, 15 speeds, with `quick`)
-    detail_speeds_rpm : speeds of the mode shape / orbit figures
+    detail_speeds_rpm : speeds of the mode shape / orbit figures (default 30, 100, 160 krpm;
+        100 krpm with `quick`)
     source : the model (a built-in name or a TOML file); the cases override its viscosities
     extra_overrides : further ``PATH=VALUE`` overrides applied to every case
     jobs : worker processes for the cases (default: min(4, CPU count); 1 = in this process)
@@ -356,9 +400,12 @@ def run_seed_study(out_dir: str | os.PathLike, speeds_rpm: Sequence[float] | Non
     if speeds_rpm is None:
         speeds_rpm = QUICK_SPEEDS_RPM if quick else DEFAULT_SPEEDS_RPM
     speeds = np.asarray(speeds_rpm, dtype=float)
+    if detail_speeds_rpm is None:
+        detail_speeds_rpm = QUICK_DETAIL_SPEEDS_RPM if quick else DEFAULT_DETAIL_SPEEDS_RPM
     detail = tuple(float(s) for s in detail_speeds_rpm)
+    n_modes = QUICK_FIGURE_MODES if quick else FIGURE_MODES
     jobs = jobs or min(len(cases), os.cpu_count() or 1)
-    work = [(c, out, speeds, detail, source, tuple(extra_overrides)) for c in cases]
+    work = [(c, out, speeds, detail, source, tuple(extra_overrides), n_modes) for c in cases]
     if jobs > 1:
         with ProcessPoolExecutor(max_workers=jobs) as ex:
             results = list(ex.map(_run_case_job, work))

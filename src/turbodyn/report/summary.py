@@ -176,24 +176,21 @@ def _match_statement(r) -> str:
 
 
 def _match_table(r) -> str:
-    m = r.match
-    cb = r.campbell
+    m, am = r.match, r.all_modes
     i = m.best
-    wh = cb["whirl"].transpose("speed", "mode").values.astype(str)[i]
-    ld = cb["log_decrement"].transpose("speed", "mode").values[i]
-    modes = [int(x) for x in cb["mode"].values]
     shared = {row for g in m.shared_modes() for row in g}
     rows = []
     for k, (t, ours, kk, rel) in enumerate(zip(m.table_hz, m.best_matched_hz,
                                                m.best_matched_mode, m.best_rel_diff)):
         if kk >= 0:
-            lab = f"{md.fmt(ours, 5)} (M{modes[kk]}, {wh[kk] or '?'}, δ {md.fmt(ld[kk], 2)})"
+            lab = (f"{md.fmt(ours, 5)} (mode {kk + 1}, {am.whirl[i, kk] or '?'}, "
+                   f"δ {md.fmt(am.log_decrement[i, kk], 2)})")
         else:
             lab = "–"
         rows.append([str(k + 1), md.fmt(t, 6), lab + (" †" if k in shared else ""),
                      md.fmt_pct(rel)])
     return md.table(["row", "dissertation [Hz]",
-                     f"ours at {m.best_speed_rpm / 1e3:.0f} krpm [Hz] (branch, whirl, log dec)",
+                     f"ours at {m.best_speed_rpm / 1e3:.0f} krpm [Hz] (mode, whirl, log dec δ)",
                      "difference"], rows, align="rrlr")
 
 
@@ -203,7 +200,7 @@ def _dissertation_section(study, root: Path, figs: dict) -> str:
         f"Source: {SOURCE}. The dissertation does not say at which rotor speed its natural "
         "frequencies hold. For every speed of our grid each tabled value is matched to our "
         "nearest mode (nearest on a log-frequency scale; damped frequencies Im λ / 2π of the "
-        "tracked Campbell branches) and the speed is scored by the median of the absolute "
+        "all oscillating modes) and the speed is scored by the median of the absolute "
         "relative differences over the eight tabled modes; the best-matching speed minimises "
         "that score.\n"]
     parts += ["- " + _match_statement(r) for r in study.cases]
@@ -225,11 +222,8 @@ def _dissertation_section(study, root: Path, figs: dict) -> str:
 
 def _lowest_mode(r) -> tuple[float, float]:
     """Our lowest damped frequency [Hz] and its log dec at the best-matching speed."""
-    cb, i = r.campbell, r.match.best
-    f = cb["frequency_hz"].transpose("speed", "mode").values[i]
-    ld = cb["log_decrement"].transpose("speed", "mode").values[i]
-    k = int(np.nanargmin(f))
-    return float(f[k]), float(ld[k])
+    am, i = r.all_modes, r.match.best
+    return float(am.frequency_hz[i, 0]), float(am.log_decrement[i, 0])
 
 
 def _reasons(study) -> str:
@@ -273,8 +267,10 @@ def _reasons(study) -> str:
         "(next section), but it hints that the rings were modelled differently (e.g. without "
         "their own lateral DOFs, or with a prescribed speed).",
         f"- **The 0.4 Hz row** has no counterpart: our lowest oscillating mode at the best speed "
-        f"is {f1:.3g} Hz with log decrement {ld1:.3g} (a heavily damped film mode); a 0.4 Hz "
-        "mode suggests a near-rigid-body or numerical mode of the dissertation's formulation.",
+        f"is {f1:.3g} Hz with log decrement {ld1:.3g} ("
+        + ("unstable" if ld1 < 0 else "heavily damped" if ld1 > 1 else "lightly damped")
+        + "); a 0.4 Hz mode suggests a near-rigid-body or numerical mode of the dissertation's "
+        "formulation.",
     ]
     return "\n".join(lines)
 

@@ -132,6 +132,46 @@ def lu_solve(a, piv, b):
         b[i] = s / a[i, i]
 
 
+@njit(cache=True)
+def w_factor(J, c, n2, Wr, piv):
+    """Factorise W = c I - J. With n2 > 0 the state is [P (n2) | V (n2) | rest] with
+    P' = V exactly (rows of P in J are [0 I 0]); then W is condensed onto [V | rest]:
+
+        Wr = c I - J[r, r] - J[r, P(cols of V)] / c      (r = the rows/cols of V and rest)
+
+    which is (n - n2)^3 instead of n^3 work. Returns False if singular."""
+    n = J.shape[0]
+    m = n - n2
+    for a in range(m):
+        i = n2 + a
+        for b in range(m):
+            j = n2 + b
+            v = -J[i, j]
+            if j < 2 * n2:
+                v -= J[i, j - n2] / c
+            Wr[a, b] = v
+        Wr[a, a] += c
+    return lu_factor(Wr, piv)
+
+
+@njit(cache=True)
+def w_solve(J, c, n2, Wr, piv, r, scratch):
+    """Solve W x = r in place (r becomes x) with the factors of w_factor."""
+    n = J.shape[0]
+    m = n - n2
+    for a in range(m):
+        i = n2 + a
+        s = r[i]
+        for p in range(n2):
+            s += J[i, p] * r[p] / c
+        scratch[a] = s
+    lu_solve(Wr, piv, scratch)
+    for a in range(m):
+        r[n2 + a] = scratch[a]
+    for p in range(n2):
+        r[p] = (r[p] + r[n2 + p]) / c
+
+
 # --- pieces of the loop -----------------------------------------------------------------------
 @njit(cache=True)
 def _error_norm(err, y0, y1, rtol, atol):
@@ -193,16 +233,12 @@ def _all_finite(v):
 
 @njit(cache=True)
 def _rodas4_step(rhs, jac_mat, pf, pi, seg, t, y0, h, autonomous, W, piv, f0, ft, tmp, ys,
-                 u1, u2, u3, u4, u5, u6, y1, stats):
-    """One Rodas4 step from (t, y0) with a given Jacobian. Returns False on breakdown."""
+                 u1, u2, u3, u4, u5, u6, y1, stats, n2, scratch):
+    """One Rodas4P step from (t, y0) with a given Jacobian. Returns False on breakdown."""
     n = y0.shape[0]
     fac = 1.0 / (GAMMA * h)
-    for i in range(n):
-        for j in range(n):
-            W[i, j] = -jac_mat[i, j]
-        W[i, i] += fac
     stats[N_LU] += 1
-    if not lu_factor(W, piv):
+    if not w_factor(jac_mat, fac, n2, W, piv):
         return False
     if autonomous:
         for i in range(n):
@@ -218,35 +254,35 @@ def _rodas4_step(rhs, jac_mat, pf, pi, seg, t, y0, h, autonomous, W, piv, f0, ft
     # stage 1 (f0 = f(t, y0) was evaluated by the caller)
     for i in range(n):
         u1[i] = f0[i] + h * D1 * ft[i]
-    lu_solve(W, piv, u1)
+    w_solve(jac_mat, fac, n2, W, piv, u1, scratch)
     # stage 2
     for i in range(n):
         ys[i] = y0[i] + A21 * u1[i]
     rhs(t + CC2 * h, ys, pf, pi, seg, tmp)
     for i in range(n):
         u2[i] = tmp[i] + h * D2 * ft[i] + ih * (C21 * u1[i])
-    lu_solve(W, piv, u2)
+    w_solve(jac_mat, fac, n2, W, piv, u2, scratch)
     # stage 3
     for i in range(n):
         ys[i] = y0[i] + A31 * u1[i] + A32 * u2[i]
     rhs(t + CC3 * h, ys, pf, pi, seg, tmp)
     for i in range(n):
         u3[i] = tmp[i] + h * D3 * ft[i] + ih * (C31 * u1[i] + C32 * u2[i])
-    lu_solve(W, piv, u3)
+    w_solve(jac_mat, fac, n2, W, piv, u3, scratch)
     # stage 4
     for i in range(n):
         ys[i] = y0[i] + A41 * u1[i] + A42 * u2[i] + A43 * u3[i]
     rhs(t + CC4 * h, ys, pf, pi, seg, tmp)
     for i in range(n):
         u4[i] = tmp[i] + h * D4 * ft[i] + ih * (C41 * u1[i] + C42 * u2[i] + C43 * u3[i])
-    lu_solve(W, piv, u4)
+    w_solve(jac_mat, fac, n2, W, piv, u4, scratch)
     # stage 5
     for i in range(n):
         ys[i] = y0[i] + A51 * u1[i] + A52 * u2[i] + A53 * u3[i] + A54 * u4[i]
     rhs(t + h, ys, pf, pi, seg, tmp)
     for i in range(n):
         u5[i] = tmp[i] + ih * (C51 * u1[i] + C52 * u2[i] + C53 * u3[i] + C54 * u4[i])
-    lu_solve(W, piv, u5)
+    w_solve(jac_mat, fac, n2, W, piv, u5, scratch)
     # stage 6
     for i in range(n):
         ys[i] = ys[i] + u5[i]
@@ -254,7 +290,7 @@ def _rodas4_step(rhs, jac_mat, pf, pi, seg, t, y0, h, autonomous, W, piv, f0, ft
     for i in range(n):
         u6[i] = tmp[i] + ih * (C61 * u1[i] + C62 * u2[i] + C63 * u3[i] + C64 * u4[i]
                                + C65 * u5[i])
-    lu_solve(W, piv, u6)
+    w_solve(jac_mat, fac, n2, W, piv, u6, scratch)
     for i in range(n):
         y1[i] = ys[i] + u6[i]
     stats[N_RHS] += 5
@@ -269,13 +305,14 @@ CHUNK_SIG = types.Tuple((types.int64, types.float64, types.float64, types.float6
     types.float64, types.float64[::1], types.float64, types.float64, types.int64,  # rtol, atol, h_min, h_max, max_steps
     types.float64, types.float64, types.int64,  # sample_t0, sample_dt, next_k
     types.float64[:, ::1], types.float64[::1], types.int64[::1],  # out_y, out_t, stats
-    types.boolean, types.boolean, types.float64[::1])  # use_event, autonomous, event_t (out)
+    types.boolean, types.boolean, types.float64[::1],  # use_event, autonomous, event_t (out)
+    types.int64)  # n2: number of position states (P' = V), 0 for a general first-order system
 
 
 @njit(CHUNK_SIG, cache=True)
 def integrate_chunk(rhs, jac, event, pf, pi, y, t, h, err_prev, t_chunk_end, t_final, tstops,
                     rtol, atol, h_min, h_max, max_steps, sample_t0, sample_dt, next_k,
-                    out_y, out_t, stats, use_event, autonomous, event_t):
+                    out_y, out_t, stats, use_event, autonomous, event_t, n2):
     """Integrate from t until t >= t_chunk_end (or t_final, or an event).
 
     `y` is updated in place to the state at the returned time. Samples at
@@ -286,8 +323,9 @@ def integrate_chunk(rhs, jac, event, pf, pi, y, t, h, err_prev, t_chunk_end, t_f
     """
     n = y.shape[0]
     J = np.empty((n, n))
-    W = np.empty((n, n))
-    piv = np.empty(n, dtype=np.int64)
+    W = np.empty((n - n2, n - n2))
+    piv = np.empty(n - n2, dtype=np.int64)
+    scratch = np.empty(n - n2)
     f0 = np.empty(n)
     ft = np.empty(n)
     tmp = np.empty(n)
@@ -340,7 +378,7 @@ def integrate_chunk(rhs, jac, event, pf, pi, y, t, h, err_prev, t_chunk_end, t_f
             if h < h_min:
                 return STEP_TOO_SMALL, t, h, err_prev, n_out, next_k
             ok = _rodas4_step(rhs, J, pf, pi, seg, t, y, h, autonomous, W, piv, f0, ft, tmp,
-                              ys, u1, u2, u3, u4, u5, u6, y1, stats)
+                              ys, u1, u2, u3, u4, u5, u6, y1, stats, n2, scratch)
             if ok and _all_finite(y1):
                 err = _error_norm(u6, y, y1, rtol, atol)
             else:
@@ -426,7 +464,7 @@ class Integration:
 
     def __init__(self, rhs, jac, y0, t0, t_final, *, pf, pi, event=None, tstops=None,
                  rtol=1e-6, atol=1e-9, sample_dt, h0=None, h_min=1e-14, h_max=None,
-                 max_steps=10_000_000, chunk_s=None, autonomous=False):
+                 max_steps=10_000_000, chunk_s=None, autonomous=False, n_second_order=0):
         self.rhs, self.jac = rhs, jac
         self.event = event if event is not None else no_event
         self.use_event = event is not None
@@ -452,6 +490,9 @@ class Integration:
         self.h_min = float(h_min)
         self.max_steps = int(max_steps)
         self.autonomous = bool(autonomous)
+        self.n2 = int(n_second_order)
+        if self.n2 < 0 or 2 * self.n2 > n:
+            raise ValueError(f"n_second_order must lie in 0..{n // 2} (got {self.n2})")
         self.err_prev = 1.0
         self.next_k = 0
         self.stats = np.zeros(5, dtype=np.int64)
@@ -476,7 +517,7 @@ class Integration:
                 self.err_prev, t_chunk_end, self.t_final, self.tstops, self.rtol, self.atol,
                 self.h_min, self.h_max, left, self.t0, self.sample_dt, self.next_k,
                 self._out_y, self._out_t, self.stats, self.use_event, self.autonomous,
-                self._event_t)
+                self._event_t, self.n2)
             self.t, self.h, self.err_prev, self.next_k, self.code = t, h, ep, k, code
             if code == FINISHED:
                 self.status, self.message = "completed", "completed"

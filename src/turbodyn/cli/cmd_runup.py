@@ -1,0 +1,225 @@
+"""`turbodyn runup MODEL --from-hz A --to-hz B --duration-s T --out DIR ...`: nonlinear run-up.
+
+Writes DIR/runup.nc (schema: docs/runup.md), DIR/summary.json and figures (waterfall, ring
+speed ratio / eccentricities); a progress bar goes to stderr. Exit status 0 for a completed run
+or a stop at the eccentricity limit (an outcome, reported in the summary), 3 for a failed
+integration, 130 when interrupted (the partial results are written in every case).
+"""
+from __future__ import annotations
+
+import json
+import logging
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import AnalysisInputError
+from .common import add_model_arguments, emit_json, load_model_from_args
+
+log = logging.getLogger(__name__)
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "runup", help="nonlinear run-up (time integration) along a linear speed ramp",
+        description="Integrate the nonlinear rotor / floating-ring-bearing equations while the "
+                    "rotor speed ramps linearly from --from-hz to --to-hz over --duration-s.")
+    add_model_arguments(p)
+    p.add_argument("--from-hz", type=float, required=True, help="start speed [Hz]")
+    p.add_argument("--to-hz", type=float, required=True, help="end speed [Hz]")
+    p.add_argument("--duration-s", type=float, required=True, help="simulated time [s]")
+    p.add_argument("--out", metavar="DIR", required=True, help="output folder")
+    p.add_argument("--unbalance-offset-um", type=float, default=None, metavar="E",
+                   help="unbalance offset e [um] on every disk, in phase (at the model's "
+                        "phases where it defines them); default: the model's unbalances")
+    p.add_argument("--sample-rate-hz", type=float, default=20_000.0)
+    p.add_argument("--rtol", type=float, default=1e-5)
+    p.add_argument("--atol", type=float, default=1e-10, help="absolute tolerance [m]")
+    p.add_argument("--eccentricity-limit", type=float, default=0.95,
+                   help="stop when a film eccentricity ratio exceeds this (default 0.95)")
+    p.add_argument("--modal-reduction-hz", type=float, default=None,
+                   help="keep the free-free rotor modes up to this frequency [Hz]")
+    p.add_argument("--final-window-ms", type=float, default=10.0,
+                   help="window at the end for the orbit radius [ms] (default 10)")
+    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    p.add_argument("--json", action="store_true", help="write the summary to stdout as JSON")
+    p.set_defaults(func=run)
+
+
+class ProgressBar:
+    """Progress on stderr: simulated time, rotor speed, estimated time left."""
+
+    def __init__(self, stream=None, width: int = 28, min_interval_s: float = 0.2):
+        self.stream = stream or sys.stderr
+        self.width = width
+        self.min_interval = min_interval_s
+        self._last = 0.0
+
+    def __call__(self, info: dict) -> None:
+        now = time.monotonic()
+        done = info["fraction"] >= 1.0
+        if not done and now - self._last < self.min_interval:
+            return
+        self._last = now
+        n = int(round(self.width * min(max(info["fraction"], 0.0), 1.0)))
+        eta = info.get("eta_s", float("nan"))
+        eta_txt = f"{eta:6.0f} s left" if math.isfinite(eta) else "   ... left"
+        self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] t = {info['t_s']:.4f} / "
+                          f"{info['duration_s']:.4g} s  {info['speed_hz']:8.1f} Hz  {eta_txt}")
+        if done:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def _finite_or_none(v):
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def _own_dominant_subsync(ds, fraction: float = 0.2):
+    """Fallback: FFT of the journal x of the first bearing over the last `fraction`."""
+    t = ds["time_s"].values
+    n = max(int(fraction * t.size), 8)
+    x = ds["journal_rel_x_m"].values[-n:, 0]
+    x = (x - x.mean()) * np.hanning(n)
+    fs = ds.attrs["sample_rate_hz"]
+    spec = np.abs(np.fft.rfft(x, 8 * n))
+    f = np.fft.rfftfreq(8 * n, 1.0 / fs)
+    sp = float(np.mean(ds["speed_hz"].values[-n:]))
+    band = (f > 0.05 * sp) & (f < 0.95 * sp)
+    if not band.any():
+        return {"frequency_hz": None, "fraction_of_speed": None}
+    i = np.argmax(np.where(band, spec, -1))
+    return {"frequency_hz": float(f[i]), "fraction_of_speed": float(f[i] / sp)}
+
+
+def summarize(ds, final_window_s: float = 0.01) -> dict:
+    """The summary.json document of a run-up dataset."""
+    names = [str(b) for b in ds["bearing"].values]
+    nodes = [int(n) for n in ds["bearing_node"].values]
+    t = ds["time_s"].values
+    out = {"status": ds.attrs.get("status"), "message": ds.attrs.get("message"),
+           "duration_simulated_s": float(t[-1] - t[0]) if t.size else 0.0,
+           "final_speed_hz": float(ds["speed_hz"].values[-1]) if t.size else None}
+    radii = {}
+    try:
+        from ..post import orbit_radius
+    except ImportError:  # pragma: no cover
+        orbit_radius = None
+    for name, node in zip(names, nodes):
+        r = None
+        if t.size >= 2:
+            if orbit_radius is not None:
+                r = orbit_radius(ds, node=node, window_s=final_window_s)
+            else:  # pragma: no cover
+                m = t >= t[-1] - final_window_s
+                x = ds["x_m"].sel(node=node).values[m]
+                y = ds["y_m"].sel(node=node).values[m]
+                r = float(np.max(np.hypot(x - x.mean(), y - y.mean())))
+        radii[name] = {"node": node, "orbit_radius_um": _finite_or_none(r * 1e6 if r is not None else None)}
+    out["orbit_radius_um"] = radii
+    out["final_window_ms"] = final_window_s * 1e3
+    out["ring_speed_ratio_end"] = {n: _finite_or_none(ds["ring_speed_ratio"].values[-1, i])
+                                   if t.size else None for i, n in enumerate(names)}
+    try:
+        from ..post import dominant_subsynchronous
+        d = dominant_subsynchronous(ds, fraction_of_run=0.2, node=nodes[0])
+        dom = {"frequency_hz": _finite_or_none(d.get("frequency_hz")),
+               "fraction_of_speed": _finite_or_none(d.get("fraction_of_speed")),
+               "amplitude_um": _finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
+               "method": "turbodyn.post.dominant_subsynchronous (last 20 %)"}
+    except ImportError:  # pragma: no cover
+        dom = _own_dominant_subsync(ds) | {"method": "FFT of the first journal x (last 20 %)"}
+    except Exception as exc:
+        log.warning("dominant sub-synchronous component: %s", exc)
+        dom = {"frequency_hz": None, "fraction_of_speed": None, "error": str(exc)}
+    out["dominant_subsynchronous"] = dom
+    ecc = {}
+    for i, n in enumerate(names):
+        ecc[n] = {"inner": _finite_or_none(np.nanmax(ds["inner_eccentricity_ratio"].values[:, i]))
+                  if np.isfinite(ds["inner_eccentricity_ratio"].values[:, i]).any() else None,
+                  "outer": _finite_or_none(np.nanmax(ds["outer_eccentricity_ratio"].values[:, i]))
+                  if np.isfinite(ds["outer_eccentricity_ratio"].values[:, i]).any() else None}
+    out["max_eccentricity"] = ecc
+    onset = None
+    try:
+        from ..post import detect_total_instability
+        ti = detect_total_instability(ds)
+        onset = _finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
+    except ImportError:  # pragma: no cover
+        pass
+    except Exception as exc:
+        log.warning("Total Instability detection: %s", exc)
+    out["total_instability_onset_hz"] = onset
+    out["wall_time_s"] = float(ds.attrs.get("wall_time_s", float("nan")))
+    out["step_statistics"] = {k[len("stats_"):]: int(v) for k, v in ds.attrs.items()
+                              if k.startswith("stats_")}
+    for k in ("event_time_s", "event_speed_hz", "event_bearing", "event_film",
+              "event_eccentricity_ratio"):
+        if k in ds.attrs:
+            out.setdefault("event", {})[k[len("event_"):]] = ds.attrs[k]
+    return out
+
+
+def _figures(ds, out_dir: Path) -> list[str]:
+    written = []
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        from ..plot.runup import plot_runup
+        fig = plot_runup(ds)
+        fig.savefig(out_dir / "runup.png", dpi=120)
+        written.append("runup.png")
+        import matplotlib.pyplot as plt
+        plt.close(fig)
+    except Exception as exc:  # figures are a convenience; never lose the results for them
+        log.warning("run-up figure not written: %s", exc)
+    try:
+        from ..plot.waterfall import plot_waterfall
+        from ..post import waterfall
+        t = ds["time_s"].values
+        span = float(t[-1] - t[0]) if t.size else 0.0
+        wf = waterfall(ds, node=int(ds["bearing_node"].values[0]), direction="r",
+                       window_s=min(0.05, max(span / 8, 10.0 / ds.attrs["sample_rate_hz"])))
+        fig = plot_waterfall(wf)
+        fig.savefig(out_dir / "waterfall.png", dpi=120)
+        written.append("waterfall.png")
+        import matplotlib.pyplot as plt
+        plt.close(fig)
+    except Exception as exc:
+        log.warning("waterfall figure not written: %s", exc)
+    return written
+
+
+def run(args) -> int:
+    from ..transient import LinearProfile, run_up
+    model = load_model_from_args(args)
+    if not args.duration_s > 0:
+        raise AnalysisInputError(f"--duration-s: must be > 0 (got {args.duration_s})")
+    if args.final_window_ms is not None and not args.final_window_ms > 0:
+        raise AnalysisInputError(f"--final-window-ms: must be > 0 (got {args.final_window_ms})")
+    out_dir = Path(args.out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    e = None if args.unbalance_offset_um is None else args.unbalance_offset_um * 1e-6
+    res = run_up(model, LinearProfile(args.from_hz, args.to_hz, args.duration_s),
+                 duration_s=args.duration_s, sample_rate_hz=args.sample_rate_hz,
+                 rtol=args.rtol, atol=args.atol, unbalance_offset_m=e,
+                 modal_reduction=args.modal_reduction_hz,
+                 eccentricity_limit=args.eccentricity_limit, progress=ProgressBar(),
+                 out_path=out_dir / "runup.nc")
+    sys.stderr.write("\n")
+    ds = res.dataset
+    summary = summarize(ds, args.final_window_ms * 1e-3)
+    summary["figures"] = [] if args.no_figures else _figures(ds, out_dir)
+    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    if args.json:
+        emit_json(summary)
+    if res.status != "completed":
+        print(f"{res.status}: {res.message}", file=sys.stderr)
+    return {"completed": 0, "event": 0, "interrupted": 130}.get(res.status, 3)

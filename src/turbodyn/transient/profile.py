@@ -1,0 +1,148 @@
+"""Prescribed rotor-speed profiles: piecewise linear in time, held constant after the last knot.
+
+Every profile reduces to knots (t_k [s], Omega_k [rad/s]); the integrator lands exactly on each
+knot (the angular acceleration jumps there). The rotor angle phi(t) = integral of Omega is exact
+(piecewise quadratic).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import AnalysisInputError
+
+TWO_PI = 2.0 * math.pi
+
+
+class SpeedProfile:
+    """Base class: subclasses provide `knots(duration_s) -> (t [s], omega [rad/s])`."""
+
+    def knots(self, duration_s: float) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+        raise NotImplementedError
+
+    def describe(self) -> str:  # pragma: no cover
+        raise NotImplementedError
+
+    # numpy evaluation (post-processing, tests)
+    def arrays(self, duration_s: float):
+        """Knots with the rotor angle: (t, omega, phi), extended by one constant piece."""
+        t, w = self.knots(duration_s)
+        t = np.asarray(t, dtype=float)
+        w = np.asarray(w, dtype=float)
+        t_end = max(t[-1], duration_s)
+        t = np.append(t, t_end + max(1.0, 10.0 * t_end))
+        w = np.append(w, w[-1])
+        phi = np.zeros_like(t)
+        phi[1:] = np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))
+        return t, w, phi
+
+    def speed_rad_s(self, t, duration_s: float):
+        tk, wk, _ = self.arrays(duration_s)
+        return np.interp(t, tk, wk)
+
+    def angle_rad(self, t, duration_s: float):
+        tk, wk, pk = self.arrays(duration_s)
+        t = np.asarray(t, dtype=float)
+        s = np.clip(np.searchsorted(tk, t, side="right") - 1, 0, tk.size - 2)
+        dt = t - tk[s]
+        wd = (wk[s + 1] - wk[s]) / (tk[s + 1] - tk[s])
+        return pk[s] + wk[s] * dt + 0.5 * wd * dt * dt
+
+    def acceleration_rad_s2(self, t, duration_s: float):
+        tk, wk, _ = self.arrays(duration_s)
+        t = np.asarray(t, dtype=float)
+        s = np.clip(np.searchsorted(tk, t, side="right") - 1, 0, tk.size - 2)
+        return (wk[s + 1] - wk[s]) / (tk[s + 1] - tk[s])
+
+
+def _check_speed(v, name):
+    v = float(v)
+    if not math.isfinite(v) or v < 0:
+        raise AnalysisInputError(f"{name}: rotor speed must be finite and >= 0 Hz (got {v})")
+    return v
+
+
+@dataclass(frozen=True)
+class ConstantSpeed(SpeedProfile):
+    """Constant rotor speed [Hz]."""
+
+    speed_hz: float
+
+    def __post_init__(self):
+        _check_speed(self.speed_hz, "speed_hz")
+
+    def knots(self, duration_s):
+        w = TWO_PI * self.speed_hz
+        return np.array([0.0, max(duration_s, 1e-12)]), np.array([w, w])
+
+    def describe(self):
+        return f"constant {self.speed_hz:g} Hz"
+
+
+@dataclass(frozen=True)
+class LinearProfile(SpeedProfile):
+    """Linear run-up (or run-down) from `start_hz` to `end_hz` over `ramp_s` seconds, starting
+    at `t_start_s` (constant before and after)."""
+
+    start_hz: float
+    end_hz: float
+    ramp_s: float
+    t_start_s: float = 0.0
+
+    def __post_init__(self):
+        _check_speed(self.start_hz, "start_hz")
+        _check_speed(self.end_hz, "end_hz")
+        if not (math.isfinite(self.ramp_s) and self.ramp_s > 0):
+            raise AnalysisInputError(f"ramp_s: must be > 0 s (got {self.ramp_s})")
+        if not (math.isfinite(self.t_start_s) and self.t_start_s >= 0):
+            raise AnalysisInputError(f"t_start_s: must be >= 0 s (got {self.t_start_s})")
+
+    def knots(self, duration_s):
+        t = [0.0]
+        w = [TWO_PI * self.start_hz]
+        if self.t_start_s > 0:
+            t.append(self.t_start_s)
+            w.append(TWO_PI * self.start_hz)
+        t.append(self.t_start_s + self.ramp_s)
+        w.append(TWO_PI * self.end_hz)
+        return np.array(t), np.array(w)
+
+    def describe(self):
+        return (f"linear {self.start_hz:g} Hz -> {self.end_hz:g} Hz over {self.ramp_s:g} s"
+                + (f" from t = {self.t_start_s:g} s" if self.t_start_s else ""))
+
+
+@dataclass(frozen=True)
+class TableProfile(SpeedProfile):
+    """Piecewise-linear table of (time [s], speed [Hz]); times strictly increasing from 0."""
+
+    times_s: tuple
+    speeds_hz: tuple
+
+    def __post_init__(self):
+        t = np.asarray(self.times_s, dtype=float)
+        w = np.asarray(self.speeds_hz, dtype=float)
+        if t.ndim != 1 or t.shape != w.shape or t.size < 1:
+            raise AnalysisInputError("TableProfile: times_s and speeds_hz must be 1-D of equal "
+                                     f"length >= 1 (got {t.shape} and {w.shape})")
+        if t[0] != 0.0:
+            raise AnalysisInputError(f"TableProfile: the first time must be 0 s (got {t[0]})")
+        if np.any(np.diff(t) <= 0):
+            raise AnalysisInputError("TableProfile: times_s must be strictly increasing")
+        for v in w:
+            _check_speed(v, "TableProfile.speeds_hz")
+        object.__setattr__(self, "times_s", tuple(float(x) for x in t))
+        object.__setattr__(self, "speeds_hz", tuple(float(x) for x in w))
+
+    def knots(self, duration_s):
+        t = np.asarray(self.times_s)
+        w = TWO_PI * np.asarray(self.speeds_hz)
+        if t.size == 1:
+            return np.array([0.0, max(duration_s, 1e-12)]), np.array([w[0], w[0]])
+        return t, w
+
+    def describe(self):
+        return "table " + ", ".join(f"({t:g} s, {w:g} Hz)" for t, w in zip(self.times_s,
+                                                                          self.speeds_hz))

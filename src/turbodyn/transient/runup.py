@@ -1,0 +1,416 @@
+"""`run_up`: nonlinear time integration of a rotor on its bearings while the speed follows a
+prescribed profile. The dataset schema is documented in docs/runup.md."""
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import logging
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+from ..errors import AnalysisInputError, EquilibriumError
+from ..fe.assemble import DOFS_PER_NODE
+from ..model.components import Model
+from . import rosenbrock as rb
+from .profile import ConstantSpeed, LinearProfile, SpeedProfile, TableProfile
+from .stream import SampleSink
+from .system import (BT_FRB_FULL, BT_FRB_SEMI, BT_LINEAR, BT_PLAIN, HousingExcitation,
+                     RotorSystem, build_system, eccentricity_event, max_eccentricity_ratio,
+                     rotor_jac, rotor_rhs)
+
+log = logging.getLogger(__name__)
+
+TWO_PI = 2.0 * math.pi
+BTYPE_NAMES = {BT_LINEAR: "linear", BT_PLAIN: "plain", BT_FRB_FULL: "floating_ring",
+               BT_FRB_SEMI: "floating_ring"}
+
+
+@dataclass
+class RunUpResult:
+    """Result of `run_up`: the dataset plus the integration outcome."""
+
+    dataset: xr.Dataset
+    status: str
+    message: str
+    stats: dict
+    wall_time_s: float
+    system: RotorSystem = field(repr=False)
+    final_state: np.ndarray = field(repr=False)
+    final_time_s: float = 0.0
+    path: Path | None = None
+
+
+# --------------------------------------------------------------------------------------------
+def equilibrium_state(system: RotorSystem, speed_rad_s: float, film_options=None) -> np.ndarray:
+    """State at the static equilibrium at `speed_rad_s` (bearings.static_equilibrium), zero
+    velocities, ring speeds at their equilibrium values."""
+    from ..bearings.equilibrium import static_equilibrium
+    from ..bearings.film import FilmOptions
+    model = system.model
+    eq = static_equilibrium(model, speed_rad_s, options=film_options or FilmOptions())
+    y = np.zeros(system.n_state)
+    q_phys = np.asarray(eq.rotor_displacement_m, float)
+    T = system.T
+    if T.shape[0] == T.shape[1] and np.allclose(T, np.eye(T.shape[0])):
+        y[system.sl_q] = q_phys
+    else:  # M-orthogonal projection on the kept modes (T^T M T = I)
+        from ..fe.assemble import assemble_rotor
+        y[system.sl_q] = T.T @ assemble_rotor(model).M @ q_phys
+    for k, b in enumerate(system.ring_bearings):
+        st = eq.bearings[model.bearings[b].name]
+        c = system.ring_pos_cols(k)
+        y[c[0]], y[c[1]] = st.ring_position_m
+    for s, b in enumerate(system.spin_bearings):
+        st = eq.bearings[model.bearings[b].name]
+        y[system.spin_col(s)] = st.ring_speed_rad_s
+    return y
+
+
+def absolute_tolerances(system: RotorSystem, atol_m: float, omega_ref: float) -> np.ndarray:
+    """Per-state absolute tolerances from a displacement tolerance [m].
+
+    Generalised coordinates: atol / (largest displacement a unit coordinate produces, rotations
+    times the mean element length); velocities: times omega_ref; ring spin: omega_ref atol / C.
+    """
+    model = system.model
+    T = system.T
+    n_nodes = model.n_nodes
+    le = (model.node_positions_m[-1] - model.node_positions_m[0]) / max(n_nodes - 1, 1)
+    trans = np.zeros(T.shape[0], bool)
+    trans[0::DOFS_PER_NODE] = True
+    trans[1::DOFS_PER_NODE] = True
+    s = np.maximum(np.abs(T[trans]).max(axis=0), le * np.abs(T[~trans]).max(axis=0))
+    s = np.where(s > 0, s, 1.0)
+    a = np.empty(system.n_state)
+    a[system.sl_q] = atol_m / s
+    a[system.sl_v] = atol_m / s * omega_ref
+    for k in range(len(system.ring_bearings)):
+        a[list(system.ring_pos_cols(k))] = atol_m
+        a[list(system.ring_vel_cols(k))] = atol_m * omega_ref
+    for k, b in enumerate(system.spin_bearings):
+        c_in = model.bearings[b].inner.clearance_m
+        a[system.spin_col(k)] = omega_ref * atol_m / c_in
+    return a
+
+
+def derived_outputs(system: RotorSystem, t: np.ndarray, Y: np.ndarray, omega: np.ndarray,
+                    housing: HousingExcitation | None) -> dict[str, np.ndarray]:
+    """Dataset variables of a block of samples (t: (m,), Y: (m, n_state))."""
+    model = system.model
+    T = system.T
+    q = Y[:, system.sl_q]
+    rot = q @ T.T
+    nb = len(model.bearings)
+    m = t.size
+    out = {"x_m": rot[:, 0::DOFS_PER_NODE], "y_m": rot[:, 1::DOFS_PER_NODE]}
+    if housing is not None:
+        w = housing.omega_rad_s
+        ux = housing.amplitude_x_m * np.cos(w * t + housing.phase_x_rad)
+        uy = housing.amplitude_y_m * np.cos(w * t + housing.phase_y_rad)
+    else:
+        ux = np.zeros(m)
+        uy = np.zeros(m)
+    names = ("ring_x_m", "ring_y_m", "journal_rel_x_m", "journal_rel_y_m", "ring_speed_ratio",
+             "inner_eccentricity_ratio", "outer_eccentricity_ratio")
+    arrs = {k: np.full((m, nb), np.nan) for k in names}
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for b, br in enumerate(model.bearings):
+            row = DOFS_PER_NODE * (br.node - 1)
+            xj, yj = rot[:, row], rot[:, row + 1]
+            bt = system.bearing_types[b]
+            if bt in (BT_FRB_FULL, BT_FRB_SEMI):
+                k = system.ring_index(b)
+                cx, cy = system.ring_pos_cols(k)
+                xr, yr = Y[:, cx], Y[:, cy]
+                arrs["ring_x_m"][:, b] = xr
+                arrs["ring_y_m"][:, b] = yr
+                arrs["journal_rel_x_m"][:, b] = xj - xr
+                arrs["journal_rel_y_m"][:, b] = yj - yr
+                arrs["inner_eccentricity_ratio"][:, b] = np.hypot(xj - xr, yj - yr) / br.inner.clearance_m
+                arrs["outer_eccentricity_ratio"][:, b] = np.hypot(xr - ux, yr - uy) / br.outer.clearance_m
+                if bt == BT_FRB_FULL:
+                    wr = Y[:, system.spin_col(system.spin_bearings.index(b))]
+                    arrs["ring_speed_ratio"][:, b] = np.where(omega != 0, wr / omega, np.nan)
+                else:
+                    arrs["ring_speed_ratio"][:, b] = 0.0
+            else:
+                arrs["journal_rel_x_m"][:, b] = xj - ux
+                arrs["journal_rel_y_m"][:, b] = yj - uy
+                if bt == BT_PLAIN:
+                    arrs["inner_eccentricity_ratio"][:, b] = np.hypot(xj - ux, yj - uy) / br.film.clearance_m
+    out.update(arrs)
+    out["housing_x_m"] = ux
+    out["housing_y_m"] = uy
+    return out
+
+
+_UNITS = {"x_m": ("m", "rotor node displacement x"), "y_m": ("m", "rotor node displacement y"),
+          "ring_x_m": ("m", "ring centre x"), "ring_y_m": ("m", "ring centre y"),
+          "journal_rel_x_m": ("m", "journal centre relative to ring (or housing), x"),
+          "journal_rel_y_m": ("m", "journal centre relative to ring (or housing), y"),
+          "ring_speed_ratio": ("1", "ring speed / rotor speed"),
+          "inner_eccentricity_ratio": ("1", "inner film eccentricity ratio"),
+          "outer_eccentricity_ratio": ("1", "outer film eccentricity ratio"),
+          "housing_x_m": ("m", "housing displacement x"),
+          "housing_y_m": ("m", "housing displacement y"),
+          "state": ("SI", "raw integrator state (see turbodyn.transient.system)")}
+
+
+def _dataset(system, arrays, t, omega, phi, attrs) -> xr.Dataset:
+    model = system.model
+    node = np.arange(1, model.n_nodes + 1)
+    names = [b.name for b in model.bearings]
+    coords = {
+        "time_s": ("time", t, {"units": "s", "long_name": "time"}),
+        "speed_hz": ("time", omega / TWO_PI, {"units": "Hz", "long_name": "rotor speed"}),
+        "rotor_angle_rad": ("time", phi, {"units": "rad", "long_name": "rotor angle"}),
+        "node": ("node", node),
+        "node_z_m": ("node", model.node_positions_m, {"units": "m"}),
+        "bearing": ("bearing", np.array(names, dtype=object).astype(str)),
+        "bearing_node": ("bearing", np.array([b.node for b in model.bearings])),
+        "bearing_type": ("bearing", np.array([BTYPE_NAMES[x] for x in system.bearing_types])),
+    }
+    data = {}
+    for k, v in arrays.items():
+        if k in ("x_m", "y_m"):
+            dims = ("time", "node")
+        elif k in ("housing_x_m", "housing_y_m"):
+            dims = ("time",)
+        elif k == "state":
+            dims = ("time", "state")
+        else:
+            dims = ("time", "bearing")
+        u, ln = _UNITS[k]
+        data[k] = (dims, v, {"units": u, "long_name": ln})
+    ds = xr.Dataset(data, coords=coords, attrs=attrs)
+    return ds
+
+
+def _empty_block(system, n_state, store_state):
+    nb = len(system.model.bearings)
+    nn = system.model.n_nodes
+    d = {"x_m": np.zeros((0, nn)), "y_m": np.zeros((0, nn))}
+    for k in ("ring_x_m", "ring_y_m", "journal_rel_x_m", "journal_rel_y_m", "ring_speed_ratio",
+              "inner_eccentricity_ratio", "outer_eccentricity_ratio"):
+        d[k] = np.zeros((0, nb))
+    d["housing_x_m"] = np.zeros(0)
+    d["housing_y_m"] = np.zeros(0)
+    if store_state:
+        d["state"] = np.zeros((0, n_state))
+    return d
+
+
+def _profile_or_error(profile) -> SpeedProfile:
+    if isinstance(profile, SpeedProfile):
+        return profile
+    if isinstance(profile, (int, float)):
+        return ConstantSpeed(float(profile))
+    if isinstance(profile, (tuple, list)) and len(profile) == 2:
+        return TableProfile(tuple(profile[0]), tuple(profile[1]))
+    raise AnalysisInputError(
+        "profile: expected a SpeedProfile (ConstantSpeed, LinearProfile, TableProfile), a "
+        f"speed in Hz or a (times_s, speeds_hz) pair (got {type(profile).__name__})")
+
+
+def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 20_000.0,
+           rtol: float = 1e-5, atol: float = 1e-10, modal_reduction: float | None = None,
+           unbalance_offset_m: float | None = None,
+           housing_excitation: HousingExcitation | None = None,
+           eccentricity_limit: float | None = 0.95, initial_state: np.ndarray | None = None,
+           progress: Callable[[dict], None] | None = None, out_path=None,
+           max_steps: int = 50_000_000, chunk_s: float = 2e-3, film_options=None,
+           store_state: bool = False, h_max_s: float | None = None,
+           spool_dir=None) -> RunUpResult:
+    """Integrate the nonlinear rotor-bearing equations along a speed profile.
+
+    Parameters
+    ----------
+    model : Model
+    profile : SpeedProfile, float [Hz] or (times_s, speeds_hz)
+        Prescribed rotor speed; the integrator lands exactly on every knot.
+    duration_s : float
+        Simulated time [s].
+    sample_rate_hz : float
+        Output samples per second (from the dense output; independent of the steps).
+    rtol, atol : float
+        Relative tolerance; absolute tolerance as a displacement [m] (scaled for velocities,
+        angles, modal coordinates and ring speeds, see `absolute_tolerances`).
+    modal_reduction : float, optional
+        Keep the free-free rotor modes up to this frequency [Hz] (None: all FE DOFs). Check
+        convergence with `modal_convergence`.
+    unbalance_offset_m : float, optional
+        None: the model's unbalances. A number e: every disk gets m_disk e, at the phase the
+        model gives that disk (0 otherwise) — the same offset on every disk, in phase.
+    housing_excitation : HousingExcitation, optional
+    eccentricity_limit : float or None
+        Stop (status 'event') when a film eccentricity ratio first exceeds it; None: no event.
+    initial_state : array, optional
+        Full state vector; default: static equilibrium at the starting speed.
+    progress : callable(dict), optional
+        Called after each chunk with t_s, duration_s, speed_hz, fraction, wall_s, eta_s.
+    out_path : path, optional
+        Write the dataset (NetCDF) there, also after an interruption or failure.
+    store_state : bool
+        Add the raw state vector ('state', dims time x state) to the dataset.
+
+    Returns
+    -------
+    RunUpResult
+        `.dataset` (schema: docs/runup.md), `.status` ('completed' | 'event' | 'interrupted' |
+        'failed'), `.message`, `.stats` (n_accepted, n_rejected, n_rhs, n_jacobian, n_lu),
+        `.wall_time_s`.
+    """
+    from ..bearings.film import FilmOptions
+    film_options = film_options or FilmOptions()
+    prof = _profile_or_error(profile)
+    duration_s = float(duration_s)
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise AnalysisInputError(f"duration_s: must be > 0 s (got {duration_s})")
+    if not (math.isfinite(sample_rate_hz) and sample_rate_hz > 0):
+        raise AnalysisInputError(f"sample_rate_hz: must be > 0 Hz (got {sample_rate_hz})")
+    if not (0 < rtol < 1) or not (atol > 0):
+        raise AnalysisInputError(f"rtol must lie in (0, 1) and atol be > 0 (got {rtol}, {atol})")
+    if eccentricity_limit is not None and not (0 < eccentricity_limit < 1):
+        raise AnalysisInputError(
+            f"eccentricity_limit: must lie in (0, 1) or be None (got {eccentricity_limit})")
+    tk, wk, pk = prof.arrays(duration_s)
+    system = build_system(model, modal_cutoff_hz=modal_reduction,
+                          unbalance_offset_m=unbalance_offset_m, housing=housing_excitation,
+                          n_knots=tk.size, film_options=film_options,
+                          eccentricity_limit=eccentricity_limit if eccentricity_limit else 0.99)
+    system.set_profile(tk, wk, pk)
+    omega0 = float(wk[0])
+    if initial_state is None:
+        if omega0 <= 0:
+            raise AnalysisInputError("the profile starts at 0 Hz: there is no hydrodynamic static "
+                                     "equilibrium to start from; pass initial_state")
+        y0 = equilibrium_state(system, omega0, film_options)
+    else:
+        y0 = np.asarray(initial_state, dtype=float).copy()
+        if y0.shape != (system.n_state,):
+            raise AnalysisInputError(f"initial_state: expected shape ({system.n_state},), "
+                                     f"got {y0.shape}")
+    omega_ref = max(float(np.max(wk)), TWO_PI * 10.0)
+    atol_vec = absolute_tolerances(system, atol, omega_ref)
+    sample_dt = 1.0 / float(sample_rate_hz)
+    it = rb.Integration(rotor_rhs, rotor_jac, y0, 0.0, duration_s, pf=system.pf, pi=system.pi,
+                        event=eccentricity_event if eccentricity_limit else None,
+                        tstops=tk[1:-1], rtol=rtol, atol=atol_vec, sample_dt=sample_dt,
+                        h0=min(1e-7, sample_dt), h_max=h_max_s, max_steps=max_steps,
+                        chunk_s=min(chunk_s, duration_s),
+                        n_second_order=system.n_positions)
+    sink = SampleSink(spool_dir)
+    status, message = "failed", ""
+    t_wall0 = time.perf_counter()
+    ts_all, phis = [], []
+    try:
+        for tb, yb in it.blocks():
+            om = prof.speed_rad_s(tb, duration_s)
+            block = derived_outputs(system, tb, yb, om, housing_excitation)
+            if store_state:
+                block["state"] = yb
+            block["_t"] = tb
+            sink.append(block)
+            if progress is not None:
+                wall = time.perf_counter() - t_wall0
+                frac = it.t / duration_s
+                progress({"t_s": it.t, "duration_s": duration_s,
+                          "speed_hz": float(prof.speed_rad_s(it.t, duration_s)) / TWO_PI,
+                          "fraction": frac, "wall_s": wall,
+                          "eta_s": wall * (1 - frac) / frac if frac > 0 else float("nan")})
+        status, message = it.status, it.message
+    except KeyboardInterrupt:
+        status = "interrupted"
+        message = f"interrupted by the user at t = {it.t:.6g} s"
+    except Exception as exc:  # keep what was computed; report the failure as data
+        status = "failed"
+        message = f"{type(exc).__name__}: {exc}"
+        log.exception("run-up failed")
+    wall = time.perf_counter() - t_wall0
+    sink.close()
+    # the state at the stop time as the last sample when the run stopped early
+    arrays = sink.arrays() if sink.n else _empty_block(system, system.n_state, store_state) | {"_t": np.zeros(0)}
+    t = arrays.pop("_t")
+    event_attrs = {}
+    if status == "event":
+        tev = float(it.event_time)
+        y_ev = it.y
+        worst, wb, wf = max_eccentricity_ratio(y_ev, system.pf, system.pi, tev)
+        sp = float(prof.speed_rad_s(tev, duration_s)) / TWO_PI
+        bname = model.bearings[wb].name
+        fname = "inner" if wf == 0 else "outer"
+        message = (f"film eccentricity limit {eccentricity_limit:g} reached at t = {tev:.6f} s, "
+                   f"rotor speed {sp:.1f} Hz ({sp * 60:.0f} rpm): bearing {bname}, {fname} film, "
+                   f"eccentricity ratio {worst:.4f}")
+        event_attrs = {"event_time_s": tev, "event_speed_hz": sp, "event_bearing": bname,
+                       "event_film": fname, "event_eccentricity_ratio": float(worst)}
+        if t.size == 0 or t[-1] < tev:
+            om = prof.speed_rad_s(np.array([tev]), duration_s)
+            last = derived_outputs(system, np.array([tev]), y_ev[None, :], om, housing_excitation)
+            if store_state:
+                last["state"] = y_ev[None, :]
+            for k in arrays:
+                arrays[k] = np.concatenate([arrays[k], last[k]], axis=0)
+            t = np.append(t, tev)
+    if status != "completed":
+        log.warning("run-up %s: %s", status, message)
+    stats = it.stats_dict()
+    attrs = {"analysis": "runup", "sample_rate_hz": float(sample_rate_hz), "rtol": float(rtol),
+             "atol": float(atol), "status": status, "message": message,
+             "wall_time_s": float(wall), "method": "rodas4p",
+             "modal_reduction": ("none" if modal_reduction is None else
+                                 f"{modal_reduction:g} Hz, {system.ng} modes"),
+             "profile": prof.describe(), "duration_s": duration_s,
+             "eccentricity_limit": float(eccentricity_limit) if eccentricity_limit else 0.0,
+             "unbalance": json.dumps(system.unbalance_info),
+             "housing_excitation": (json.dumps(housing_excitation.__dict__)
+                                    if housing_excitation is not None else "none"),
+             "turbodyn_version": __version__,
+             "model_name": model.name,
+             "model_toml": getattr(model, "source_text", "") or "",
+             "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")}
+    attrs.update({f"stats_{k}": v for k, v in stats.items()})
+    attrs.update(event_attrs)
+    omega = prof.speed_rad_s(t, duration_s)
+    phi = prof.angle_rad(t, duration_s)
+    ds = _dataset(system, arrays, t, omega, phi, attrs)
+    res = RunUpResult(ds, status, message, stats, wall, system, it.y.copy(), float(it.t))
+    if out_path is not None:
+        res.path = save_runup(ds, out_path, model)
+    return res
+
+
+def save_runup(ds: xr.Dataset, path, model=None) -> Path:
+    """Write a run-up dataset to NetCDF (turbodyn.results_io.save_dataset when available)."""
+    path = Path(path)
+    try:
+        from ..results_io import save_dataset
+    except ImportError:  # pragma: no cover
+        path.parent.mkdir(parents=True, exist_ok=True)
+        ds.to_netcdf(path, engine="scipy")
+        return path
+    settings = {k: ds.attrs[k] for k in ("sample_rate_hz", "rtol", "atol", "profile",
+                                         "modal_reduction", "duration_s") if k in ds.attrs}
+    return save_dataset(ds, path, model, settings=settings)
+
+
+def modal_convergence(model: Model, profile, cutoffs_hz, *, reference_cutoff_hz=None, **kw):
+    """Run the same run-up with several modal cut-offs (and all DOFs when
+    reference_cutoff_hz is None) and report the largest node-displacement difference of each,
+    relative to the reference's largest displacement. Returns a dict cutoff -> relative
+    difference (plus 'n_modes')."""
+    ref = run_up(model, profile, modal_reduction=reference_cutoff_hz, **kw).dataset
+    scale = float(np.nanmax(np.hypot(ref.x_m, ref.y_m)))
+    out = {}
+    for f in cutoffs_hz:
+        r = run_up(model, profile, modal_reduction=f, **kw)
+        d = float(np.nanmax(np.hypot(r.dataset.x_m - ref.x_m, r.dataset.y_m - ref.y_m)))
+        out[float(f)] = {"relative_difference": d / scale, "n_modes": r.system.ng}
+    return out

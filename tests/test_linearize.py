@@ -1,0 +1,221 @@
+"""Linearised film coefficients: finite-difference convergence, sweep path, and the eigenvalues
+of the assembled linear system against the Jacobian of the nonlinear equations of motion."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from turbodyn.analysis.linear_system import linear_system
+from turbodyn.bearings.equilibrium import static_equilibrium
+from turbodyn.bearings.film import bearing_films, film_forces_reference
+from turbodyn.bearings.linearize import bearing_coefficients, bearing_coefficients_sweep
+from turbodyn.errors import AnalysisInputError
+from turbodyn.fe.assemble import assemble_rotor, gravity_load
+from turbodyn.model.components import (Disk, Film, FloatingRingBearing, Material, Model,
+                                       PlainJournalBearing, ShaftSection)
+
+RPM = np.pi / 30.0
+
+
+def _seed() -> Model:
+    """The seed turbocharger: the built-in model if the loader is there, else built here from
+    the values of src/turbodyn/data/seed_turbocharger.toml."""
+    try:
+        from turbodyn.model.io import load_model
+        return load_model("seed")
+    except Exception:  # noqa: BLE001 - loader missing or not finished yet
+        pass
+    steel = Material("steel", 7860.0, 200e9, 200e9 / 2.6)
+    sections = tuple(ShaftSection(l * 1e-3, 11e-3, 0.0, steel, 1) for l in (33.0, 39.0, 33.0))
+    disks = (Disk("compressor", 1, 0.118, 44e-6, 32.7e-6), Disk("turbine", 4, 0.326, 81e-6, 77e-6))
+
+    def frb(name, node):
+        b = FloatingRingBearing(name, node, 5.5e-3, 8e-3, Film(34e-6, 6.5e-3, 6.4e-3),
+                                Film(74e-6, 9e-3, 6.4e-3), 7.2e-3, 0.0)
+        return replace(b, ring_polar_inertia_kg_m2=b.geometric_ring_polar_inertia_kg_m2)
+
+    return Model("seed", sections, disks, (), (frb("FRB1", 2), frb("FRB2", 3)))
+
+
+# ------------------------------------------------------------------------------------------
+# the full nonlinear equations of motion (rotor + rings, ring speed frozen), numpy twin forces
+# ------------------------------------------------------------------------------------------
+
+def _nonlinear_forces(model, eq, q, qd):
+    """Film forces on all DOFs (rotor nodes, then ring x, y per floating ring bearing) and the
+    ring weights, with the ring speeds frozen at their equilibrium values."""
+    n_rotor = 4 * model.n_nodes
+    rings = [b.name for b in model.floating_ring_bearings]
+    f = np.zeros(n_rotor + 2 * len(rings))
+    g = model.gravity.vector_m_s2
+    for b in model.bearings:
+        j = 4 * (b.node - 1)
+        films = bearing_films(b)
+        w = eq.speed_rad_s
+        if isinstance(b, PlainJournalBearing):
+            fi = film_forces_reference(q[j], q[j + 1], qd[j], qd[j + 1], w, 0.0,
+                                       *films["inner"].as_tuple())
+            f[j:j + 2] += fi[:2]
+            continue
+        r = n_rotor + 2 * rings.index(b.name)
+        wr = eq[b.name].ring_speed_rad_s
+        fi = film_forces_reference(q[j] - q[r], q[j + 1] - q[r + 1], qd[j] - qd[r],
+                                   qd[j + 1] - qd[r + 1], w, wr, *films["inner"].as_tuple())
+        fo = film_forces_reference(q[r], q[r + 1], qd[r], qd[r + 1], wr, 0.0,
+                                   *films["outer"].as_tuple())
+        f[j:j + 2] += fi[:2]
+        f[r:r + 2] += -np.asarray(fi[:2]) + np.asarray(fo[:2]) + b.ring_mass_kg * g
+    return f
+
+
+def _state_vector(model, eq):
+    rings = [eq[b.name].ring_position_m for b in model.floating_ring_bearings]
+    return np.concatenate([eq.rotor_displacement_m, *rings])
+
+
+def test_equilibrium_is_a_fixed_point_of_the_nonlinear_equations():
+    m = _seed()
+    w = 70e3 * RPM
+    eq = static_equilibrium(m, w)
+    rot = assemble_rotor(m)
+    q0 = _state_vector(m, eq)
+    n_rotor = rot.K.shape[0]
+    f = _nonlinear_forces(m, eq, q0, np.zeros_like(q0))
+    f[:n_rotor] += gravity_load(m, rot.M)
+    f[:n_rotor] -= rot.K @ q0[:n_rotor]
+    assert np.max(np.abs(f)) < 1e-9 * 5.1  # rotor weight ~5.1 N
+
+
+@pytest.mark.parametrize("rpm", [30e3, 120e3])
+def test_linear_eigenvalues_match_jacobian_of_nonlinear_equations(rpm):
+    """State matrix of linear_system (which calls bearing_coefficients) against the Jacobian
+    of the nonlinear first-order equations by central differences of the film forces."""
+    m = _seed()
+    w = rpm * RPM
+    ls = linear_system(m, w)
+    n = ls.M.shape[0]
+    Minv = np.linalg.inv(ls.M)
+    A_lin = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ ls.K, -Minv @ ls.C]])
+
+    eq = static_equilibrium(m, w)
+    rot = assemble_rotor(m)
+    n_rotor = rot.K.shape[0]
+    q0 = _state_vector(m, eq)
+    z = np.zeros(n)
+    dF_dq = np.zeros((n, n))
+    dF_dv = np.zeros((n, n))
+    # the force curves on the scale of each film's eccentricity (F_r ~ eps^2 near the centre):
+    # step well below the smallest one (FRB1's inner film is nearly concentric at speed)
+    e_min = min(np.hypot(*getattr(eq[b.name], f).position_m) for b in m.bearings
+                for f in ("inner", "outer"))
+    hq = 1e-3 * e_min
+    hv = hq * w
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = 1.0
+        dF_dq[:, j] = (_nonlinear_forces(m, eq, q0 + hq * e, z)
+                       - _nonlinear_forces(m, eq, q0 - hq * e, z)) / (2 * hq)
+        dF_dv[:, j] = (_nonlinear_forces(m, eq, q0, hv * e)
+                       - _nonlinear_forces(m, eq, q0, -hv * e)) / (2 * hv)
+    K_nl = -dF_dq
+    K_nl[:n_rotor, :n_rotor] += rot.K
+    C_nl = -dF_dv
+    C_nl[:n_rotor, :n_rotor] += w * rot.G
+    A_nl = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K_nl, -Minv @ C_nl]])
+
+    # the assembled matrices themselves
+    scale_k = np.abs(ls.K).max()
+    assert np.max(np.abs(ls.K - K_nl)) < 1e-7 * scale_k
+    assert np.max(np.abs(ls.C - C_nl)) < 1e-7 * np.abs(ls.C).max()
+
+    lam_lin = np.linalg.eigvals(A_lin)
+    lam_nl = np.linalg.eigvals(A_nl)
+    lowest = lam_lin[np.argsort(np.abs(lam_lin))][:8]
+    for lam in lowest:
+        nearest = lam_nl[np.argmin(np.abs(lam_nl - lam))]
+        assert abs(nearest - lam) <= 1e-6 * abs(lam), (lam, nearest)
+    # the linearised FRB rotor is unstable over most of its speed range (PHYSICS_NOTES 3)
+    assert np.max(lam_lin.real) > 0
+
+
+def test_coefficients_converge_to_central_differences():
+    m = _seed()
+    w = 90e3 * RPM
+    eq = static_equilibrium(m, w)
+    co = bearing_coefficients(m, w, eq)
+    for b in m.bearings:
+        st = eq[b.name]
+        films = bearing_films(b)
+        for key in ("inner", "outer"):
+            fs = getattr(st, key)
+            geo = films[key].as_tuple()
+            x, y = fs.position_m
+            wi, wo = fs.omega_inner_rad_s, fs.omega_outer_rad_s
+            k_an = getattr(co[b.name], key).stiffness_n_m
+            c_an = getattr(co[b.name], key).damping_n_s_m
+            errs = []
+            for rel in (1e-4, 1e-5):
+                h = rel * np.hypot(x, y)  # curvature scale: the eccentricity itself
+                hv = h * w
+                kfd = np.empty((2, 2))
+                cfd = np.empty((2, 2))
+                for j in range(2):
+                    d = np.zeros(2)
+                    d[j] = 1.0
+                    fp = film_forces_reference(x + h * d[0], y + h * d[1], 0, 0, wi, wo, *geo)
+                    fm = film_forces_reference(x - h * d[0], y - h * d[1], 0, 0, wi, wo, *geo)
+                    kfd[:, j] = -(np.array(fp[:2]) - np.array(fm[:2])) / (2 * h)
+                    fp = film_forces_reference(x, y, hv * d[0], hv * d[1], wi, wo, *geo)
+                    fm = film_forces_reference(x, y, -hv * d[0], -hv * d[1], wi, wo, *geo)
+                    cfd[:, j] = -(np.array(fp[:2]) - np.array(fm[:2])) / (2 * hv)
+                errs.append(max(np.abs(kfd - k_an).max() / np.abs(k_an).max(),
+                                np.abs(cfd - c_an).max() / np.abs(c_an).max()))
+            assert errs[1] < 1e-8
+            assert errs[1] < 0.05 * errs[0] or errs[1] < 1e-11
+
+
+def test_sweep_matches_single_speed_coefficients():
+    m = _seed()
+    speeds = np.linspace(5e3, 200e3, 9) * RPM
+    sw = bearing_coefficients_sweep(m, speeds)
+    assert sw.stiffness_n_m.shape == (9, 2, 2, 2, 2)
+    for i in (0, 4, 8):
+        single = bearing_coefficients(m, speeds[i])
+        for name in ("FRB1", "FRB2"):
+            for key in ("inner", "outer"):
+                a = getattr(sw.at(i)[name], key)
+                b = getattr(single[name], key)
+                np.testing.assert_allclose(a.stiffness_n_m, b.stiffness_n_m, rtol=1e-7,
+                                           atol=1e-9 * np.abs(b.stiffness_n_m).max())
+                np.testing.assert_allclose(a.damping_n_s_m, b.damping_n_s_m, rtol=1e-7,
+                                           atol=1e-9 * np.abs(b.damping_n_s_m).max())
+    # damping matrices of the short film are symmetric
+    assert np.allclose(sw.damping_n_s_m, np.swapaxes(sw.damping_n_s_m, -1, -2), rtol=1e-12)
+
+
+def test_linear_system_uses_these_coefficients():
+    m = _seed()
+    w = 50e3 * RPM
+    co = bearing_coefficients(m, w)
+    a = linear_system(m, w)
+    b = linear_system(m, w, coefficients=co)
+    np.testing.assert_allclose(a.K, b.K, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(a.C, b.C, rtol=1e-12, atol=0)
+
+
+def test_plain_bearing_has_no_outer_film_and_speed_mismatch_is_rejected():
+    massless = Material("massless", 0.0, 211e9, 81.2e9)
+    film = Film(clearance_m=1e-4, length_m=0.03, viscosity_pa_s=0.1)
+    m = Model("plain", (ShaftSection(1.0, 0.05, 0.0, massless, 2),),
+              disks=(Disk("d", 2, 50.0, 1.0, 0.6),),
+              bearings=(PlainJournalBearing("B1", 1, 0.05, film),
+                        PlainJournalBearing("B2", 3, 0.05, film)))
+    co = bearing_coefficients(m, 3000 * RPM)
+    assert set(co) == {"B1", "B2"} and co["B1"].outer is None
+    sw = bearing_coefficients_sweep(m, [3000 * RPM])
+    assert np.isnan(sw.stiffness_n_m[0, :, 1]).all()
+    eq = static_equilibrium(m, 3000 * RPM)
+    with pytest.raises(AnalysisInputError, match="equilibrium was solved at 314.159 rad/s"):
+        bearing_coefficients(m, 2000 * RPM, eq)

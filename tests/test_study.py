@@ -1,0 +1,120 @@
+"""`turbodyn study seed --quick`: the files of every case, the summary page with the dissertation
+comparison, the provenance of the NetCDF files (the four cases really differ in viscosity), the
+table matching, and the ring-inertia sensitivity (exactly nothing changes in the linear model)."""
+from __future__ import annotations
+
+import re
+import tomllib
+
+import numpy as np
+import pytest
+
+from turbodyn.cli.main import main
+from turbodyn.report.compare import match_table
+from turbodyn.report.dissertation_tables import TABLES
+from turbodyn.report.seed_study import CASES, ring_inertia_sensitivity
+from turbodyn.results_io import load_dataset
+
+VISCOSITIES = {"mu_6.4_4.9": (6.4e-3, 4.9e-3), "mu_6.4_6.4": (6.4e-3, 6.4e-3),
+               "mu_4.9_6.4": (4.9e-3, 6.4e-3), "mu_4.9_4.9": (4.9e-3, 4.9e-3)}
+
+
+@pytest.fixture(scope="module")
+def study_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("seed_study")
+    assert main(["study", "seed", "--out", str(out), "--quick"]) == 0
+    return out
+
+
+def test_cases_are_the_dissertations():
+    assert [c.name for c in CASES] == list(VISCOSITIES)
+    assert [c.table.table for c in CASES] == ["4-1", "4-2", "4-3", "4-4"]
+    for c in CASES:
+        assert (c.frb1_viscosity_pa_s, c.frb2_viscosity_pa_s) == VISCOSITIES[c.name]
+        assert len(c.overrides) == 4  # both films of both bearings
+    assert TABLES[1].frequencies_hz[1] == 35.2844  # Table 4-2, row 2 (spot check)
+
+
+def test_files_of_every_case(study_dir):
+    assert (study_dir / "summary.md").is_file()
+    for name in ("campbell_overlay", "equilibrium_overlay", "table_match"):
+        assert (study_dir / "summary" / f"{name}.png").stat().st_size > 10_000
+    for case in VISCOSITIES:
+        d = study_dir / case
+        for fig in ("campbell", "campbell_low", "mode_shapes_100krpm", "mode_orbits_100krpm",
+                    "bode_x", "bode_y", "response_orbits", "equilibrium"):
+            p = d / f"{fig}.png"
+            assert p.is_file() and p.stat().st_size > 10_000, p
+        for f in ("natural_frequencies.csv", "campbell.csv", "unbalance.csv", "equilibrium.csv",
+                  "campbell.nc", "unbalance.nc", "equilibrium.nc", "modes_100krpm.nc"):
+            assert (d / f).is_file(), d / f
+        head = (d / "natural_frequencies.csv").read_text().splitlines()[0]
+        assert head.startswith("speed_rpm,mode1_frequency_hz,mode1_log_decrement,mode1_whirl")
+        heads = [p.read_text().splitlines()[0] for p in d.glob("unbalance*.csv")]
+        assert any("amplitude_m" in h and "phase_deg" in h for h in heads), heads
+
+
+def test_summary_page(study_dir):
+    text = (study_dir / "summary.md").read_text()
+    assert text.count("best-matching speed") >= 4
+    for t in TABLES:
+        assert f"Table {t.table}" in text
+        for f in t.frequencies_hz:  # every dissertation value appears in the comparison
+            assert f"{f:.6g}" in text or f"{f:.6f}".rstrip("0") in text, f
+    assert "| row | dissertation [Hz] |" in text
+    assert "Sensitivity: ring polar inertia" in text
+    # every embedded figure exists, by its relative path
+    for rel in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text):
+        assert (study_dir / rel).is_file(), rel
+    m = re.findall(r"best-matching speed \*\*([\d\u2009]+) rpm\*\*", text)
+    assert len(m) == 4
+
+
+def test_provenance_viscosities_differ(study_dir):
+    seen = set()
+    for case, (mu1, mu2) in VISCOSITIES.items():
+        ds = load_dataset(study_dir / case / "campbell.nc")
+        assert ds.attrs["case"] == case
+        assert ds.attrs["FRB1_inner_viscosity_pa_s"] == mu1
+        assert ds.attrs["FRB1_outer_viscosity_pa_s"] == mu1
+        assert ds.attrs["FRB2_inner_viscosity_pa_s"] == mu2
+        assert ds.attrs["FRB2_outer_viscosity_pa_s"] == mu2
+        toml = tomllib.loads(ds.attrs["model_toml"])  # the model text itself
+        b = toml["bearings"]
+        got = (b["FRB1"]["inner"]["viscosity_pa_s"], b["FRB1"]["outer"]["viscosity_pa_s"],
+               b["FRB2"]["inner"]["viscosity_pa_s"], b["FRB2"]["outer"]["viscosity_pa_s"])
+        assert got == (mu1, mu1, mu2, mu2)
+        seen.add(got)
+    assert len(seen) == 4
+
+
+def test_cases_differ_in_results(study_dir):
+    """The viscosity moves the film-dominated results: equilibrium and low modes differ."""
+    ecc = {c: load_dataset(study_dir / c / "equilibrium.nc")["inner_eccentricity_ratio"].values
+           for c in VISCOSITIES}
+    # FRB2 (turbine side) eccentricity depends on FRB2's viscosity only
+    assert np.allclose(ecc["mu_6.4_4.9"][:, 1], ecc["mu_4.9_4.9"][:, 1], rtol=1e-6)
+    assert not np.allclose(ecc["mu_6.4_4.9"][:, 1], ecc["mu_6.4_6.4"][:, 1], rtol=1e-3)
+    # thinner oil, larger eccentricity
+    assert np.all(ecc["mu_4.9_4.9"] > ecc["mu_6.4_6.4"])
+
+
+def test_match_table_finds_the_speed():
+    """A synthetic sweep whose modes pass through the table at one speed is matched there."""
+    rpm = np.linspace(1e3, 2e5, 200)
+    table = np.array([10.0, 100.0, 1000.0])
+    # mode k: table[k] * (1 + (rpm - 123e3) / 1e6), plus a distractor far away
+    freqs = np.stack([t * (1 + (rpm - 123e3) / 1e6) for t in table] + [5e4 + 0 * rpm], axis=1)
+    m = match_table(rpm, freqs, table)
+    assert abs(m.best_speed_rpm - 123e3) <= rpm[1] - rpm[0]
+    assert m.best_score < 1e-3
+    assert list(m.best_matched_mode) == [0, 1, 2]
+    assert not m.shared_modes()
+
+
+def test_ring_inertia_does_not_enter_the_linear_analysis():
+    s = ring_inertia_sensitivity(speeds_rpm=(50e3,))
+    assert s["table_kg_m2"] / s["geometric_kg_m2"] == pytest.approx(98.7, rel=0.01)
+    assert s["max_rel_frequency_difference"] == 0.0
+    assert s["max_log_decrement_difference"] == 0.0
+    assert all(v == 0.0 for v in s["max_equilibrium_difference"].values())

@@ -1,0 +1,179 @@
+"""The Rodas4P integrator itself, against known problems (issue 4, validation (e))."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from numba import njit
+from scipy.integrate import solve_ivp
+
+from turbodyn.transient.rosenbrock import (EVENT_SIG, JAC_SIG, RHS_SIG, _rodas4_step, solve)
+
+
+@njit(RHS_SIG, cache=True)
+def vdp(t, y, pf, pi, seg, out):
+    mu = pf[0]
+    out[0] = y[1]
+    out[1] = mu * (1.0 - y[0] ** 2) * y[1] - y[0]
+
+
+@njit(JAC_SIG, cache=True)
+def vdp_jac(t, y, pf, pi, seg, J):
+    mu = pf[0]
+    J[0, 0] = 0.0
+    J[0, 1] = 1.0
+    J[1, 0] = -2.0 * mu * y[0] * y[1] - 1.0
+    J[1, 1] = mu * (1.0 - y[0] ** 2)
+
+
+@njit(RHS_SIG, cache=True)
+def pr(t, y, pf, pi, seg, out):
+    """Prothero-Robinson: y' = -lam (y - cos t) - sin t, exact y = cos t."""
+    out[0] = -pf[0] * (y[0] - math.cos(t)) - math.sin(t)
+
+
+@njit(JAC_SIG, cache=True)
+def pr_jac(t, y, pf, pi, seg, J):
+    J[0, 0] = -pf[0]
+
+
+@njit(RHS_SIG, cache=True)
+def ramp(t, y, pf, pi, seg, out):
+    """y' = piecewise-constant slope (1 before t = 0.3, -2 after): exact at the knot only if
+    the knot is hit; `seg` tells the piece."""
+    out[0] = 1.0 if seg == 0 else -2.0
+
+
+@njit(JAC_SIG, cache=True)
+def zero_jac(t, y, pf, pi, seg, J):
+    J[0, 0] = 0.0
+
+
+@njit(RHS_SIG, cache=True)
+def nan_far(t, y, pf, pi, seg, out):
+    """y' = -y, but NaN whenever a stage leaves |y| <= 1.01 (forces rejections)."""
+    out[0] = -y[0] if abs(y[0]) <= 1.01 else np.nan
+
+
+@njit(JAC_SIG, cache=True)
+def minus_one(t, y, pf, pi, seg, J):
+    J[0, 0] = -1.0
+
+
+@njit(EVENT_SIG, cache=True)
+def below_half(t, y, pf, pi, seg):
+    return 0.5 - y[0]
+
+
+PF = np.array([1000.0])
+PI = np.zeros(1, dtype=np.int64)
+
+
+def test_van_der_pol_mu_1000_against_radau():
+    T = 3000.0
+    ref = solve_ivp(lambda t, y: [y[1], 1000 * (1 - y[0] ** 2) * y[1] - y[0]], (0, T), [2.0, 0.0],
+                    method="Radau", rtol=1e-12, atol=1e-12, dense_output=True,
+                    jac=lambda t, y: [[0, 1], [-2000 * y[0] * y[1] - 1, 1000 * (1 - y[0] ** 2)]])
+    errs = []
+    for rtol in (1e-5, 1e-7, 1e-9):
+        t, y, it = solve(vdp, vdp_jac, [2.0, 0.0], 0.0, T, pf=PF, pi=PI, rtol=rtol, atol=rtol,
+                         sample_dt=50.0, autonomous=True)
+        assert it.status == "completed"
+        assert np.allclose(t, np.arange(0, T + 1, 50.0))
+        errs.append(abs(y[-1, 0] - ref.sol(T)[0]))
+        st = it.stats_dict()
+        assert st["n_accepted"] < 20000 and st["n_lu"] >= st["n_accepted"]
+    assert errs[2] < 1e-6
+    assert errs[0] > errs[1] > errs[2]
+
+
+def _harmonic(t, y, pf, pi, seg, out):  # pragma: no cover - compiled below
+    out[0] = y[1]
+    out[1] = -y[0] - 0.1 * y[0] ** 3
+
+
+harm = njit(RHS_SIG, cache=True)(_harmonic)
+
+
+@njit(JAC_SIG, cache=True)
+def harm_jac(t, y, pf, pi, seg, J):
+    J[0, 0] = 0.0
+    J[0, 1] = 1.0
+    J[1, 0] = -1.0 - 0.3 * y[0] ** 2
+    J[1, 1] = 0.0
+
+
+def test_order_of_convergence_fixed_steps():
+    """Fixed steps (rtol huge, h_max = h): the global error falls as h^4 (slope 4 +- 0.5)."""
+    ref = solve_ivp(lambda t, y: [y[1], -y[0] - 0.1 * y[0] ** 3], (0, 5.0), [1.0, 0.0],
+                    method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
+    hs = np.array([0.1, 0.05, 0.025])
+    errs = []
+    for h in hs:
+        t, y, it = solve(harm, harm_jac, [1.0, 0.0], 0.0, 5.0, pf=PF, pi=PI, rtol=1e6, atol=1e6,
+                         sample_dt=5.0, h0=h, h_max=h, autonomous=True)
+        assert it.stats_dict()["n_accepted"] == int(round(5.0 / h))
+        errs.append(np.abs(y[-1] - ref).max())
+    slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
+    assert 3.5 < slope < 4.7, (errs, slope)
+
+
+def test_no_order_reduction_on_prothero_robinson():
+    """Rodas4P keeps a small local error on the stiff forced problem (Rodas4 does not)."""
+    n = 1
+    for lam in (1e3, 1e6):
+        errs = []
+        for h in (0.1, 0.05, 0.025):
+            W = np.empty((1, 1))
+            piv = np.empty(1, np.int64)
+            bufs = [np.empty(1) for _ in range(11)]
+            st = np.zeros(5, np.int64)
+            pf = np.array([lam])
+            J = np.array([[-lam]])
+            t = 0.5
+            y0 = np.array([math.cos(t)])
+            f0 = np.empty(1)
+            pr(t, y0, pf, PI, 0, f0)
+            ok = _rodas4_step(pr, J, pf, PI, 0, t, y0, h, False, W, piv, f0, *bufs[:10],
+                              st, 0, np.empty(1))
+            assert ok
+            y1 = bufs[9]
+            errs.append(abs(y1[0] - math.cos(t + h)))
+        assert max(errs) < 1e-8 and errs[2] < errs[0] / 10
+
+
+def test_breakpoints_are_hit_exactly():
+    t, y, it = solve(ramp, zero_jac, [0.0], 0.0, 1.0, pf=PF, pi=PI, rtol=1e-8, atol=1e-8,
+                     sample_dt=0.1, tstops=[0.3])
+    exact = np.where(t <= 0.3, t, 0.3 - 2.0 * (t - 0.3))
+    assert np.allclose(y[:, 0], exact, atol=1e-12)
+    assert it.t == 1.0 and it.stats_dict()["n_accepted"] < 10
+
+
+def test_nan_rejects_and_shrinks():
+    t, y, it = solve(nan_far, minus_one, [1.0], 0.0, 2.0, pf=PF, pi=PI, rtol=1e-8, atol=1e-10,
+                     sample_dt=0.5, h0=1.0)
+    assert it.status == "completed"
+    assert it.stats_dict()["n_rejected"] >= 1
+    assert np.allclose(y[:, 0], np.exp(-t), rtol=1e-6)
+
+
+def test_event_located_on_dense_output():
+    t, y, it = solve(minus_one_rhs, minus_one, [1.0], 0.0, 5.0, pf=PF, pi=PI, rtol=1e-9,
+                     atol=1e-12, sample_dt=0.01, event=below_half)
+    assert it.status == "event"
+    assert it.event_time == pytest.approx(math.log(2.0), abs=1e-8)
+    assert t[-1] <= it.event_time and it.y[0] == pytest.approx(0.5, abs=1e-8)
+
+
+@njit(RHS_SIG, cache=True)
+def minus_one_rhs(t, y, pf, pi, seg, out):
+    out[0] = -y[0]
+
+
+def test_max_steps_is_a_failure_not_a_crash():
+    t, y, it = solve(vdp, vdp_jac, [2.0, 0.0], 0.0, 3000.0, pf=PF, pi=PI, rtol=1e-8, atol=1e-8,
+                     sample_dt=1.0, max_steps=50, autonomous=True)
+    assert it.status == "failed" and "maximum number of steps" in it.message
+    assert t.size > 0 and t[-1] <= it.t
