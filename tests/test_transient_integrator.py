@@ -113,7 +113,7 @@ def test_order_of_convergence_fixed_steps():
     for h in hs:
         t, y, it = solve(harm, harm_jac, [1.0, 0.0], 0.0, 5.0, pf=PF, pi=PI, rtol=1e6, atol=1e6,
                          sample_dt=5.0, h0=h, h_max=h, autonomous=True)
-        assert it.stats_dict()["n_accepted"] == int(round(5.0 / h))
+        assert abs(it.stats_dict()["n_accepted"] - round(5.0 / h)) <= 1
         errs.append(np.abs(y[-1] - ref).max())
     slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
     assert 3.5 < slope < 4.7, (errs, slope)

@@ -133,7 +133,9 @@ def _comparison_figures(study, root: Path, figs: dict) -> str:
         parts.append(_figure_block(
             figs["equilibrium_overlay"], root, "Equilibrium overlay",
             "Eccentricity ratios, ring speed ratio and power loss of both bearings in all four "
-            "cases (solid FRB1, dashed FRB2)."))
+            "cases (solid FRB1, dashed FRB2). Curves of cases that share a bearing's viscosity "
+            "coincide: the rotor is statically determinate on its two bearings, so each "
+            "bearing's load, and hence its equilibrium, depends on its own oil only."))
     rsr = []
     for r in study.cases:
         v = r.equilibrium["ring_speed_ratio"].values
@@ -196,7 +198,7 @@ def _match_table(r) -> str:
 
 def _dissertation_section(study, root: Path, figs: dict) -> str:
     parts = [
-        "## Natural frequencies against the dissertation (Tables 4-1..4-4)\n",
+        "## Natural frequencies against the dissertation\n",
         f"Source: {SOURCE}. The dissertation does not say at which rotor speed its natural "
         "frequencies hold. For every speed of our grid each tabled value is matched to our "
         "nearest mode (nearest on a log-frequency scale; damped frequencies Im λ / 2π of the "
@@ -391,7 +393,7 @@ def write_summary(study) -> Path:
         f"turbodyn {__version__}, {when}, {study.runtime_s:.0f} s.\n",
         "Contents: [the cases at a glance](#the-four-cases-at-a-glance) · "
         "[comparison](#comparing-the-cases) · "
-        "[dissertation tables](#natural-frequencies-against-the-dissertation-tables-41-44) · "
+        "[dissertation tables](#natural-frequencies-against-the-dissertation) · "
         "[ring inertia](#sensitivity-ring-polar-inertia) · [per case](#per-case-results)\n",
         _overview(study, root),
         _comparison_figures(study, root, figs),
