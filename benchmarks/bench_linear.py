@@ -32,6 +32,7 @@ import argparse
 import json
 import os
 import platform
+import resource
 import statistics
 import subprocess
 import sys
@@ -154,10 +155,11 @@ m = peer_models.ross_seed().run_modal(0.0)
 """
 
 
-def _run_timed(stmt: str, python: str = sys.executable) -> tuple[float, float]:
-    """(time measured inside the child, wall time of the whole child process) [s]."""
+def _run_timed(stmt: str, python: str = sys.executable) -> tuple[float, float, float]:
+    """(time measured inside the child, wall time, CPU time of the whole child process) [s]."""
     r, w = os.pipe()
     code = _IMPORT_SNIPPET.format(stmt=stmt, fd=w)
+    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     p = subprocess.Popen([python, "-c", code], pass_fds=(w,), stdout=subprocess.DEVNULL,
                          stderr=subprocess.PIPE, cwd=ROOT)
@@ -166,16 +168,19 @@ def _run_timed(stmt: str, python: str = sys.executable) -> tuple[float, float]:
     os.close(r)
     _, err = p.communicate()
     wall = time.perf_counter() - t0
+    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     if p.returncode != 0 or not out:
         raise RuntimeError(f"child failed ({p.returncode}): {err.decode()[-2000:]}")
-    return float(out.decode()), wall
+    return float(out.decode()), wall, cpu
 
 
 def bench_subprocess(stmt: str, repeats: int = 3, python: str = sys.executable) -> dict:
     _run_timed(stmt, python)  # warm-up: OS file cache, __pycache__, numba cache
-    inner, wall = zip(*(_run_timed(stmt, python) for _ in range(repeats)))
+    inner, wall, cpu = zip(*(_run_timed(stmt, python) for _ in range(repeats)))
     return {"inner_s": statistics.median(inner), "wall_s": statistics.median(wall),
-            "inner_all_s": list(inner), "wall_all_s": list(wall)}
+            "cpu_s": statistics.median(cpu), "inner_all_s": list(inner), "wall_all_s": list(wall),
+            "cpu_all_s": list(cpu)}
 
 
 def bench_startup(repeats: int = 3) -> dict:
@@ -189,7 +194,8 @@ def bench_startup(repeats: int = 3) -> dict:
         "first analysis ross": bench_subprocess(_FIRST_ROSS, repeats),
     }
     main_py = os.path.join(ROOT, ".venv", "bin", "python")
-    if os.path.exists(main_py) and os.path.realpath(main_py) != os.path.realpath(sys.executable):
+    # venv interpreters are symlinks to one binary: compare the venvs, not the binaries
+    if os.path.exists(main_py) and os.path.abspath(sys.prefix) != os.path.join(ROOT, ".venv"):
         out["import turbodyn (.venv)"] = bench_subprocess("import turbodyn", repeats, main_py)
         out["first analysis turbodyn (.venv)"] = bench_subprocess(_FIRST_TURBODYN, repeats,
                                                                   main_py)
@@ -234,23 +240,24 @@ def markdown(res: dict) -> str:
     elif u:
         L.append(f"| unbalance response | - | - | - | {u['error']} |")
     s = res.get("startup", {})
+
+    def t3(d):
+        return f"{d['inner_s']:.3f} / {d['wall_s']:.3f} / {d['cpu_s']:.3f}"
+
     if s:
         it, ir = s["import turbodyn"], s["import ross"]
-        L.append(f"| `import` in a fresh process (inside / whole process) | {ir['inner_s']:.2f} / "
-                 f"{ir['wall_s']:.2f} | {it['inner_s']:.3f} / {it['wall_s']:.3f} | "
-                 f"{ir['inner_s'] / it['inner_s']:.0f}x | < 0.5 s |")
+        L.append(f"| `import` in a fresh process (inside / process wall / process CPU) | {t3(ir)} | "
+                 f"{t3(it)} | {ir['wall_s'] / it['wall_s']:.0f}x | < 0.5 s |")
         ia = s["import turbodyn + analyses + io"]
-        L.append(f"| `import` turbodyn + io + analyses (inside / whole process) | - | "
-                 f"{ia['inner_s']:.3f} / {ia['wall_s']:.3f} | - | < 0.5 s |")
+        L.append(f"| `import` turbodyn + io + modal + campbell + unbalance (same) | - | {t3(ia)} "
+                 f"| - | |")
         ft, fr = s["first analysis turbodyn"], s["first analysis ross"]
-        L.append(f"| first analysis: import + model + modes() (inside / whole process) | "
-                 f"{fr['inner_s']:.2f} / {fr['wall_s']:.2f} | {ft['inner_s']:.3f} / "
-                 f"{ft['wall_s']:.3f} | {fr['wall_s'] / ft['wall_s']:.0f}x | < 1.5 s |")
+        L.append(f"| first analysis: import + model + modes() (same) | {t3(fr)} | {t3(ft)} | "
+                 f"{fr['wall_s'] / ft['wall_s']:.0f}x | < 1.5 s |")
     for key, label in (("import turbodyn (.venv)", "`import turbodyn`, main .venv"),
                        ("first analysis turbodyn (.venv)", "first analysis, main .venv")):
         if key in s:
-            L.append(f"| {label} (inside / whole process) | - | {s[key]['inner_s']:.3f} / "
-                     f"{s[key]['wall_s']:.3f} | - | |")
+            L.append(f"| {label} (same) | - | {t3(s[key])} | - | |")
     return "\n".join(L)
 
 

@@ -313,7 +313,7 @@ def markdown(results, n_modes_shown: int = 8) -> str:
 
 def markdown_unbalance(ub: dict) -> str:
     lines = ["### Unbalance response\n",
-             _fmt_row(["case", "speeds (0 excluded)", "range [rpm]", "max |X| ROSS [m]",
+             _fmt_row(["case", "speeds (0 excluded)", "range [rpm]", "largest amplitude ROSS [m]",
                        "max rel diff (complex x, y at all nodes)"]),
              _fmt_row(["---"] * 5)]
     for c, d in ub.items():

@@ -25,7 +25,8 @@ import _plot_data as data  # noqa: E402
 from turbodyn import plot as tp  # noqa: E402
 from turbodyn.plot import _style  # noqa: E402
 from turbodyn.plot.bode import wrapped_phase  # noqa: E402
-from turbodyn.plot.campbell import spread, whirl_segments  # noqa: E402
+from turbodyn.plot.campbell import (HARMONIC_HEADROOM, default_log_decrement_limits,  # noqa: E402
+                                    default_max_frequency_hz, spread, whirl_segments)
 from turbodyn.plot.rotor import equivalent_disk  # noqa: E402
 from turbodyn.plot.runup import envelope  # noqa: E402
 
@@ -118,6 +119,11 @@ def test_spread_keeps_min_separation():
     y = spread([0.5, 0.51, 0.52, 0.9], 0.05)
     assert np.all(np.diff(np.sort(y)) >= 0.05 - 1e-12)
     assert np.mean(y[:3]) == pytest.approx(0.51)
+    y = spread([0.0, 0.01, 0.5, 1.0], 0.1, lo=0.05, hi=0.95)  # bounds hold, order kept
+    assert y.min() >= 0.05 - 1e-12 and y.max() <= 0.95 + 1e-12
+    assert np.all(np.diff(y) >= 0.1 - 1e-12) and y[2] == pytest.approx(0.5)
+    y = spread([0.5] * 5, 0.3, lo=0.0, hi=1.0)  # does not fit: evenly over the bounds
+    np.testing.assert_allclose(np.sort(y), np.linspace(0, 1, 5))
 
 
 def test_equivalent_disk_recovers_uniform_disk():
@@ -153,6 +159,114 @@ def test_campbell_diagram():
     texts = [t.get_text() for t in ax.texts]
     assert any("krpm" in t for t in texts)  # critical speed labels
     assert "M1" in texts
+
+
+def _crowded_campbell(n_mode: int = 12, max_rpm: float = 200e3):
+    """12 modes like the seed's: a few far above 1X, ends bunched (two coincident, one at 0 Hz
+    and one at the bottom of the log-decrement view), log dec up to 10 at low speed."""
+    import xarray as xr
+    rpm = np.linspace(1e3, max_rpm, 61)
+    s = rpm / max_rpm
+    f_end = np.array([0.0, 160, 280, 310, 1700, 1705, 1120, 3000, 4400, 6300, 10900, 11500])
+    f_start = np.array([3, 4, 580, 10, 18, 2080, 2080, 970, 2500, 5000, 8000, 11200.0])
+    freq = f_start + (f_end - f_start) * s[:, None]
+    ld_end = np.array([-3.5, -0.6, 0.3, -0.8, -0.36, 0.2, 0.21, 0.08, 0.41, 0.11, 0.6, 0.5])
+    ld = ld_end + 10.0 * np.exp(-s[:, None] / 0.03) * (np.arange(n_mode) % 3 == 0)
+    whirl = np.where(np.arange(n_mode) % 2 == 0, "forward", "backward")
+    whirl = np.broadcast_to(whirl, freq.shape).astype(str)
+    return xr.Dataset(
+        {"frequency_hz": (("speed", "mode"), freq), "log_decrement": (("speed", "mode"), ld),
+         "whirl": (("speed", "mode"), whirl), "stable": (("speed", "mode"), ld > 0)},
+        coords={"speed_rpm": ("speed", rpm), "mode": np.arange(1, n_mode + 1)},
+        attrs={"instability_onset_rpm": 5.4e3, "model": "crowded"})
+
+
+def _end_labels(ax) -> list:
+    return [t for t in ax.texts if re.fullmatch(r"M\d+|\d+(\.\d+)?X", t.get_text())]
+
+
+def test_campbell_default_frequency_limit_is_headroom_over_top_harmonic():
+    ds = data.campbell_dataset()  # 150 krpm: 1X ends at 2500 Hz, the top mode near 3500 Hz
+    top_1x = 150e3 / 60.0
+    fig = tp.plot_campbell(ds, harmonics=(1, 0.5))
+    assert HARMONIC_HEADROOM == 1.25
+    assert fig.axes[0].get_ylim() == pytest.approx((0.0, 1.25 * top_1x))
+    crit = ds["critical_frequency_hz"].values
+    assert crit.size and np.all(crit <= fig.axes[0].get_ylim()[1])  # every critical in view
+    # never above the modes (no empty band) ...
+    fmax = float(ds["frequency_hz"].max())
+    assert tp.plot_campbell(ds, harmonics=(2,)).axes[0].get_ylim()[1] == pytest.approx(
+        1.08 * fmax)
+    assert tp.plot_campbell(ds, harmonics=()).axes[0].get_ylim()[1] == pytest.approx(1.08 * fmax)
+    # ... nor below the lowest pair of modes of a subcritical sweep
+    f = np.array([[50.0, 60.0, 200.0], [50.0, 62.0, 210.0]])
+    assert default_max_frequency_hz(f, [0.0, 600.0]) == pytest.approx(1.08 * 62.0)
+    # an explicit limit wins
+    assert tp.plot_campbell(ds, max_frequency_hz=1500).axes[0].get_ylim()[1] == 1500
+
+
+def test_campbell_notes_modes_above_the_view():
+    ds = _crowded_campbell()
+    fig = tp.plot_campbell(ds)
+    ax = fig.axes[0]
+    assert ax.get_ylim()[1] == pytest.approx(1.25 * 200e3 / 60.0)
+    assert ax.get_title(loc="right") == "3 modes above 4.2 kHz out of view (M10–M12)"
+    texts = {t.get_text() for t in _end_labels(ax)}
+    assert {"M1", "M2", "M7", "M8", "1X"} <= texts  # ends in view
+    assert not texts & {"M9", "M10", "M11", "M12"}  # ends above the view: no label
+    fig = tp.plot_campbell(data.campbell_dataset(), max_frequency_hz=300)
+    assert fig.axes[0].get_title(loc="right") == "1 mode above 300 Hz out of view (M4)"
+    assert tp.plot_campbell(data.campbell_dataset()).axes[0].get_title(loc="right") == ""
+
+
+@pytest.mark.parametrize("make", [_crowded_campbell, data.campbell_dataset])
+def test_campbell_end_labels_inside_axes_and_apart(make):
+    fig = tp.plot_campbell(make())
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        box = ax.get_window_extent(renderer)
+        ext = [t.get_window_extent(renderer) for t in _end_labels(ax)]
+        assert ext, "no end labels"
+        for e in ext:
+            assert (e.x0 >= box.x0 - 0.5 and e.x1 <= box.x1 + 0.5 and e.y0 >= box.y0 - 0.5
+                    and e.y1 <= box.y1 + 0.5), f"label {e} outside axes {box}"
+        for i, a in enumerate(ext):  # no two labels overlap
+            for b in ext[i + 1:]:
+                assert not (a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 - 0.5
+                            and b.y0 < a.y1 - 0.5), "end labels overlap"
+    # the labels sit right of the data: the curves end left of every label
+    ax = fig.axes[0]
+    x_end_px = ax.transData.transform((float(fig.axes[0].lines[0].get_xdata()[-1]), 0))[0]
+    assert all(e.x0 > x_end_px for e in (t.get_window_extent(renderer) for t in _end_labels(ax)))
+
+
+def test_campbell_log_decrement_view_is_robust():
+    fig = tp.plot_campbell(_crowded_campbell())
+    axl = fig.axes[1]
+    lo, hi = axl.get_ylim()
+    assert hi < 4.0 and lo < -3.5  # the log dec 10 stretches clipped, the unstable mode kept
+    assert axl.get_title(loc="right").startswith("log dec view clipped at")
+    assert any(t.get_text() == "M1" for t in _end_labels(axl))  # the least damped is labelled
+    assert any(ln.get_linestyle() == "--" for ln in axl.lines)  # onset line kept
+    # no outliers: the whole range, no note
+    ld = np.linspace(0.3, 6.6, 200).reshape(20, 10)
+    (lo, hi), note = default_log_decrement_limits(ld)
+    assert lo < 0 < 6.6 < hi and note == ""
+    (lo, hi), note = default_log_decrement_limits(np.r_[np.zeros(99), -9.0])
+    assert lo == pytest.approx(-5.0 - 0.06 * 6) and note == "log dec view clipped at −5 " \
+        "(min −9.0)"
+
+
+def test_campbell_unstable_band_keeps_the_whirl_colour_visible():
+    fig = tp.plot_campbell(data.campbell_dataset())
+    ax = fig.axes[0]
+    bands = [ln for ln in ax.lines if ln.get_linewidth() >= 5]
+    assert bands and all(ln.get_alpha() < 0.5 and ln.get_marker() in ("None", None, "")
+                         for ln in bands)
+    lc = [c for c in ax.collections if isinstance(c, LineCollection)]
+    assert all(b.get_zorder() < c.get_zorder() for b in bands for c in lc)  # under the lines
+    assert not [ln for ln in ax.lines if ln.get_marker() == "x"]
 
 
 def test_campbell_single_panel_rpm_and_mode_selection():

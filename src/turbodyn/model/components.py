@@ -6,6 +6,7 @@ alpha = rotation about x (= -dy/dz), beta = rotation about y (= +dx/dz).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -111,6 +112,12 @@ class FloatingRingBearing:
     kind = "full_floating": the ring spins, its speed follows from the torque balance;
     kind = "semi_floating": the ring is pinned against rotation (outer film = squeeze-film
     damper). The ring has 2 lateral DOFs (x, y) in the linear model.
+
+    A non-rotating squeeze film carries no static load, so the static position of a
+    semi-floating ring is prescribed: eccentricity ratio `outer_static_eccentricity_ratio`
+    (0 <= e < 1, of the outer clearance) at the angle `outer_static_angle_rad` from +x towards
+    +y (default -pi/2: at the bottom); the static load is carried by the pin / housing contact
+    (docs/film_model.md section 3.1). Both are unused for a full-floating ring.
     """
 
     name: str
@@ -123,6 +130,17 @@ class FloatingRingBearing:
     ring_polar_inertia_kg_m2: float
     kind: Literal["full_floating", "semi_floating"] = "full_floating"
     type: Literal["floating_ring"] = "floating_ring"
+    outer_static_eccentricity_ratio: float = 0.0
+    outer_static_angle_rad: float = -0.5 * math.pi
+
+    @property
+    def ring_static_position_m(self) -> tuple[float, float]:
+        """Prescribed static ring centre relative to the housing [m] (semi-floating rings)."""
+        e = self.outer_static_eccentricity_ratio * self.outer.clearance_m
+        if e == 0.0:
+            return (0.0, 0.0)
+        return (e * math.cos(self.outer_static_angle_rad),
+                e * math.sin(self.outer_static_angle_rad))
 
     @property
     def ring_inner_radius_m(self) -> float:

@@ -409,6 +409,9 @@ def dump_model(model: Model) -> str:
                           f"{b.ring_polar_inertia_kg_m2:.6g}")
             else:
                 w.kv("ring_polar_inertia_kg_m2", float(b.ring_polar_inertia_kg_m2))
+            if b.kind == "semi_floating":
+                w.kv("outer_static_eccentricity_ratio", float(b.outer_static_eccentricity_ratio))
+                w.kv("outer_static_angle_deg", _in(b.outer_static_angle_rad, "deg"))
             _write_film(w, b.name, "inner", b.inner)
             _write_film(w, b.name, "outer", b.outer)
         elif isinstance(b, PlainJournalBearing):

@@ -38,7 +38,11 @@ Tables and fields
     ``journal_radius_mm``, ``ring_outer_radius_mm``, ``ring_mass_kg``, optional
     ``ring_polar_inertia_kg_m2`` (default: the geometric m (Ri^2 + Ro^2) / 2 with
     Ri = journal radius + inner clearance), films ``[bearings.NAME.inner]`` and
-    ``[bearings.NAME.outer]``.
+    ``[bearings.NAME.outer]``. Only for kind "semi_floating" (the pinned ring, whose outer
+    squeeze film carries no static load): the prescribed static ring position
+    ``outer_static_eccentricity_ratio`` (0 <= value < 1, default 0: centred) and
+    ``outer_static_angle_deg`` (from +x towards +y, default -90: at the bottom; used when the
+    ratio is > 0).
     ``"plain"``: ``node``, ``journal_radius_mm``, film ``[bearings.NAME.film]``.
     A film has ``clearance_um``, ``length_mm`` and ``viscosity_pa_s`` (default: the oil's).
 ``[unbalances.NAME]``
@@ -118,7 +122,9 @@ DAMPING_KEYS = ("cxx_n_s_m", "cxy_n_s_m", "cyx_n_s_m", "cyy_n_s_m")
 LINEAR_KEYS = ("type", "node", "speeds_rpm") + STIFFNESS_KEYS + DAMPING_KEYS
 FILM_KEYS = ("clearance_um", "length_mm", "viscosity_pa_s")
 FLOATING_RING_KEYS = ("type", "kind", "node", "journal_radius_mm", "ring_outer_radius_mm",
-                      "ring_mass_kg", "ring_polar_inertia_kg_m2", "inner", "outer")
+                      "ring_mass_kg", "ring_polar_inertia_kg_m2", "outer_static_eccentricity_ratio",
+                      "outer_static_angle_deg", "inner", "outer")
+SEMI_FLOATING_KEYS = ("outer_static_eccentricity_ratio", "outer_static_angle_deg")
 PLAIN_KEYS = ("type", "node", "journal_radius_mm", "film")
 UNBALANCE_KEYS = ("disk", "offset_um", "magnitude_g_mm", "phase_deg")
 GRAVITY_KEYS = ("enabled", "acceleration_m_s2", "direction")
@@ -196,6 +202,11 @@ def _gt(bound: float) -> Callable[[float], str | None]:
 
 def _ge(bound: float) -> Callable[[float], str | None]:
     return lambda x: None if x >= bound else f"must be >= {format_value(bound)}"
+
+
+def _half_open(lo: float, hi: float) -> Callable[[float], str | None]:
+    return lambda x: (None if lo <= x < hi
+                      else f"must be >= {format_value(lo)} and < {format_value(hi)}")
 
 
 def _open(lo: float, hi: float) -> Callable[[float], str | None]:
@@ -601,6 +612,15 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
     j = (tbl.number("ring_polar_inertia_kg_m2", check=_gt(0))
          if tbl.has("ring_polar_inertia_kg_m2") else None)
     bad_j = tbl.has("ring_polar_inertia_kg_m2") and j is None
+    ecc = tbl.number("outer_static_eccentricity_ratio", default=0.0, check=_half_open(0, 1))
+    ang = tbl.number("outer_static_angle_deg", default=-90.0)
+    bad_static = ecc is None or ang is None
+    if kind == "full_floating":
+        for key in SEMI_FLOATING_KEYS:
+            if tbl.has(key):
+                tbl.problems.add(tbl.at(key), 'only for kind = "semi_floating" (the position of a '
+                                              "full-floating ring follows from its force balance)")
+                bad_static = True
     inner = _film(tbl, "inner", oil_viscosity)
     outer = _film(tbl, "outer", oil_viscosity)
     if rj is not None and ro is not None and inner is not None:
@@ -612,9 +632,11 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
                              f"{format_value(tbl.raw('ring_outer_radius_mm'))} <= "
                              f"{_num(_m_to_mm(ri_m))})")
             ro = None
-    if None in (kind, node, rj, ro, m, inner, outer) or bad_j:
+    if None in (kind, node, rj, ro, m, inner, outer) or bad_j or bad_static:
         return None
-    b = FloatingRingBearing(name, node, _MM(rj), _MM(ro), inner, outer, m, math.nan, kind)
+    b = FloatingRingBearing(name, node, _MM(rj), _MM(ro), inner, outer, m, math.nan, kind,
+                            outer_static_eccentricity_ratio=ecc,
+                            outer_static_angle_rad=_DEG(ang))
     return dataclasses.replace(
         b, ring_polar_inertia_kg_m2=b.geometric_ring_polar_inertia_kg_m2 if j is None else j)
 

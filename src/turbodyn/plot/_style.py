@@ -47,6 +47,11 @@ SERIES_COLORS = (
 #: marker style of unstable points
 UNSTABLE_STYLE = dict(marker="x", color="black", markersize=5.5, markeredgewidth=1.2,
                       linestyle="none")
+#: translucent band under the unstable stretches of a curve (keeps the whirl colour visible)
+UNSTABLE_BAND_STYLE = dict(color="black", alpha=0.17, linewidth=7.0, solid_capstyle="butt",
+                           solid_joinstyle="round")
+#: colour of small explanatory notes in a figure ("3 modes above 4.2 kHz out of view")
+NOTE_COLOR = "#555555"
 #: marker style of critical speeds
 CRITICAL_STYLE = dict(marker="o", markerfacecolor="white", markeredgecolor="black",
                       markersize=6.5, markeredgewidth=1.3, linestyle="none")

@@ -15,9 +15,9 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ._style import (CRITICAL_STYLE, HARMONIC_COLOR, ONSET_COLOR, UNSTABLE_FILL, UNSTABLE_STYLE,
-                     fmt_speed, new_figure, speed_rpm_of, speed_scale, styled, whirl_color,
-                     whirl_handles)
+from ._style import (CRITICAL_STYLE, HARMONIC_COLOR, NOTE_COLOR, ONSET_COLOR,
+                     UNSTABLE_BAND_STYLE, UNSTABLE_FILL, fmt_speed, new_figure, speed_rpm_of,
+                     speed_scale, styled, whirl_color, whirl_handles)
 
 
 def whirl_segments(x: np.ndarray, y: np.ndarray, whirl: np.ndarray) -> tuple[list, list]:
@@ -81,6 +81,87 @@ def instability_onset_rpm(ds) -> float:
         return float("nan")
 
 
+#: default top of the frequency view: this factor times the highest harmonic line (nX) at the
+#: top speed, so every critical speed is in view (never above the highest mode, never below the
+#: lowest pair of modes)
+HARMONIC_HEADROOM = 1.25
+#: default log-decrement view: up to 1.15 x this percentile of the values (robust to a few
+#: heavily damped stretches), down to the lowest value but not below -LOG_DECREMENT_CLIP
+LOG_DECREMENT_PERCENTILE = 98.0
+LOG_DECREMENT_CLIP = 5.0
+MODE_LABEL_FONT_PT = 10.0
+
+
+def default_max_frequency_hz(freq_hz, speed_rpm, harmonics: Sequence[float] = (1,),
+                             headroom: float = HARMONIC_HEADROOM) -> float:
+    """Top of the default frequency view [Hz] for modes `freq_hz` (speed, mode).
+
+    `headroom` x the highest harmonic line at the top speed (n max(rpm) / 60), but not above
+    1.08 x the highest mode frequency (no empty band on top) and not below 1.08 x the top of the
+    second-lowest mode (a subcritical sweep still shows its lowest pair of modes). Without
+    harmonics: 1.08 x the highest mode frequency.
+    """
+    freq = np.asarray(freq_hz, float).reshape(np.shape(freq_hz)[0], -1)
+    fin = np.isfinite(freq)
+    if not fin.any():
+        return 1.0
+    top = 1.08 * float(freq[fin].max())
+    h = [float(n) for n in harmonics if np.isfinite(n) and n > 0]
+    rpm = np.asarray(speed_rpm, float)
+    if h and np.isfinite(rpm).any():
+        line = headroom * max(h) * float(np.nanmax(rpm)) / 60.0
+        per_mode = np.sort([freq[fin[:, k], k].max() for k in range(freq.shape[1])
+                            if fin[:, k].any()])
+        floor = 1.08 * float(per_mode[min(1, per_mode.size - 1)])
+        top = min(top, max(line, floor))
+    return top if top > 0 else 1.0
+
+
+def default_log_decrement_limits(logdec, percentile: float = LOG_DECREMENT_PERCENTILE,
+                                 lowest: float = -LOG_DECREMENT_CLIP
+                                 ) -> tuple[tuple[float, float], str]:
+    """((lo, hi), note): a robust log-decrement view, padded by 6 %.
+
+    Top: the largest value, but at most 1.15 x its `percentile` (and not below 1), so a few
+    heavily damped stretches (log dec 10 and more, typically at low speed) do not squash the
+    region around zero where stability is decided. Bottom: the smallest value (0 always in
+    view), but not below `lowest`. `note` says what was clipped ('' if nothing).
+    """
+    ld = np.asarray(logdec, float)
+    fin = ld[np.isfinite(ld)]
+    if not fin.size:
+        return (-0.06, 1.06), ""
+    d_lo, d_hi = min(float(fin.min()), 0.0), max(float(fin.max()), 0.0)
+    hi = min(d_hi, max(1.0, 1.15 * float(np.percentile(fin, percentile))))
+    lo = max(d_lo, lowest)
+    pad = 0.06 * ((hi - lo) or 1.0)
+    clipped = []
+    if d_lo < lo:
+        clipped.append((f"{lo:.2g}", f"min {d_lo:.1f}"))
+    if d_hi > hi:
+        clipped.append((f"{hi:.2g}", f"max {d_hi:.1f}"))
+    note = ""
+    if clipped:
+        note = ("log dec view clipped at " + " and ".join(c[0] for c in clipped)
+                + " (" + ", ".join(c[1] for c in clipped) + ")").replace("-", "\u2212")
+    return (lo - pad, hi + pad), note
+
+
+def _fmt_hz(f: float) -> str:
+    return f"{f / 1e3:.1f} kHz" if f >= 1e3 else f"{f:.0f} Hz"
+
+
+def _mode_list(names: list) -> str:
+    """'M10–M12' for a run of consecutive integers, else 'M3, M7' (at most 4 named)."""
+    try:
+        ints = [int(n) for n in names]
+        if len(ints) > 1 and ints == list(range(ints[0], ints[0] + len(ints))):
+            return f"M{ints[0]}\u2013M{ints[-1]}"
+    except (TypeError, ValueError):
+        pass
+    return ", ".join(f"M{n}" for n in names[:4]) + (", ..." if len(names) > 4 else "")
+
+
 @styled
 def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
                   log_decrement: bool = True, speed_unit: str = "auto",
@@ -91,14 +172,24 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
     """Campbell diagram of a campbell dataset; returns the Figure.
 
     Top panel: frequency [Hz] of each tracked mode against rotor speed, its segments coloured
-    by whirl; unstable points (log dec < 0) crossed; the `harmonics` lines (1X, 2X ...);
-    critical speeds (from the dataset, for the harmonics drawn) as circles with their speeds;
-    instability onset as a vertical dashed line. Bottom panel (`log_decrement=True`):
-    logarithmic decrement of the same modes, the unstable half-plane shaded.
+    by whirl; unstable stretches (log dec < 0) under a translucent grey band; the `harmonics`
+    lines (1X, 2X ...); critical speeds (from the dataset, for the harmonics drawn) as circles
+    with their speeds; instability onset as a vertical dashed line. Bottom panel
+    (`log_decrement=True`): logarithmic decrement of the same modes, the unstable half-plane
+    shaded.
 
     modes: None (all), an int (the first n) or a sequence of mode labels.
     speed_unit: 'auto' (krpm above 20 000 rpm), 'rpm', 'krpm' or 'hz'.
-    label_modes: write the mode number at the right end of each line (default: <= 12 modes).
+    max_frequency_hz: top of the frequency axis; default `default_max_frequency_hz`
+        (1.25 x the highest harmonic line at the top speed). Modes entirely above it are named
+        in a note above the panel (their log decrement is still drawn).
+    log_decrement_limits: default `default_log_decrement_limits` (top at most 1.15 x the 98th
+        percentile, bottom not below -5; a note above the panel when clipped).
+    label_modes: write the mode number (in its whirl colour) and the nX of each harmonic line
+        at the right end of every line that ends in view, in a strip right of the data inside
+        the axes, spread apart with leader lines (default: <= 12 modes). In the log-decrement
+        panel, where the ends crowd, the least damped modes (lowest log dec over the sweep)
+        are labelled first and a label that would land far from its line's end is left out.
     """
     rpm = speed_rpm_of(ds)
     div, xlabel = speed_scale(np.nanmax(rpm), speed_unit)
@@ -128,37 +219,39 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
     else:
         ax, axl = fig.subplots(1, 1), None
 
-    fmax = float(np.nanmax(freq[:, sel])) if sel else 1.0
-    ytop = max_frequency_hz if max_frequency_hz is not None else 1.08 * fmax
+    ytop = (float(max_frequency_hz) if max_frequency_hz is not None
+            else default_max_frequency_hz(freq[:, sel], rpm, harmonics) if sel else 1.0)
     xlo, xhi = float(np.nanmin(xs)), float(np.nanmax(xs))
 
     whirls: set[str] = set()
     any_unstable = False
-    stride = max(1, len(xs) // 40)  # thin dense runs of unstable crosses
     for k in sel:
         whirls |= _add_whirl_lines(ax, xs, freq[:, k], whirl[:, k])
         if axl is not None:
             _add_whirl_lines(axl, xs, logdec[:, k], whirl[:, k])
-        u = np.flatnonzero(unstable[:, k] & np.isfinite(freq[:, k]))
-        if u.size:
+        u = unstable[:, k] & np.isfinite(freq[:, k])
+        if u.any():
             any_unstable = True
-            u = u[::stride]
-            ax.plot(xs[u], freq[u, k], zorder=4, **UNSTABLE_STYLE)
-            if axl is not None:
-                axl.plot(xs[u], logdec[u, k], zorder=4, **UNSTABLE_STYLE)
+            segs, flags = whirl_segments(xs, freq[:, k], np.where(u, "u", "s"))
+            for seg in (sg for sg, fl in zip(segs, flags) if fl == "u"):
+                ax.plot(seg[:, 0], seg[:, 1], zorder=1.5, **UNSTABLE_BAND_STYLE)
 
     # nX lines (frequency = n * rotor speed in Hz)
-    harm_handles = []
+    harm_handles, harm_texts, harm_ends = [], [], []
     for n in harmonics:
         fy = n * rpm / 60.0
         ax.plot(xs, fy, color=HARMONIC_COLOR, lw=1.0, ls=(0, (5, 3)), zorder=1)
+        if fy[-1] <= ytop and label_modes:  # labelled with the modes, right of the line's end
+            harm_ends.append((f"{n:g}X", float(fy[-1]), HARMONIC_COLOR, -np.inf))
+            continue
         if fy[-1] <= ytop:
             xa, ya = xs[-1], fy[-1]
         else:  # where the line leaves the top of the axes
             xa, ya = float(np.interp(0.97 * ytop, fy, xs)), 0.97 * ytop
-        ax.annotate(f"{n:g}X", (xa, ya), xytext=(-4, 0), textcoords="offset points",
-                    ha="right", va="top", color=HARMONIC_COLOR, fontsize=10,
-                    bbox=dict(fc="white", ec="none", pad=0.5, alpha=0.8))
+        harm_texts.append(ax.annotate(f"{n:g}X", (xa, ya), xytext=(-4, 0),
+                                      textcoords="offset points", ha="right", va="top",
+                                      color=HARMONIC_COLOR, fontsize=10,
+                                      bbox=dict(fc="white", ec="none", pad=0.5, alpha=0.8)))
     if harmonics:
         harm_handles.append(Line2D([], [], color=HARMONIC_COLOR, lw=1.0, ls=(0, (5, 3)),
                                    label=", ".join(f"{n:g}X" for n in harmonics)
@@ -196,15 +289,18 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
     ax.set_xlim(xlo, xhi)
     ax.set_ylim(0.0, ytop)
     ax.set_ylabel("Frequency [Hz]")
+    above = [mode_labels[k] for k in sel
+             if np.isfinite(freq[:, k]).any() and np.nanmin(freq[:, k]) > ytop]
+    if above:
+        ax.set_title(f"{len(above)} mode{'s' if len(above) > 1 else ''} above "
+                     f"{_fmt_hz(ytop)} out of view ({_mode_list(above)})", loc="right",
+                     fontsize=9, color=NOTE_COLOR)
     if axl is not None:
         axl.axhline(0.0, color="black", lw=0.8, zorder=1)
         if log_decrement_limits is None:
-            ld = logdec[:, sel]
-            fin = ld[np.isfinite(ld)]
-            lo = min(float(fin.min()) if fin.size else 0.0, 0.0)
-            hi = max(float(fin.max()) if fin.size else 1.0, 0.0)
-            pad = 0.06 * ((hi - lo) or 1.0)
-            log_decrement_limits = (lo - pad, hi + pad)
+            log_decrement_limits, ld_note = default_log_decrement_limits(logdec[:, sel])
+            if ld_note:
+                axl.set_title(ld_note, loc="right", fontsize=9, color=NOTE_COLOR)
         axl.set_ylim(*log_decrement_limits)
         axl.axhspan(min(log_decrement_limits[0], 0.0), 0.0, color=UNSTABLE_FILL, alpha=0.10,
                     lw=0, zorder=0)
@@ -214,25 +310,9 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
     else:
         ax.set_xlabel(xlabel)
 
-    if label_modes:  # mode numbers in the right margin, at each line's last visible point
-        for a, yy in ((ax, freq), (axl, logdec)):
-            if a is None:
-                continue
-            lo, hi = a.get_ylim()
-            ks = [k for k in sel if np.isfinite(yy[-1, k]) and lo <= yy[-1, k] <= hi]
-            if not ks:
-                continue
-            h_pt = a.get_position().height * fig.get_figheight() * 72.0
-            yf = spread([(yy[-1, k] - lo) / (hi - lo) for k in ks], 11.0 / h_pt)
-            for k, f in zip(ks, yf):
-                a.annotate(f"M{mode_labels[k]}", (xs[-1], yy[-1, k]),
-                           xytext=(4.0, f), textcoords=("offset points", "axes fraction"),
-                           va="center", ha="left", fontsize=10, color="#333333",
-                           annotation_clip=False)
-
     handles = whirl_handles(whirls)
     if any_unstable:
-        handles.append(Line2D([], [], label="unstable (log dec < 0)", **UNSTABLE_STYLE))
+        handles.append(Line2D([], [], label="unstable (log dec < 0)", **UNSTABLE_BAND_STYLE))
     handles += harm_handles + crit_handle + onset_handle
     fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 3))
     name = ds.attrs.get("model", None) or ds.attrs.get("model_name", None)
@@ -240,11 +320,93 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
         title = f"Campbell diagram: {name}"
     if title:
         fig.suptitle(title)
+    end_texts = []
+    if label_modes and (sel or harm_ends):
+        def ends(yy):  # (text, y at the last speed, colour, rank: lowest log dec first)
+            return [(f"M{mode_labels[k]}", float(yy[-1, k]), whirl_color(whirl[-1, k]),
+                     float(np.nanmin(logdec[:, k])) if have_ld and np.isfinite(logdec[:, k]).any()
+                     else 0.0)
+                    for k in sel if np.isfinite(yy[-1, k])]
+        panels = [(ax, ends(freq) + harm_ends, False)]
+        if axl is not None:
+            panels.append((axl, ends(logdec), True))
+        end_texts = label_curve_ends(fig, panels, xs[-1], (xlo, xhi))
     if pending is not None:
         curves = [(xs, freq[:, k], 1.0) for k in sel]
         curves += [(xs, n * rpm / 60.0, 3.0) for n in harmonics]
-        place_labels(fig, ax, *pending, curves)
+        place_labels(fig, ax, *pending, curves,
+                     obstacles=harm_texts + [t for t in end_texts if t.axes is ax])
     return fig
+
+
+def label_curve_ends(fig, panels, x_end: float, xlim: tuple[float, float],
+                     fontsize: float = MODE_LABEL_FONT_PT, max_shift: float = 1.6) -> list:
+    """Labels at the right ends of curves, inside the axes, in a strip right of the data (the
+    shared x limit is widened for it); returns the annotations.
+
+    panels: (axes, entries, trim) per axes sharing x; entries: (text, y at `x_end`, colour,
+    rank). Only ends within the y limits are labelled. Labels are spread vertically (`spread`,
+    kept within the axes); a label moved off its curve's end gets a leader line. With `trim`,
+    entries are taken by rank (lowest first) and one is left out when it would push a label
+    more than `max_shift` label heights off its end; without, labels that do not fit are
+    squeezed together.
+    """
+    fig.draw_without_rendering()
+    renderer = fig.canvas.get_renderer()
+    scale = fig.dpi / 72.0
+    gap_pt, lead_pt, margin_pt = 3.0, 13.0, 2.0
+    plans, strip_pt, width_pt = [], 0.0, 1.0
+    for a, entries, trim in panels:
+        lo, hi = a.get_ylim()
+        box = a.get_window_extent(renderer)
+        h_ax, width_pt = box.height / scale, box.width / scale
+        entries = [e for e in entries if lo <= e[1] <= hi]
+        if not entries:
+            continue
+        sizes = {}
+        for text in {e[0] for e in entries}:  # label extents [pt]
+            t = a.text(0, 0, text, fontsize=fontsize)
+            ext = t.get_window_extent(renderer)
+            sizes[text] = (ext.width / scale, ext.height / scale)
+            t.remove()
+        h_lab = max(h for _, h in sizes.values())
+        sep = (h_lab + 0.5) / h_ax
+        lo_b = (0.5 * h_lab + margin_pt) / h_ax
+        hi_b = 1.0 - lo_b
+        if trim:  # lowest rank first; skip a label that would push any too far off its end
+            kept: list = []
+            for e in sorted(entries, key=lambda e: e[3]):
+                trial = kept + [e]
+                y0 = np.array([(t[1] - lo) / (hi - lo) for t in trial])
+                if (len(trial) - 1) * sep <= hi_b - lo_b and np.all(
+                        np.abs(spread(y0, sep, lo_b, hi_b) - y0) * h_ax <= max_shift * h_lab):
+                    kept = trial
+            entries = kept
+            if not entries:
+                continue
+        if (len(entries) - 1) * sep > hi_b - lo_b:  # squeeze
+            sep = (hi_b - lo_b) / max(len(entries) - 1, 1)
+        y0 = np.array([(e[1] - lo) / (hi - lo) for e in entries])
+        yf = spread(y0, sep, lo_b, hi_b)
+        moved = np.abs(yf - y0) * h_ax > 2.5
+        x_off = lead_pt if moved.any() else gap_pt
+        strip_pt = max(strip_pt, x_off + max(sizes[e[0]][0] for e in entries) + margin_pt + 1.0)
+        plans.append((a, entries, yf, moved, x_off))
+    if not plans:
+        return []
+    xlo, xhi = xlim
+    frac = min(strip_pt / width_pt, 0.3)
+    panels[0][0].set_xlim(xlo, xhi + (xhi - xlo) * frac / (1.0 - frac))  # shared x
+    out = []
+    for a, entries, yf, moved, x_off in plans:
+        for (text, y, colour, _), f, mv in zip(entries, yf, moved):
+            lead = (dict(arrowstyle="-", color="#8C8C8C", lw=0.6, shrinkA=0.5, shrinkB=1.5,
+                         relpos=(0.0, 0.5)) if mv else None)
+            out.append(a.annotate(text, (x_end, y), xytext=(x_off, float(f)),
+                                  textcoords=("offset points", "axes fraction"), va="center",
+                                  ha="left", fontsize=fontsize, color=colour,
+                                  annotation_clip=False, arrowprops=lead, zorder=6))
+    return out
 
 
 #: candidate label offsets [points] around a point: (dx, dy, ha, va), tried in this order
@@ -252,11 +414,11 @@ _OFFSETS = [(-7, 5, "right", "bottom"), (7, -5, "left", "top"), (7, 5, "left", "
             (-7, -5, "right", "top")]
 
 
-def place_labels(fig, ax, x, y, texts, curves, pad_pt: float = 2.0) -> None:
+def place_labels(fig, ax, x, y, texts, curves, pad_pt: float = 2.0, obstacles=()) -> None:
     """Annotate points (data coords) greedily where the label box hits the fewest obstacles.
 
-    Obstacles: the axes edges, labels already placed, the points themselves and `curves`
-    ((x, y, weight) polylines, sampled densely). Candidates are the four diagonal offsets, then
+    Obstacles: the axes edges, labels already placed, `obstacles` (artists such as other
+    labels), the points themselves and `curves` ((x, y, weight) polylines, sampled densely). Candidates are the four diagonal offsets, then
     the same pushed out by one and two steps (with a leader line). Coincident points with the
     same text get one label. Runs one layout pass (draw_without_rendering) first so the
     geometry is final.
@@ -278,13 +440,16 @@ def place_labels(fig, ax, x, y, texts, curves, pad_pt: float = 2.0) -> None:
         samples.append((px, w))
     scale = fig.dpi / 72.0
     placed_boxes: list = []
+    for art in obstacles:
+        e = art.get_window_extent(renderer)
+        placed_boxes.append((e.x0, e.y0, e.x1, e.y1))
     done: list[tuple[float, float, str]] = []
     for i in np.argsort(x):
         if any(t == texts[i] and np.hypot(*(pts_px[i] - pts_px[j])) < 6 * scale
                for j, (_, _, t) in zip([d[0] for d in done], done)):
             continue
         best = None
-        for level in (0, 1, 2):
+        for level in range(5):
             for dx, dy, ha, va in _OFFSETS:
                 off = (dx * (1 + 1.2 * level), dy + np.sign(dy) * 13 * level)
                 ann = ax.annotate(texts[i], (x[i], y[i]), xytext=off,
@@ -322,22 +487,35 @@ def place_labels(fig, ax, x, y, texts, curves, pad_pt: float = 2.0) -> None:
         done.append((i, y[i], texts[i]))
 
 
-def spread(values, min_sep: float) -> np.ndarray:
-    """Nudge sorted positions apart to at least `min_sep`, keeping their mean (label repel)."""
+def spread(values, min_sep: float, lo: float | None = None,
+           hi: float | None = None) -> np.ndarray:
+    """Positions as close as possible (least squares) to `values` with neighbours at least
+    `min_sep` apart and all within [lo, hi] (label repel); unbounded, the mean is kept.
+
+    Sorted, y_i - i min_sep must be non-decreasing: an isotonic regression (pool adjacent
+    violators), then clipped to the bounds (which is still optimal, the bounds being the same
+    for every shifted position). If the labels do not fit, the bounds win over `min_sep`.
+    """
     v = np.asarray(values, float)
-    order = np.argsort(v)
-    y = v[order].copy()
-    for _ in range(50):
-        moved = False
-        for i in range(1, len(y)):
-            gap = y[i] - y[i - 1]
-            if gap < min_sep - 1e-12:
-                d = 0.5 * (min_sep - gap)
-                y[i - 1] -= d
-                y[i] += d
-                moved = True
-        if not moved:
-            break
+    n = v.size
+    if n == 0:
+        return v.copy()
+    order = np.argsort(v, kind="stable")
+    z = v[order] - min_sep * np.arange(n)
+    blocks: list[list[float]] = []  # [mean, count]
+    for val in z:
+        blocks.append([val, 1.0])
+        while len(blocks) > 1 and blocks[-2][0] > blocks[-1][0]:
+            m2, c2 = blocks.pop()
+            m1, c1 = blocks.pop()
+            blocks.append([(m1 * c1 + m2 * c2) / (c1 + c2), c1 + c2])
+    z = np.concatenate([np.full(int(c), m) for m, c in blocks])
+    z_lo = -np.inf if lo is None else lo
+    z_hi = np.inf if hi is None else hi - min_sep * (n - 1)
+    if z_hi < z_lo:  # does not fit: spread evenly over [lo, hi]
+        y = np.linspace(lo, hi, n) if n > 1 else np.array([0.5 * (lo + hi)])
+    else:
+        y = np.clip(z, z_lo, z_hi) + min_sep * np.arange(n)
     out = np.empty_like(y)
     out[order] = y
     return out

@@ -79,41 +79,62 @@ def plot_campbell_overlay(cases: Mapping[str, object], *, max_frequency_hz: floa
 
 @styled
 def plot_equilibrium_overlay(cases: Mapping[str, object], *, petroff_ratio: float | None = None,
+                             curve_labels: Mapping[tuple[str, str], str] | None = None,
+                             color_keys: Mapping[tuple[str, str], str] | None = None,
                              title: str | None = None) -> Figure:
     """Inner / outer eccentricity ratio, ring speed ratio and power loss of every case.
 
-    Colour per case, line style per bearing. `petroff_ratio`: the concentric (Petroff) ring
-    speed ratio, drawn as a dotted reference line.
+    One curve per bearing and distinct result: where several cases give the same curves for a
+    bearing (e.g. the bearing has the same oil in both) it is drawn once and labelled by
+    `curve_labels[(case, bearing)]` (default 'bearing: case, case'). Line style per bearing.
+    `color_keys[(case, bearing)]`: curves with the same key share a colour (default: one
+    colour per curve). `petroff_ratio`: the concentric (Petroff) ring speed ratio (dotted).
     """
-    colors = _case_colors(len(cases))
-    fig = new_figure(9.0, 6.6)
-    axes = fig.subplots(2, 2, sharex=True)
     panels = (("inner_eccentricity_ratio", "Inner-film eccentricity ratio [–]"),
               ("outer_eccentricity_ratio", "Outer-film eccentricity ratio [–]"),
               ("ring_speed_ratio", "Ring speed ratio Ω_r / Ω_j [–]"),
               ("power_loss_w", "Power loss per bearing [W]"))
-    rpm_max = max(float(np.nanmax(speed_rpm_of(ds))) for ds in cases.values())
+    names = [v for v, _ in panels]
+    curves: list[dict] = []  # {bearing, x, values (4, S), cases}
+    for label, ds in cases.items():
+        x = speed_rpm_of(ds)
+        for j, b in enumerate(str(v) for v in ds["bearing"].values):
+            vals = np.stack([ds[v].transpose("speed", "bearing").values[:, j] if v in ds
+                             else np.full(x.size, np.nan) for v in names])
+            for c in curves:
+                if (c["bearing"] == b and c["x"].shape == x.shape and np.allclose(c["x"], x)
+                        and np.allclose(c["values"], vals, rtol=1e-9, atol=0, equal_nan=True)):
+                    c["cases"].append(label)
+                    break
+            else:
+                curves.append({"bearing": b, "x": x, "values": vals, "cases": [label]})
+    bearings = list(dict.fromkeys(c["bearing"] for c in curves))
+    if color_keys is not None:
+        keys = [color_keys.get((c["cases"][0], c["bearing"]), str(i)) for i, c in enumerate(curves)]
+        uniq = list(dict.fromkeys(keys))
+        pal = series_colors(len(uniq))
+        colors = [pal[uniq.index(k)] for k in keys]
+    else:
+        colors = series_colors(len(curves))
+    fig = new_figure(9.0, 6.6)
+    axes = fig.subplots(2, 2, sharex=True)
+    rpm_max = max(float(np.nanmax(c["x"])) for c in curves)
     div, xlabel = speed_scale(rpm_max)
-    bearings: list[str] = []
-    widths = _widths(len(cases))
-    for (label, ds), col, lw in zip(cases.items(), colors, widths):
-        xs = speed_rpm_of(ds) / div
-        names = [str(b) for b in ds["bearing"].values]
-        for b in names:
-            if b not in bearings:
-                bearings.append(b)
-        for ax, (var, ylabel) in zip(axes.flat, panels):
-            if var not in ds:
-                continue
-            v = ds[var].transpose("speed", "bearing").values
-            for j, b in enumerate(names):
-                ax.plot(xs, v[:, j], color=col, lw=lw,
-                        ls=BEARING_STYLE[bearings.index(b) % len(BEARING_STYLE)])
+    handles = []
+    for c, col in zip(curves, colors):
+        ls = BEARING_STYLE[bearings.index(c["bearing"]) % len(BEARING_STYLE)]
+        for k, (ax, (_, ylabel)) in enumerate(zip(axes.flat, panels)):
+            ax.plot(c["x"] / div, c["values"][k], color=col, lw=1.8, ls=ls)
             ax.set_ylabel(ylabel)
+        if curve_labels is not None:
+            lab = curve_labels.get((c["cases"][0], c["bearing"]), c["bearing"])
+        else:
+            lab = f"{c['bearing']}: " + ", ".join(c["cases"])
+        handles.append(Line2D([], [], color=col, lw=1.8, ls=ls, label=lab))
     if petroff_ratio is not None:
         axes[1, 0].axhline(petroff_ratio, color="#555555", lw=1.0, ls=":")
-        axes[1, 0].annotate(f"Petroff (concentric) {petroff_ratio:.3f}", (0.98, petroff_ratio),
-                            xycoords=("axes fraction", "data"), ha="right", va="bottom",
+        axes[1, 0].annotate(f"dotted: Petroff (concentric) ratio {petroff_ratio:.3f}",
+                            (0.97, 0.05), xycoords="axes fraction", ha="right", va="bottom",
                             fontsize=9, color="#555555")
     for ax in axes[1]:
         ax.set_xlabel(xlabel)
@@ -121,10 +142,8 @@ def plot_equilibrium_overlay(cases: Mapping[str, object], *, petroff_ratio: floa
         ax.set_xlim(0, rpm_max / div)
     for ax in axes[0]:
         ax.set_ylim(0, 1)
-    handles = [Line2D([], [], color=c, lw=w, label=l) for l, c, w in zip(cases, colors, widths)]
-    handles += [Line2D([], [], color="#333333", lw=1.5, ls=BEARING_STYLE[i % 4], label=b)
-                for i, b in enumerate(bearings)]
-    fig.legend(handles=handles, loc="outside lower center", ncols=3)
+    axes[1, 1].set_ylim(bottom=0)
+    fig.legend(handles=handles, loc="outside lower center", ncols=2)
     fig.suptitle(title or "Static equilibrium of the floating ring bearings")
     return fig
 

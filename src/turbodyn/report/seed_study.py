@@ -55,8 +55,11 @@ FIGURE_MODES = 8
 #: with --quick: one detail speed, four modes per figure
 QUICK_DETAIL_SPEEDS_RPM = (100000.0,)
 QUICK_FIGURE_MODES = 4
-#: the tabled rows by kind: rows 1-4 film (bearing) dominated, rows 5-8 rotor bending modes
-ROW_GROUPS = {"rows 1-4": slice(0, 4), "rows 5-8": slice(4, 8)}
+#: the tabled rows by kind: rows 1-3 film dominated (0.4-65 Hz), rows 4-8 rotor modes
+#: (conical and bending, 151-3055 Hz)
+FILM_ROWS = slice(0, 3)
+ROTOR_ROWS = slice(3, 8)
+ROW_GROUPS = {"film rows": FILM_ROWS, "rotor rows": ROTOR_ROWS}
 
 
 @dataclass(frozen=True)
@@ -173,7 +176,6 @@ def _save(ds: xr.Dataset, path: Path, model: Model, attrs: dict) -> list[Path]:
 
 def _savefig(fig, path: Path) -> list[Path]:
     from ..plot._style import save_figure
-    import matplotlib.pyplot as plt  # noqa: F401  (Figures are not registered with pyplot)
     paths = save_figure(fig, path, formats=FIGURE_FORMATS)
     fig.clear()
     return paths
@@ -291,6 +293,27 @@ def _natural_frequency_table(am: AllModes, path: Path) -> Path:
     return path
 
 
+ALL_MODES_NOTE = "(grey dots: every oscillating mode, including those the branches do not track)"
+
+
+def _with_all_modes(fig, am: AllModes, max_points: int = 120):
+    """Grey dots of every oscillating mode under the tracked Campbell branches (the branches
+    follow the modes present at the first speed; modes that start to oscillate at higher speeds
+    are shown by the dots only)."""
+    from ..plot._style import RC
+    import matplotlib as mpl
+
+    ax = fig.axes[0]
+    rpm = am.speeds_rpm
+    step = max(1, rpm.size // max_points)
+    div = 1e3 if np.nanmax(rpm) > 20_000 else 1.0
+    x = np.repeat(rpm[::step, None], am.frequency_hz.shape[1], axis=1) / div
+    with mpl.rc_context(RC):
+        ax.scatter(x.ravel(), am.frequency_hz[::step].ravel(), s=4, color="#9A9A9A", lw=0,
+                   zorder=1.5)
+    return fig
+
+
 def _case_figures(res: CaseResult, n_modes: int = 8) -> dict[str, list[Path]]:
     from ..plot.bode import plot_bode
     from ..plot.campbell import plot_campbell
@@ -300,13 +323,14 @@ def _case_figures(res: CaseResult, n_modes: int = 8) -> dict[str, list[Path]]:
 
     c, d = res.case, res.out_dir
     out: dict[str, list[Path]] = {}
-    out["fig_campbell"] = _savefig(plot_campbell(
-        res.campbell, max_frequency_hz=CAMPBELL_MAX_HZ,
-        title=f"Campbell diagram: {c.label}"), d / "campbell")
-    out["fig_campbell_low"] = _savefig(plot_campbell(
-        res.campbell, max_frequency_hz=CAMPBELL_LOW_MAX_HZ, log_decrement_limits=(-4.0, 4.0),
-        label_criticals=False,
-        title=f"Campbell diagram below {CAMPBELL_LOW_MAX_HZ:g} Hz: {c.label}"), d / "campbell_low")
+    fig = plot_campbell(res.campbell, max_frequency_hz=CAMPBELL_MAX_HZ,
+                        title=f"Campbell diagram: {c.label}\n{ALL_MODES_NOTE}")
+    out["fig_campbell"] = _savefig(_with_all_modes(fig, res.all_modes), d / "campbell")
+    fig = plot_campbell(res.campbell, max_frequency_hz=CAMPBELL_LOW_MAX_HZ,
+                        log_decrement_limits=(-4.0, 4.0), label_criticals=False,
+                        title=f"Campbell diagram below {CAMPBELL_LOW_MAX_HZ:g} Hz: {c.label}\n"
+                              f"{ALL_MODES_NOTE}")
+    out["fig_campbell_low"] = _savefig(_with_all_modes(fig, res.all_modes), d / "campbell_low")
     for s, ds in res.modes.items():
         k = f"{s / 1e3:g}krpm"
         n = min(n_modes, ds.sizes["mode"])

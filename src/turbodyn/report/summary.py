@@ -15,6 +15,7 @@ import numpy as np
 from .. import __version__
 from . import markdown as md
 from .dissertation_tables import SOURCE, TEXT_DIFFERENCES
+from .seed_study import FILM_ROWS, ROTOR_ROWS
 
 #: a table 'reproduced' when the median |relative difference| at the best speed is below this
 GOOD_MATCH = 0.05
@@ -84,6 +85,65 @@ def _png(files: list[Path]) -> Path | None:
 
 
 # ----------------------------------------------------------------------------- sections
+def _key_findings(study) -> str:
+    on = [_onset(r.campbell) for r in study.cases]
+    rpm_on = [o[0] for o in on if math.isfinite(o[0])]
+    f_on = [o[1] for o in on if math.isfinite(o[1])]
+    best = [r.match.best_speed_rpm for r in study.cases]
+    rotor = [_group_median(r.match, ROTOR_ROWS) for r in study.cases]
+    film = [_group_median(r.match, FILM_ROWS) for r in study.cases]
+    lines = ["## Key findings\n"]
+    if rpm_on:
+        top_unstable = all(not bool(r.campbell["system_stable"].values[-1]) for r in study.cases
+                           if "system_stable" in r.campbell)
+        lines.append(
+            f"- **Linear stability.** Every case loses stability at "
+            f"{min(rpm_on) / 1e3:.1f}–{max(rpm_on) / 1e3:.1f} krpm (whirl at "
+            f"{min(f_on):.3g}–{max(f_on):.3g} Hz)"
+            + (" and stays unstable up to the top of the sweep" if top_unstable else "")
+            + ", as expected for floating ring bearings (linearised they are unstable almost "
+            "everywhere; in reality the whirl saturates in limit cycles, which only a nonlinear "
+            f"run-up shows). The viscosity cases move the onset by "
+            f"{(max(rpm_on) - min(rpm_on)):.0f} rpm at most.")
+    eq = study.cases[0].equilibrium
+    names = [str(b) for b in eq["bearing"].values]
+    loads = [float(np.nanmedian(eq["load_n"].values[:, j])) for j in range(len(names))]
+    txt = ("- **Static equilibrium.** The rotor is statically determinate on its two bearings: "
+           + ", ".join(f"{n} carries {w:.2g} N" for n, w in zip(names, loads)) + ".")
+    if len(loads) == 2 and loads[0] < 0.1 * loads[1]:
+        txt += (f" The nearly unloaded {names[0]} runs concentric with its ring at the Petroff "
+                f"speed ratio 0.338; {names[1]}'s films are eccentric at low speed and its ring "
+                "turns slower.")
+    thick = [r for r in study.cases if r.case.frb1_viscosity_pa_s == r.case.frb2_viscosity_pa_s]
+    if len(thick) == 2:
+        hi, lo = sorted(thick, key=lambda r: -r.case.frb1_viscosity_pa_s)
+        p_hi = np.nansum(hi.equilibrium["power_loss_w"].values[-1])
+        p_lo = np.nansum(lo.equilibrium["power_loss_w"].values[-1])
+        txt += (f" Thinner oil ({1e3 * lo.case.frb1_viscosity_pa_s:g} instead of "
+                f"{1e3 * hi.case.frb1_viscosity_pa_s:g} mPa s) raises a bearing's eccentricities "
+                f"and changes its power loss by {100 * (p_lo / p_hi - 1):+.0f} % (both bearings, "
+                f"{study.cases[0].speeds_rpm[-1] / 1e3:.0f} krpm); it does not affect the other "
+                "bearing.")
+    lines.append(txt)
+    spd = (f"{min(best) / 1e3:.0f} krpm" if max(best) - min(best) < 500
+           else f"{min(best) / 1e3:.0f}–{max(best) / 1e3:.0f} krpm")
+    joint_bad = all(_joint(r.match)[1] > GOOD_MATCH for r in study.cases)
+    lines.append(
+        f"- **Dissertation Tables 4-1..4-4.** Best-matching rotor speed {spd}: there our "
+        f"rotor modes (rows 4–8) agree within a median {100 * max(rotor):.1f} %, but the "
+        f"film-dominated modes (rows 1–3) are {100 * min(film):.0f}–{100 * max(film):.0f} % off"
+        + (" and no speed reproduces them together with the rotor modes" if joint_bad else "")
+        + " (details and reasons below).")
+    sens = study.sensitivity
+    zero = (sens["max_rel_frequency_difference"] == 0
+            and all(v == 0 for v in sens.get("max_equilibrium_difference", {}).values()))
+    lines.append(
+        "- **Ring polar inertia** (geometric 3.41e-7 vs Table 3-3's 33.641e-6 kg m²): "
+        + ("no effect at all on the linear results (identical to the last bit)."
+           if zero else "changes the linear results (see below)."))
+    return "\n".join(lines) + "\n"
+
+
 def _overview(study, root: Path) -> str:
     rows = []
     for r in study.cases:
@@ -132,10 +192,10 @@ def _comparison_figures(study, root: Path, figs: dict) -> str:
     if "equilibrium_overlay" in figs:
         parts.append(_figure_block(
             figs["equilibrium_overlay"], root, "Equilibrium overlay",
-            "Eccentricity ratios, ring speed ratio and power loss of both bearings in all four "
-            "cases (solid FRB1, dashed FRB2). Curves of cases that share a bearing's viscosity "
-            "coincide: the rotor is statically determinate on its two bearings, so each "
-            "bearing's load, and hence its equilibrium, depends on its own oil only."))
+            "Eccentricity ratios, ring speed ratio and power loss of both bearings (solid FRB1, "
+            "dashed FRB2). The four cases give only four distinct curves: the rotor is "
+            "statically determinate on its two bearings, so each bearing's load, and hence its "
+            "equilibrium, depends on its own oil only (identical curves are drawn once)."))
     rsr = []
     for r in study.cases:
         v = r.equilibrium["ring_speed_ratio"].values
@@ -147,30 +207,43 @@ def _comparison_figures(study, root: Path, figs: dict) -> str:
     return "\n\n".join(parts) + "\n"
 
 
-def _group_median(m, rows: slice) -> float:
-    return float(np.nanmedian(np.abs(m.best_rel_diff[rows])))
+def _group_median(m, rows: slice, i: int | None = None) -> float:
+    """Median |relative difference| over `rows` at speed index i (default: the best)."""
+    i = m.best if i is None else i
+    return float(np.nanmedian(np.abs(m.rel_diff[i, rows])))
+
+
+def _joint(m) -> tuple[int, float]:
+    """Speed index minimising the worse of the film-row and rotor-row medians, and that value."""
+    with np.errstate(invalid="ignore"):
+        a = np.nanmedian(np.abs(m.rel_diff[:, FILM_ROWS]), axis=1)
+        b = np.nanmedian(np.abs(m.rel_diff[:, ROTOR_ROWS]), axis=1)
+    worst = np.where(np.isfinite(a) & np.isfinite(b), np.maximum(a, b), np.inf)
+    i = int(np.argmin(worst))
+    return i, float(worst[i])
 
 
 def _match_statement(r) -> str:
     m = r.match
     lo, hi = m.near_best(1.1)
-    g = r.match_groups
-    rng = (f"{lo / 1e3:.0f}–{hi / 1e3:.0f} krpm" if hi > lo
-           else f"only this grid speed")
+    rng = (f"{lo / 1e3:.0f}–{hi / 1e3:.0f} krpm" if hi > lo else "this grid speed only")
+    gf = r.match_groups["film rows"]
     s = (f"**{r.case.label} (Table {r.case.table.table})**: best-matching speed "
          f"**{md.fmt_rpm(m.best_speed_rpm)}**, median |relative difference| "
-         f"{100 * m.best_score:.1f} % over the eight rows (score within 10 % of the best: "
-         f"{rng}). There, rows 5–8 (rotor bending modes) differ by a median "
-         f"{100 * _group_median(m, slice(4, 8)):.1f} %, rows 1–4 (film-dominated modes) by "
-         f"{100 * _group_median(m, slice(0, 4)):.0f} %.")
-    if "rows 1-4" in g:
-        gb = g["rows 1-4"]
-        s += (f" Rows 1–4 alone match best at {md.fmt_rpm(gb.best_speed_rpm)} "
-              f"(median {100 * gb.best_score:.0f} %)")
-        if gb.best_score > GOOD_MATCH:
-            s += ": **no speed reproduces them**."
-        else:
-            s += "."
+         f"{100 * m.best_score:.1f} % over the eight rows (within 10 % of that score: {rng}). "
+         f"There rows 4–8 (rotor modes) differ by a median "
+         f"{100 * _group_median(m, ROTOR_ROWS):.1f} % but rows 1–3 (film modes) by "
+         f"{100 * _group_median(m, FILM_ROWS):.0f} %. Rows 1–3 alone fit best at "
+         f"{md.fmt_rpm(gf.best_speed_rpm)} (median {100 * gf.best_score:.0f} %), where rows 4–8 "
+         f"are off by {100 * _group_median(m, ROTOR_ROWS, gf.best):.0f} %.")
+    j, worst = _joint(m)
+    if worst > GOOD_MATCH:
+        s += (f" **No speed reproduces the whole table**: the best compromise "
+              f"({md.fmt_rpm(m.speeds_rpm[j])}) still leaves a median {100 * worst:.0f} % in "
+              f"one of the two groups.")
+    else:
+        s += (f" At {md.fmt_rpm(m.speeds_rpm[j])} both groups agree within "
+              f"{100 * worst:.1f} % (median).")
     mu = r.match_undamped
     s += (f" With undamped frequencies |λ|/2π instead of damped ones: "
           f"{md.fmt_rpm(mu.best_speed_rpm)}, {100 * mu.best_score:.1f} %.")
@@ -201,8 +274,8 @@ def _dissertation_section(study, root: Path, figs: dict) -> str:
         "## Natural frequencies against the dissertation\n",
         f"Source: {SOURCE}. The dissertation does not say at which rotor speed its natural "
         "frequencies hold. For every speed of our grid each tabled value is matched to our "
-        "nearest mode (nearest on a log-frequency scale; damped frequencies Im λ / 2π of the "
-        "all oscillating modes) and the speed is scored by the median of the absolute "
+        "nearest mode (nearest on a log-frequency scale; damped frequencies Im λ / 2π of all "
+        "oscillating modes) and the speed is scored by the median of the absolute "
         "relative differences over the eight tabled modes; the best-matching speed minimises "
         "that score.\n"]
     parts += ["- " + _match_statement(r) for r in study.cases]
@@ -230,23 +303,26 @@ def _lowest_mode(r) -> tuple[float, float]:
 
 def _reasons(study) -> str:
     best = [r.match.best_speed_rpm for r in study.cases]
-    rotor = [_group_median(r.match, slice(4, 8)) for r in study.cases]
-    film = [_group_median(r.match, slice(0, 4)) for r in study.cases]
+    rotor = [_group_median(r.match, ROTOR_ROWS) for r in study.cases]
+    film = [_group_median(r.match, FILM_ROWS) for r in study.cases]
+    fbest = [r.match_groups["film rows"].best_speed_rpm for r in study.cases]
+    rbest = [r.match_groups["rotor rows"].best_speed_rpm for r in study.cases]
     same = max(best) - min(best) <= 0.05 * max(best)
-    rbest = [r.match_groups["rows 5-8"].best_speed_rpm for r in study.cases]
     f1, ld1 = _lowest_mode(study.cases[0])
+    k = lambda v: ", ".join(f"{x / 1e3:.0f}" for x in v)  # noqa: E731
     lines = [
         "\n### What matches, what does not, and why\n",
-        f"Best-matching speeds: {', '.join(f'{b / 1e3:.0f}' for b in best)} krpm for Tables "
-        f"4-1..4-4 ({'one common speed' if same else 'not one common speed'}). At that speed "
-        f"the **rotor bending modes (rows 5–8, 540–3055 Hz) agree within a median "
-        f"{100 * max(rotor):.1f} %** in every case, while the **film-dominated modes (rows 1–4, "
-        f"0.4–152 Hz) differ by a median {100 * min(film):.0f}–{100 * max(film):.0f} %**: the "
-        f"tables are not reproduced there. Rows 5–8 are gyroscopically split forward/backward "
-        f"pairs whose frequencies move with speed, so they fix the best-matching speed (rows 5–8 "
-        f"alone: {', '.join(f'{b / 1e3:.0f}' for b in rbest)} krpm).",
+        f"Best-matching speeds: {k(best)} krpm for Tables 4-1..4-4 "
+        f"({'one common speed' if same else 'not one common speed'}). There the **rotor modes "
+        f"(rows 4–8, 151–3055 Hz: conical and bending modes) agree within a median "
+        f"{100 * max(rotor):.1f} %** in every case; they are gyroscopically split forward/"
+        f"backward modes whose frequencies move with speed, so they pin the speed down (rows 4–8 "
+        f"alone: {k(rbest)} krpm). The **film modes (rows 1–3, 0.4–65 Hz) are not reproduced**: "
+        f"a median {100 * min(film):.0f}–{100 * max(film):.0f} % off at that speed; on their own "
+        f"they fit best at {k(fbest)} krpm, where the rotor modes no longer fit. The "
+        "dissertation's tables therefore do not correspond to one operating point of our model.",
         "",
-        "Reasons for the differences in rows 1–4:",
+        "Reasons for the differences in rows 1–3:",
         "",
         "- **Unknown operating point.** The dissertation gives neither the rotor speed nor the "
         "unbalance of its tables; the film coefficients, and with them every film-dominated "
@@ -333,21 +409,39 @@ def _case_section(r, root: Path) -> str:
                "m mixed whirl; full sweep in "
                + md.link(f["natural_frequencies"][0], root, "natural_frequencies.csv") + "):\n")
     out.append(md.table(["mode"] + [f"{s / 1e3:g} krpm" for s in speeds], rows) + "\n")
-    for s in speeds:
-        k = f"{s / 1e3:g}krpm"
-        fig(f"fig_modes_{k}", f"Mode shapes {k}")
-        fig(f"fig_orbits_{k}", f"Mode orbits {k}")
-    fig("fig_bode_x", "Bode x", "Unbalance response, x (horizontal), all four nodes.")
-    fig("fig_bode_y", "Bode y", "Unbalance response, y (vertical), all four nodes.")
-    fig("fig_response_orbits", "Response orbits")
+    # embed the middle detail speed's mode shapes, link the rest
+    mid = speeds[len(speeds) // 2] if speeds else None
+    if mid is not None:
+        k = f"{mid / 1e3:g}krpm"
+        fig(f"fig_modes_{k}", f"Mode shapes {k}",
+            f"Mode shapes at {mid / 1e3:g} krpm (orbits at every node coloured by their whirl).")
+    fig("fig_bode_x", "Bode x", "Unbalance response in x (horizontal) at all four nodes: "
+        "magnitude and phase.")
     fig("fig_equilibrium", "Equilibrium",
         "Static equilibrium: film eccentricity ratios (inner solid, outer dashed), ring speed "
         "ratio, power loss and minimum film thickness of both bearings.")
+    more = []
+    for sp in speeds:
+        k = f"{sp / 1e3:g}krpm"
+        for key, what in ((f"fig_modes_{k}", f"mode shapes {sp / 1e3:g} krpm"),
+                          (f"fig_orbits_{k}", f"mode orbits {sp / 1e3:g} krpm")):
+            p = _png(f.get(key, []))
+            if p is not None and not (sp == mid and key.startswith("fig_modes")):
+                more.append(md.link(p, root, what))
+    for key, what in (("fig_bode_y", "unbalance response in y"),
+                      ("fig_response_orbits", "unbalance response orbits")):
+        p = _png(f.get(key, []))
+        if p is not None:
+            more.append(md.link(p, root, what))
+    if more:
+        out.append("More figures: " + ", ".join(more) + ".\n")
     data = [md.link(p, root, p.name) for key in ("equilibrium", "campbell", "unbalance")
-            for p in f.get(key, [])]
-    data += [md.link(p, root, p.name) for key in sorted(f) if key.startswith("modes_")
-             for p in f[key]]
-    out.append("Data: " + ", ".join(data) + ".\n")
+            for p in f.get(key, [])[:2]]
+    data += [md.link(f[key][0], root, f[key][0].name) for key in sorted(f)
+             if key.startswith("modes_") and f[key]]
+    n_csv = len(list(r.out_dir.glob("*.csv")))
+    out.append("Data (NetCDF with provenance, CSV): " + ", ".join(data)
+               + f"; {n_csv} CSV tables in all in `{c.name}/`.\n")
     return "\n".join(out)
 
 
@@ -359,8 +453,15 @@ def _figures(study, sdir: Path) -> dict:
     figs["campbell_overlay"] = save_figure(plot_campbell_overlay(cases), sdir / "campbell_overlay",
                                            formats=("png",))[0]
     eqs = {r.case.label: r.equilibrium for r in study.cases}
-    figs["equilibrium_overlay"] = save_figure(plot_equilibrium_overlay(eqs, petroff_ratio=0.338),
-                                              sdir / "equilibrium_overlay", formats=("png",))[0]
+    labels, keys = {}, {}
+    for r in study.cases:
+        for b, mu in (("FRB1", r.case.frb1_viscosity_pa_s), ("FRB2", r.case.frb2_viscosity_pa_s)):
+            labels[(r.case.label, b)] = f"{b} with {1e3 * mu:g} mPa s oil"
+            keys[(r.case.label, b)] = f"{mu:g}"
+    figs["equilibrium_overlay"] = save_figure(
+        plot_equilibrium_overlay(eqs, petroff_ratio=0.338, curve_labels=labels,
+                                 color_keys=keys),
+        sdir / "equilibrium_overlay", formats=("png",))[0]
     ms = {f"Table {r.case.table.table}: {r.case.label}": r.match for r in study.cases}
     figs["table_match"] = save_figure(plot_table_match(ms), sdir / "table_match",
                                       formats=("png",))[0]
@@ -391,10 +492,12 @@ def write_summary(study) -> Path:
         + (" (quick grid)" if st.get("quick") else "") + f"; mode shapes and orbits at "
         + ", ".join(f"{s / 1e3:g}" for s in st["detail_speeds_rpm"]) + " krpm. "
         f"turbodyn {__version__}, {when}, {study.runtime_s:.0f} s.\n",
-        "Contents: [the cases at a glance](#the-four-cases-at-a-glance) · "
+        "Contents: [key findings](#key-findings) · "
+        "[the cases at a glance](#the-four-cases-at-a-glance) · "
         "[comparison](#comparing-the-cases) · "
         "[dissertation tables](#natural-frequencies-against-the-dissertation) · "
         "[ring inertia](#sensitivity-ring-polar-inertia) · [per case](#per-case-results)\n",
+        _key_findings(study),
         _overview(study, root),
         _comparison_figures(study, root, figs),
         _dissertation_section(study, root, figs),

@@ -346,6 +346,9 @@ def integrate_chunk(rhs, jac, event, pf, pi, y, t, h, err_prev, t_chunk_end, t_f
     g0 = 0.0
     if use_event:
         g0 = event(t, y, pf, pi, _find_seg(tstops, t))
+        if g0 > 0.0:  # already beyond the limit (e.g. at the initial state)
+            event_t[0] = t
+            return EVENT, t, h, err_prev, n_out, next_k
     while True:
         if t >= t_final:
             return FINISHED, t, h, err_prev, n_out, next_k

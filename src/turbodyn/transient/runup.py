@@ -15,11 +15,11 @@ import numpy as np
 import xarray as xr
 
 from .. import __version__
-from ..errors import AnalysisInputError, EquilibriumError
+from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE
 from ..model.components import Model
 from . import rosenbrock as rb
-from .profile import ConstantSpeed, LinearProfile, SpeedProfile, TableProfile
+from .profile import ConstantSpeed, SpeedProfile, TableProfile
 from .stream import SampleSink
 from .system import (BT_FRB_FULL, BT_FRB_SEMI, BT_LINEAR, BT_PLAIN, HousingExcitation,
                      RotorSystem, build_system, eccentricity_event, max_eccentricity_ratio,

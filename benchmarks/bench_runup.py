@@ -1,0 +1,172 @@
+"""Benchmark of the nonlinear run-up (issue 4).
+
+Seed rotor, 1000 -> 3000 Hz in 0.5 s, e = 5 um on both disks in phase, 6.4 mPa s, starting at
+the static equilibrium. Reports
+
+* wall seconds per simulated second of `run_up` (median of `--repeats`) at the given tolerances,
+* the naive baseline: scipy solve_ivp(LSODA) with a numpy right-hand side (the numpy film twin),
+  run on a short interval at the start and extrapolated linearly in simulated time,
+* accuracy (orbit radius over the last 10 ms, ring speed ratio at the end, dominant
+  sub-synchronous frequency over the last 20 %) against a tight-tolerance reference,
+* peak resident memory of a 10 s simulated run-up (separate process, ru_maxrss).
+
+    .venv/bin/python benchmarks/bench_runup.py [--repeats 3] [--rtol 1e-5] [--json out.json]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def _metrics(ds):
+    from turbodyn.cli.cmd_runup import summarize
+    s = summarize(ds, 0.01)
+    return {"orbit_radius_um": {k: v["orbit_radius_um"] for k, v in s["orbit_radius_um"].items()},
+            "ring_speed_ratio_end": s["ring_speed_ratio_end"],
+            "dominant_subsynchronous_hz": s["dominant_subsynchronous"]["frequency_hz"]}
+
+
+def _rel(a, b):
+    if a is None or b is None:
+        return None
+    return abs(a - b) / abs(b) if b else None
+
+
+def numpy_rhs(model):
+    """The equations written out in numpy (independent of turbodyn.transient)."""
+    from turbodyn.bearings.film import film_forces_reference
+    from turbodyn.fe.assemble import assemble_rotor, gravity_load
+    rot = assemble_rotor(model)
+    M, K, G = rot.M, rot.K, rot.G
+    Minv = np.linalg.inv(M)
+    fg = gravity_load(model, M)
+    g = model.gravity.vector_m_s2
+    unb = [(4 * (d.node - 1), d.mass_kg * 5e-6) for d in model.disks]
+    brs = model.bearings
+    n = M.shape[0]
+
+    def f(t, y):
+        q, v = y[:n], y[n:2 * n]
+        R = y[2 * n:2 * n + 4].reshape(2, 2)
+        Rv = y[2 * n + 4:2 * n + 8].reshape(2, 2)
+        wr = y[2 * n + 8:2 * n + 10]
+        W, Wd = 2 * np.pi * (1000 + 4000 * t), 2 * np.pi * 4000
+        phi = 2 * np.pi * (1000 * t + 2000 * t * t)
+        F = fg.copy()
+        for i, me in unb:
+            F[i] += me * (W * W * np.cos(phi) + Wd * np.sin(phi))
+            F[i + 1] += me * (W * W * np.sin(phi) - Wd * np.cos(phi))
+        dR = np.zeros((2, 2))
+        dw = np.zeros(2)
+        for k, b in enumerate(brs):
+            j = 4 * (b.node - 1)
+            rel = q[j:j + 2] - R[k]
+            relv = v[j:j + 2] - Rv[k]
+            fi = film_forces_reference(rel[0], rel[1], relv[0], relv[1], W, wr[k],
+                                       b.journal_radius_m, b.inner.length_m,
+                                       b.inner.clearance_m, b.inner.viscosity_pa_s)
+            fo = film_forces_reference(R[k, 0], R[k, 1], Rv[k, 0], Rv[k, 1], wr[k], 0.0,
+                                       b.ring_outer_radius_m, b.outer.length_m,
+                                       b.outer.clearance_m, b.outer.viscosity_pa_s)
+            F[j] += fi[0]
+            F[j + 1] += fi[1]
+            dR[k] = np.array([-fi[0] + fo[0], -fi[1] + fo[1]]) / b.ring_mass_kg + g
+            dw[k] = (fi[3] + fo[2]) / b.ring_polar_inertia_kg_m2
+        a = Minv @ (F - K @ q - W * G @ v)
+        return np.concatenate([v, a, Rv.ravel(), dR.ravel(), dw])
+
+    return f
+
+
+MEM_SCRIPT = """
+import resource, sys
+from turbodyn.model.io import load_model
+from turbodyn.transient import LinearProfile, run_up
+m = load_model('seed')
+r = run_up(m, LinearProfile(1000.0, 3000.0, 10.0), duration_s=10.0, rtol={rtol}, atol={atol},
+           unbalance_offset_m=5e-6, sample_rate_hz={fs}, eccentricity_limit=None)
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, r.status, r.wall_time_s,
+      r.dataset.sizes['time'], r.dataset.nbytes)
+"""
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--rtol", type=float, default=1e-5)
+    ap.add_argument("--atol", type=float, default=1e-10)
+    ap.add_argument("--ref-rtol", type=float, default=1e-8)
+    ap.add_argument("--sample-rate-hz", type=float, default=20_000.0)
+    ap.add_argument("--baseline-s", type=float, default=1e-3)
+    ap.add_argument("--skip-memory", action="store_true")
+    ap.add_argument("--json", default=None)
+    a = ap.parse_args(argv)
+
+    from turbodyn.model.io import load_model
+    from turbodyn.transient import LinearProfile, run_up
+    model = load_model("seed")
+    prof = LinearProfile(1000.0, 3000.0, 0.5)
+    kw = dict(duration_s=0.5, unbalance_offset_m=5e-6, sample_rate_hz=a.sample_rate_hz,
+              eccentricity_limit=None)  # the seed passes 0.95 (outer film, ~2600 Hz)
+    run_up(model, prof, **(kw | {"duration_s": 1e-3}))  # warm (load compiled code)
+    walls, res = [], None
+    for _ in range(a.repeats):
+        res = run_up(model, prof, rtol=a.rtol, atol=a.atol, **kw)
+        walls.append(res.wall_time_s)
+        print(f"run: {res.wall_time_s:.2f} s wall, {res.status}, {res.stats}", flush=True)
+    t0 = time.perf_counter()
+    ref = run_up(model, prof, rtol=a.ref_rtol, atol=a.atol * 1e-2, **kw)
+    print(f"reference rtol {a.ref_rtol}: {time.perf_counter() - t0:.1f} s, {ref.stats}", flush=True)
+    m, mr = _metrics(res.dataset), _metrics(ref.dataset)
+    acc = {"orbit_radius_rel_err": {k: _rel(m["orbit_radius_um"][k], mr["orbit_radius_um"][k])
+                                    for k in m["orbit_radius_um"]},
+           "ring_speed_ratio_rel_err": {k: _rel(m["ring_speed_ratio_end"][k],
+                                                mr["ring_speed_ratio_end"][k])
+                                        for k in m["ring_speed_ratio_end"]},
+           "dominant_subsync_rel_err": _rel(m["dominant_subsynchronous_hz"],
+                                            mr["dominant_subsynchronous_hz"])}
+    # naive baseline: LSODA + numpy RHS on a short interval, extrapolated
+    from scipy.integrate import solve_ivp
+    from turbodyn.transient.runup import equilibrium_state
+    from turbodyn.transient.system import build_system
+    sysm = res.system
+    y0 = equilibrium_state(sysm, 2 * np.pi * 1000.0)
+    ng, npos = sysm.ng, sysm.n_positions
+    z0 = np.concatenate([y0[:ng], y0[npos:npos + ng], y0[ng:npos], y0[npos + ng:2 * npos],
+                         y0[2 * npos:]])
+    f = numpy_rhs(model)
+    t0 = time.perf_counter()
+    sol = solve_ivp(f, (0, a.baseline_s), z0, method="LSODA", rtol=a.rtol, atol=1e-12)
+    wb = time.perf_counter() - t0
+    baseline = {"method": "scipy solve_ivp LSODA, numpy RHS (numpy film twin)",
+                "interval_s": a.baseline_s, "wall_s": wb, "nfev": int(sol.nfev),
+                "wall_per_simulated_s_extrapolated": wb / a.baseline_s, "success": bool(sol.success)}
+    out = {"case": "seed, 1000->3000 Hz in 0.5 s, e = 5 um both disks in phase, 6.4 mPa s",
+           "rtol": a.rtol, "atol_m": a.atol, "sample_rate_hz": a.sample_rate_hz,
+           "wall_s": walls, "wall_per_simulated_s_median": statistics.median(walls) / 0.5,
+           "stats": res.stats, "reference_rtol": a.ref_rtol, "reference_stats": ref.stats,
+           "metrics": m, "reference_metrics": mr, "accuracy": acc, "baseline": baseline}
+    if not a.skip_memory:
+        code = MEM_SCRIPT.format(rtol=a.rtol, atol=a.atol, fs=a.sample_rate_hz)
+        t0 = time.perf_counter()
+        p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        parts = p.stdout.split()
+        out["memory_10s"] = ({"peak_rss_mb": int(parts[0]) / 1024, "status": parts[1],
+                              "wall_s": float(parts[2]), "samples": int(parts[3]),
+                              "dataset_mb": int(parts[4]) / 2**20}
+                             if p.returncode == 0 else {"error": p.stderr[-2000:]})
+    print(json.dumps(out, indent=2, default=str))
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(out, fh, indent=2, default=str)
+
+
+if __name__ == "__main__":
+    main()

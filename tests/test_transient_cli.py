@@ -1,0 +1,46 @@
+"""`turbodyn runup` (issue 4, validation (g))."""
+from __future__ import annotations
+
+import json
+
+import xarray as xr
+
+from turbodyn.cli.main import main
+
+
+def test_cli_writes_dataset_summary_and_figures(tmp_path, capsys):
+    out = tmp_path / "ru"
+    rc = main(["runup", "seed", "--from-hz", "1000", "--to-hz", "1100", "--duration-s", "0.01",
+               "--out", str(out), "--unbalance-offset-um", "2", "--sample-rate-hz", "20000",
+               "--final-window-ms", "5", "--json"])
+    assert rc == 0
+    cap = capsys.readouterr()
+    doc = json.loads(cap.out)
+    assert "Hz" in cap.err and "left" in cap.err  # progress bar on stderr only
+    saved = json.loads((out / "summary.json").read_text())
+    for key in ("orbit_radius_um", "ring_speed_ratio_end", "dominant_subsynchronous",
+                "max_eccentricity", "total_instability_onset_hz", "wall_time_s",
+                "step_statistics"):
+        assert key in doc and key in saved
+    assert set(doc["orbit_radius_um"]) == {"FRB1", "FRB2"}
+    assert doc["orbit_radius_um"]["FRB1"]["orbit_radius_um"] > 0
+    assert 0.1 < doc["ring_speed_ratio_end"]["FRB1"] < 0.5
+    assert {"frequency_hz", "fraction_of_speed"} <= set(doc["dominant_subsynchronous"])
+    assert set(doc["max_eccentricity"]["FRB2"]) == {"inner", "outer"}
+    assert doc["step_statistics"]["n_accepted"] > 0
+    assert doc["final_window_ms"] == 5
+    ds = xr.open_dataset(out / "runup.nc", engine="scipy")
+    assert ds.attrs["status"] == "completed" and ds.sizes["time"] == 201
+    assert "model_toml" in ds.attrs and ds.attrs["model_toml"]
+    for v in ("x_m", "y_m", "ring_x_m", "journal_rel_x_m", "ring_speed_ratio",
+              "inner_eccentricity_ratio", "outer_eccentricity_ratio"):
+        assert v in ds
+    ds.close()
+    assert (out / "runup.png").exists()
+
+
+def test_cli_bad_duration_is_an_input_error(tmp_path, capsys):
+    rc = main(["runup", "seed", "--from-hz", "1000", "--to-hz", "1100", "--duration-s", "0",
+               "--out", str(tmp_path)])
+    assert rc == 2
+    assert "--duration-s" in capsys.readouterr().err

@@ -1,0 +1,187 @@
+"""Nonlinear run-up: equations and API on the seed (issue 4, validations (a), (b), (f))."""
+from __future__ import annotations
+
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from turbodyn.bearings.film import film_forces_reference
+from turbodyn.errors import AnalysisInputError
+from turbodyn.fe.assemble import assemble_rotor, gravity_load
+from turbodyn.model.io import load_model
+from turbodyn.transient import LinearProfile, run_up
+from turbodyn.transient.runup import equilibrium_state
+from turbodyn.transient.system import build_system, rotor_jac, rotor_rhs
+
+PROFILE = LinearProfile(1000.0, 3000.0, 0.5)
+
+
+@pytest.fixture(scope="module")
+def seed():
+    return load_model("seed")
+
+
+def _final_rel(ds):
+    return np.concatenate([ds.journal_rel_x_m.values[-1], ds.journal_rel_y_m.values[-1],
+                           ds.ring_x_m.values[-1], ds.ring_y_m.values[-1]])
+
+
+def test_tolerance_convergence(seed):
+    """(a) Tightening rtol converges to the tight-tolerance reference."""
+    runs = {rt: run_up(seed, PROFILE, duration_s=3e-3, rtol=rt, atol=1e-12,
+                       sample_rate_hz=10e3) for rt in (1e-3, 1e-5, 1e-9)}
+    ref = _final_rel(runs[1e-9].dataset)
+    scale = np.abs(ref).max()
+    e3 = np.abs(_final_rel(runs[1e-3].dataset) - ref).max() / scale
+    e5 = np.abs(_final_rel(runs[1e-5].dataset) - ref).max() / scale
+    assert e5 < e3 and e5 < 1e-4 and e3 < 3e-2, (e3, e5)
+    st = runs[1e-5].stats
+    assert st["n_accepted"] > 0 and st["n_lu"] >= st["n_accepted"] and st["n_jacobian"] > 0
+    ds = runs[1e-5].dataset
+    assert ds.attrs["status"] == "completed"
+    assert ds.sizes["time"] == 31 and np.isclose(ds.time_s.values[-1], 3e-3)
+    assert ds.speed_hz.values[-1] == pytest.approx(1000 + 4000 * 3e-3)
+
+
+def _independent_rhs(model):
+    """numpy right-hand side written from the model, with the numpy film twin."""
+    rot = assemble_rotor(model)
+    M, K, G = rot.M, rot.K, rot.G
+    Minv = np.linalg.inv(M)
+    fg = gravity_load(model, M)
+    g = model.gravity.vector_m_s2
+    unb = [(4 * (model.disk(u.disk).node - 1), u.magnitude_kg_m, u.phase_rad)
+           for u in model.unbalances]
+    brs = model.bearings
+    n = M.shape[0]
+
+    def omega(t):
+        return 2 * np.pi * (1000 + 4000 * t), 2 * np.pi * 4000, 2 * np.pi * (1000 * t + 2000 * t * t)
+
+    def f(t, y):
+        q, v = y[:n], y[n:2 * n]
+        R = y[2 * n:2 * n + 4].reshape(2, 2)
+        Rv = y[2 * n + 4:2 * n + 8].reshape(2, 2)
+        wr = y[2 * n + 8:2 * n + 10]
+        W, Wd, phi = omega(t)
+        F = fg.copy()
+        for i, me, d in unb:
+            F[i] += me * (W * W * np.cos(phi + d) + Wd * np.sin(phi + d))
+            F[i + 1] += me * (W * W * np.sin(phi + d) - Wd * np.cos(phi + d))
+        dR = np.zeros((2, 2))
+        dw = np.zeros(2)
+        for k, b in enumerate(brs):
+            j = 4 * (b.node - 1)
+            rel = q[j:j + 2] - R[k]
+            relv = v[j:j + 2] - Rv[k]
+            fi = film_forces_reference(rel[0], rel[1], relv[0], relv[1], W, wr[k],
+                                       b.journal_radius_m, b.inner.length_m,
+                                       b.inner.clearance_m, b.inner.viscosity_pa_s)
+            fo = film_forces_reference(R[k, 0], R[k, 1], Rv[k, 0], Rv[k, 1], wr[k], 0.0,
+                                       b.ring_outer_radius_m, b.outer.length_m,
+                                       b.outer.clearance_m, b.outer.viscosity_pa_s)
+            F[j] += fi[0]
+            F[j + 1] += fi[1]
+            dR[k] = (np.array([-fi[0] + fo[0], -fi[1] + fo[1]])) / b.ring_mass_kg + g
+            dw[k] = (fi[3] + fo[2]) / b.ring_polar_inertia_kg_m2
+        a = Minv @ (F - K @ q - W * G @ v)
+        return np.concatenate([v, a, Rv.ravel(), dR.ravel(), dw])
+
+    return f
+
+
+def test_independent_scipy_radau_agrees(seed):
+    """(b) scipy Radau on an independently written numpy RHS agrees to <= 1e-3."""
+    T = 3e-4
+    res = run_up(seed, PROFILE, duration_s=T, rtol=1e-9, atol=1e-13, sample_rate_hz=1e4,
+                 store_state=True)
+    sysm = res.system
+    y0 = res.dataset.state.values[0]
+    ng, npos = sysm.ng, sysm.n_positions
+    # translate the start state into the layout of the independent RHS
+    z0 = np.concatenate([y0[:ng], y0[npos:npos + ng], y0[ng:npos], y0[npos + ng:2 * npos],
+                         y0[2 * npos:]])
+    f = _independent_rhs(seed)
+    sol = solve_ivp(f, (0, T), z0, method="Radau", rtol=1e-8, atol=1e-13, first_step=1e-8)
+    assert sol.success
+    zT = sol.y[:, -1]
+    ds = res.dataset
+    x = ds.x_m.values[-1]
+    yv = ds.y_m.values[-1]
+    scale = max(np.abs(x).max(), np.abs(yv).max())
+    assert np.abs(zT[0:4 * 4:4] - x).max() / scale < 1e-3
+    assert np.abs(zT[1:4 * 4:4] - yv).max() / scale < 1e-3
+    ring = zT[2 * ng:2 * ng + 4].reshape(2, 2)
+    assert np.abs(ring[:, 0] - ds.ring_x_m.values[-1]).max() / scale < 1e-3
+    wr = zT[-2:]
+    W = 2 * np.pi * (1000 + 4000 * T)
+    assert np.allclose(wr / W, ds.ring_speed_ratio.values[-1], rtol=1e-6)
+
+
+def test_jacobian_matches_finite_differences(seed):
+    s = build_system(seed, n_knots=3)
+    tk, wk, pk = PROFILE.arrays(0.5)
+    s.set_profile(tk, wk, pk)
+    y = equilibrium_state(s, wk[0])
+    y[s.sl_v] = 1e-3  # some velocity, so the velocity columns matter
+    n = s.n_state
+    J = np.empty((n, n))
+    rotor_jac(0.0, y, s.pf, s.pi, 0, J)
+    Jfd = np.empty((n, n))
+    fp = np.empty(n)
+    fm = np.empty(n)
+    for j in range(n):
+        d = 1e-9 if j < s.n_positions else (1e-4 if j < 2 * s.n_positions else 1.0)
+        yp = y.copy()
+        yp[j] += d
+        ym = y.copy()
+        ym[j] -= d
+        rotor_rhs(0.0, yp, s.pf, s.pi, 0, fp)
+        rotor_rhs(0.0, ym, s.pf, s.pi, 0, fm)
+        Jfd[:, j] = (fp - fm) / (2 * d)
+    scale = np.abs(Jfd).max(axis=1, keepdims=True) + 1e-300
+    assert np.abs(J - Jfd).max() / 1 < np.inf
+    assert (np.abs(J - Jfd) / scale).max() < 1e-5
+
+
+def test_eccentricity_event_stops_with_diagnostic_and_keeps_data(seed):
+    """(f) The run stops at the first crossing of the limit, names where, keeps the data."""
+    res = run_up(seed, PROFILE, duration_s=0.01, eccentricity_limit=0.5, sample_rate_hz=2e4)
+    ds = res.dataset
+    assert res.status == "event" and ds.attrs["status"] == "event"
+    for word in ("0.5", "rotor speed", "Hz", "bearing", "film", "eccentricity ratio"):
+        assert word in res.message
+    tev = ds.attrs["event_time_s"]
+    assert 0 < tev < 0.01 and ds.time_s.values[-1] == pytest.approx(tev)
+    b = ds.attrs["event_bearing"]
+    film = ds.attrs["event_film"]
+    e_last = ds[f"{film}_eccentricity_ratio"].sel(bearing=b).values[-1]
+    assert e_last == pytest.approx(0.5, abs=1e-6)
+    before = np.maximum(ds.inner_eccentricity_ratio.values[:-1], ds.outer_eccentricity_ratio.values[:-1])
+    assert np.nanmax(before) <= 0.5 + 1e-9
+    assert ds.attrs["event_speed_hz"] == pytest.approx(1000 + 4000 * tev)
+
+
+def test_limit_exceeded_at_start_stops_at_once(seed):
+    res = run_up(seed, PROFILE, duration_s=0.01, eccentricity_limit=0.1, sample_rate_hz=2e4)
+    assert res.status == "event" and res.dataset.attrs["event_time_s"] == 0.0
+    assert res.dataset.sizes["time"] == 1
+
+
+def test_modal_reduction_with_all_modes_equals_full_model(seed):
+    full = run_up(seed, PROFILE, duration_s=1e-3, rtol=1e-8, sample_rate_hz=1e4).dataset
+    modal = run_up(seed, PROFILE, duration_s=1e-3, rtol=1e-8, sample_rate_hz=1e4,
+                   modal_reduction=1e7)
+    assert modal.system.ng == 16
+    d = np.abs(modal.dataset.x_m.values - full.x_m.values).max()
+    assert d < 1e-4 * np.abs(full.x_m.values).max()
+
+
+def test_bad_input_messages(seed):
+    with pytest.raises(AnalysisInputError, match="duration_s"):
+        run_up(seed, PROFILE, duration_s=0)
+    with pytest.raises(AnalysisInputError, match="eccentricity_limit"):
+        run_up(seed, PROFILE, duration_s=1e-3, eccentricity_limit=1.5)
+    with pytest.raises(AnalysisInputError, match="starts at 0 Hz"):
+        run_up(seed, LinearProfile(0.0, 100.0, 1.0), duration_s=1e-3)
