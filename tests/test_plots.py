@@ -15,6 +15,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import matplotlib.text  # noqa: E402
+
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
@@ -185,6 +187,11 @@ def _end_labels(ax) -> list:
     return [t for t in ax.texts if re.fullmatch(r"M\d+|\d+(\.\d+)?X", t.get_text())]
 
 
+def _text_extent(t, renderer):
+    """The extent of an annotation's text alone (Annotation's own includes its leader)."""
+    return matplotlib.text.Text.get_window_extent(t, renderer)
+
+
 def test_campbell_default_frequency_limit_is_headroom_over_top_harmonic():
     ds = data.campbell_dataset()  # 150 krpm: 1X ends at 2500 Hz, the top mode near 3500 Hz
     top_1x = 150e3 / 60.0
@@ -226,7 +233,7 @@ def test_campbell_end_labels_inside_axes_and_apart(make):
     renderer = fig.canvas.get_renderer()
     for ax in fig.axes:
         box = ax.get_window_extent(renderer)
-        ext = [t.get_window_extent(renderer) for t in _end_labels(ax)]
+        ext = [_text_extent(t, renderer) for t in _end_labels(ax)]
         assert ext, "no end labels"
         for e in ext:
             assert (e.x0 >= box.x0 - 0.5 and e.x1 <= box.x1 + 0.5 and e.y0 >= box.y0 - 0.5
@@ -238,7 +245,7 @@ def test_campbell_end_labels_inside_axes_and_apart(make):
     # the labels sit right of the data: the curves end left of every label
     ax = fig.axes[0]
     x_end_px = ax.transData.transform((float(fig.axes[0].lines[0].get_xdata()[-1]), 0))[0]
-    assert all(e.x0 > x_end_px for e in (t.get_window_extent(renderer) for t in _end_labels(ax)))
+    assert all(_text_extent(t, renderer).x0 > x_end_px for t in _end_labels(ax))
 
 
 def test_campbell_log_decrement_view_is_robust():

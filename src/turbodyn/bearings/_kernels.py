@@ -420,11 +420,13 @@ def _film_geometry(u, b, f, btype, jidx, ridx, sidx, omega):
 
 @njit(cache=True)
 def equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
-                         arc, rmode, r, J, work):
+                         arc, rmode, ring_fix, r, J, work):
     """Residual r(u) and Jacobian J = dr/du of the condensed static problem.
 
     Rows of a body (journal node pair, ring): -(sum of bearing/film forces and ring weight on
-    it), plus Kc u - fc on the journal rows; torque rows: net film torque on the ring.
+    it), plus Kc u - fc on the journal rows; torque rows: net film torque on the ring. The ring
+    rows of a semi-floating ring are the position constraint u_ring - ring_fix[b] [m] instead
+    (its outer squeeze film has no static capacity; the pin carries the static load).
     Returns False if some film eccentricity is >= 1 (r, J then undefined).
     """
     nm = Kc.shape[0]
@@ -489,6 +491,15 @@ def equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, k
                 if pout >= 0:
                     J[sx, pout + j] -= work[trow, 1 + j]
             J[sx, sx] += work[trow, wcol] * omega
+    for b in range(btype.shape[0]):
+        if btype[b] != B_FRB_SEMI:
+            continue
+        rx = ridx[b]
+        for i in range(2):
+            r[rx + i] = u[rx + i] - ring_fix[b, i]
+            for j in range(n):
+                J[rx + i, j] = 0.0
+            J[rx + i, rx + i] = 1.0
     for i in range(n):
         if not math.isfinite(r[i]):
             return False
@@ -562,7 +573,7 @@ def _merit(r, row_scale):
 
 @njit(cache=True)
 def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
-                       arc, rmode, row_scale, col_scale, tol, maxit, eps_cap):
+                       arc, rmode, ring_fix, row_scale, col_scale, tol, maxit, eps_cap):
     """Damped Newton on the condensed static equilibrium.
 
     Returns (u, status, iterations, scaled residual inf-norm). The step is solved on the
@@ -592,7 +603,7 @@ def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, kl
         ok = worst < eps_cap
         if ok:
             ok = equilibrium_residual(ut, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin,
-                                      g, omega, arc, rmode, rt, Jt, work)
+                                      g, omega, arc, rmode, ring_fix, rt, Jt, work)
         if first:
             if not ok:
                 return u, ST_NONFINITE, 0, np.inf
@@ -637,14 +648,15 @@ def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, kl
 
 @njit(cache=True)
 def initial_guess(fc, master_share, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
-                  ratio_guess, rmode):
+                  ratio_guess, rmode, ring_fix):
     """Starting point from the pinned-support bearing loads and the Ocvirk law per film.
 
     The load each bearing must carry is -fc at its master node (shared by `master_share`
     bearings at that node): exact for a statically determinate rotor. Each film is then
     placed at the Ocvirk eccentricity of its load, its line of centres turned from the load by
-    the short-bearing attitude angle. Returns (u, status, bearing, film); status
-    `ST_NO_CAPACITY` when a film must carry load with zero surface-speed sum.
+    the short-bearing attitude angle; a semi-floating ring sits at its prescribed position
+    `ring_fix[b]`. Returns (u, status, bearing, film); status `ST_NO_CAPACITY` when a film
+    must carry load with zero surface-speed sum.
     """
     n = 0
     for b in range(btype.shape[0]):
@@ -672,6 +684,15 @@ def initial_guess(fc, master_share, btype, jidx, ridx, sidx, films, ring_mass, k
                 return u, ST_NO_CAPACITY, b, 0
             u[jx] += px
             u[jx + 1] += py
+            continue
+        if bt == B_FRB_SEMI:  # pinned ring at its prescribed place; inner film: plain bearing
+            ok, pix, piy = _place_film(wx, wy, omega, films[b, 0])
+            if not ok:
+                return u, ST_NO_CAPACITY, b, 0
+            u[ridx[b]] = ring_fix[b, 0]
+            u[ridx[b] + 1] = ring_fix[b, 1]
+            u[jx] += ring_fix[b, 0] + pix
+            u[jx + 1] += ring_fix[b, 1] + piy
             continue
         # floating ring: inner film carries (wx, wy), outer film that plus the ring weight
         ox = wx - ring_mass[b] * g[0]
@@ -795,6 +816,12 @@ def film_coefficients(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, K, C
                 x, y = xj - xr, yj - yr
             else:
                 x, y = xr, yr
+            if bt == B_FRB_SEMI and f == 1:
+                ok = squeeze_film_coefficients(x, y, films[b, f, 0], films[b, f, 1],
+                                               films[b, f, 2], films[b, f, 3], K[b, f], Cd[b, f])
+                if not ok:
+                    ok_all = False
+                continue
             ok = film_jacobian(x, y, 0.0, 0.0, wi, wo, films[b, f, 0], films[b, f, 1],
                                films[b, f, 2], films[b, f, 3], arc, rmode, work)
             if not ok:
@@ -807,9 +834,48 @@ def film_coefficients(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, K, C
 
 
 @njit(cache=True)
+def squeeze_film_coefficients(x, y, radius, length, clearance, viscosity, K, Cd):
+    """Linearised coefficients of a non-rotating short film (squeeze-film damper) at rest.
+
+    At rest with both surfaces still (w = 0, v = 0) the film generates no pressure wherever
+    it sits, so K = 0. Its force is homogeneous of degree one in the velocity, and the
+    half-Sommerfeld arc turns with the direction of the velocity, so at an eccentric position
+    dF/dv depends on that direction; the linear coefficient used is its mean over all
+    directions, the mean over all arc positions of the pi-film damping, which is half the
+    uncavitated (2 pi) film's: in the frame of the line of centres
+
+        C_rr = (mu R L^3 / (2 C^3)) pi (1 + 2 eps^2) / (1 - eps^2)^(5/2),
+        C_tt = (mu R L^3 / (2 C^3)) pi / (1 - eps^2)^(3/2),   C_rt = 0.
+
+    For a centred ring (eps = 0) the pi-film force is exactly -c v, c = pi mu R L^3 / (2 C^3),
+    for every velocity (docs/film_model.md section 4.1). Fills K, Cd (2x2); returns False
+    (NaN) when eps >= 1.
+    """
+    e, c0, s0, eps, k = _frame(x, y, clearance)
+    for i in range(2):
+        for j in range(2):
+            K[i, j] = 0.0
+            Cd[i, j] = 0.0
+    if not eps < 1.0:
+        for i in range(2):
+            for j in range(2):
+                K[i, j] = np.nan
+                Cd[i, j] = np.nan
+        return False
+    k3 = viscosity * radius * length ** 3 / (2.0 * clearance ** 3)
+    crr = k3 * math.pi * (1.0 + 2.0 * eps * eps) / (k ** 5)
+    ctt = k3 * math.pi / (k ** 3)
+    Cd[0, 0] = crr * c0 * c0 + ctt * s0 * s0
+    Cd[0, 1] = (crr - ctt) * c0 * s0
+    Cd[1, 0] = Cd[0, 1]
+    Cd[1, 1] = crr * s0 * s0 + ctt * c0 * c0
+    return True
+
+
+@njit(cache=True)
 def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx, ridx, sidx, films,
-                             ring_mass, klin_s, g, arc, rmode, ratio_guess, col_len, tol, maxit,
-                             eps_cap, U, status, iters, resid, fail_bf, states, K, Cd):
+                             ring_mass, klin_s, g, arc, rmode, ratio_guess, ring_fix, col_len, tol,
+                             maxit, eps_cap, U, status, iters, resid, fail_bf, states, K, Cd):
     """Equilibrium and film coefficients at many speeds, continuing from speed to speed.
 
     ``klin_s`` (ns, nb, 2, 2) holds the linear-bearing stiffness at each speed. Outputs per
@@ -847,7 +913,7 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
             else:
                 start, st0, bb, ff = initial_guess(fc, master_share, btype, jidx, ridx, sidx,
                                                    films, ring_mass, klin_s[i], g, om,
-                                                   ratio_guess, rmode)
+                                                   ratio_guess, rmode, ring_fix)
                 if st0 != ST_OK:
                     status[i] = st0
                     fail_bf[i, 0] = bb
@@ -855,7 +921,8 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
                     break
             u, st, it, res = newton_equilibrium(start, Kc, fc, btype, jidx, ridx, sidx, films,
                                                 ring_mass, klin_s[i], g, om, arc, rmode,
-                                                row_scale, col_scale, tol, maxit, eps_cap)
+                                                ring_fix, row_scale, col_scale, tol, maxit,
+                                                eps_cap)
             total_it += it
             status[i] = st
             iters[i] = total_it
@@ -889,6 +956,9 @@ def _scales(omega, fc, btype, jidx, ridx, sidx, films, ring_mass, g, col_len, ro
         row_scale[i] = 1.0 / fref
         col_scale[i] = col_len[i]
     for b in range(btype.shape[0]):
+        if btype[b] == B_FRB_SEMI:  # position-constraint rows [m]
+            row_scale[ridx[b]] = 1.0 / films[b, 1, 2]
+            row_scale[ridx[b] + 1] = 1.0 / films[b, 1, 2]
         if sidx[b] >= 0:
             R, L, C, mu = films[b, 0, 0], films[b, 0, 1], films[b, 0, 2], films[b, 0, 3]
             tref = mu * R ** 3 * L * abs(omega) / C * TWO_PI

@@ -15,6 +15,14 @@ analytic film Jacobian (`turbodyn.bearings._kernels.newton_equilibrium`), starte
 pinned-support bearing loads placed on each film by the Ocvirk load-eccentricity law and
 attitude angle, and continued from speed to speed in `equilibrium_sweep`.
 
+Semi-floating rings (pinned against rotation): the outer film does not rotate and is a pure
+squeeze film without static load capacity, so the ring's static position is prescribed by the
+model (`FloatingRingBearing.ring_static_position_m`: outer_static_eccentricity_ratio at
+outer_static_angle_deg, default centred) and its ring rows are that position constraint. The
+inner film then works as a plain bearing (journal speed + ring speed 0), and the static load
+on the ring is carried by the pin / housing contact: `pin_reaction_n` = force of the pin on
+the ring = F_inner - F_outer - m_r g (F_outer = 0 for a film at rest).
+
 Definitions used in the outputs (per film; "inner body" is the journal for the inner film and
 the ring for the outer film):
 
@@ -122,6 +130,9 @@ class BearingState:
         Force of the bearing on the journal [N]; `load_n` = its magnitude [N].
     power_loss_w : float
         Total film power loss of the bearing [W].
+    pin_reaction_n : ndarray (2,) or None
+        Semi-floating rings only: static force of the pin / housing contact on the ring [N]
+        (the outer squeeze film carries no static load).
     """
 
     name: str
@@ -136,6 +147,7 @@ class BearingState:
     force_n: np.ndarray
     load_n: float
     power_loss_w: float
+    pin_reaction_n: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -202,6 +214,8 @@ class EquilibriumSweep:
     bearing_load_n, bearing_power_loss_w : (ns, nb)
     rotor_displacement_m : (ns, 4 N)
     unknowns : (ns, n_unknowns)
+    pin_reaction_n : (ns, nb, 2)
+        Force of the pin on a semi-floating ring [N]; NaN for other bearings.
     """
 
     speeds_rad_s: np.ndarray
@@ -228,6 +242,7 @@ class EquilibriumSweep:
     bearing_power_loss_w: np.ndarray
     rotor_displacement_m: np.ndarray
     unknowns: np.ndarray
+    pin_reaction_n: np.ndarray | None = None
     options: FilmOptions = field(default_factory=FilmOptions)
     model_name: str = ""
     _types: tuple[str, ...] = ()
@@ -265,6 +280,9 @@ class EquilibriumSweep:
                     power_loss_w=float(self.power_loss_w[i, b, f])))
             is_frb = self._types[b] == "floating_ring"
             ratio = float(self.ring_speed_ratio[i, b]) if is_frb else None
+            pin = None
+            if self.pin_reaction_n is not None and np.all(np.isfinite(self.pin_reaction_n[i, b])):
+                pin = self.pin_reaction_n[i, b].copy()
             bearings[name] = BearingState(
                 name=name, type=self._types[b], node=self._nodes[b],
                 journal_position_m=self.journal_position_m[i, b].copy(),
@@ -274,7 +292,7 @@ class EquilibriumSweep:
                 inner=films[0], outer=films[1],
                 force_n=self.bearing_force_n[i, b].copy(),
                 load_n=float(self.bearing_load_n[i, b]),
-                power_loss_w=float(self.bearing_power_loss_w[i, b]))
+                power_loss_w=float(self.bearing_power_loss_w[i, b]), pin_reaction_n=pin)
         return Equilibrium(speed_rad_s=float(self.speeds_rad_s[i]),
                            bearings=MappingProxyType(bearings),
                            rotor_displacement_m=self.rotor_displacement_m[i].copy(),
@@ -298,6 +316,7 @@ class _Prepared:
     sidx: np.ndarray
     films: np.ndarray
     ring_mass: np.ndarray
+    ring_fix: np.ndarray  # (nb, 2) prescribed position of semi-floating rings [m]
     g: np.ndarray
     master_dofs: np.ndarray
     slave_dofs: np.ndarray
@@ -349,6 +368,7 @@ def _build(model: Model) -> _Prepared:
     sidx = -np.ones(nb, dtype=np.int64)
     films = np.full((nb, 2, 4), np.nan)
     ring_mass = np.zeros(nb)
+    ring_fix = np.zeros((nb, 2))
     nm = 2 * len(nodes)
     n_frb = sum(isinstance(b, FloatingRingBearing) for b in bearings)
     nxt_ring = nm
@@ -379,6 +399,8 @@ def _build(model: Model) -> _Prepared:
                 sidx[i] = nxt_speed
                 col_len[nxt_speed] = 1.0
                 nxt_speed += 1
+            else:
+                ring_fix[i] = b.ring_static_position_m
             c = fl["inner"].clearance_m + fl["outer"].clearance_m
         col_len[jidx[i]:jidx[i] + 2] = np.maximum(col_len[jidx[i]:jidx[i] + 2], c)
     master_share = np.array([sum(bb.node == b.node for bb in bearings) for b in bearings],
@@ -411,7 +433,7 @@ def _build(model: Model) -> _Prepared:
         types=tuple(_TYPE_NAME[int(t)] for t in btype),
         nodes=tuple(int(b.node) for b in bearings), bearings=bearings,
         btype=btype, jidx=jidx, ridx=ridx, sidx=sidx, films=films, ring_mass=ring_mass,
-        g=np.asarray(model.gravity.vector_m_s2, dtype=float), master_dofs=master_dofs,
+        ring_fix=ring_fix, g=np.asarray(model.gravity.vector_m_s2, dtype=float), master_dofs=master_dofs,
         slave_dofs=slave_dofs, Kc=np.ascontiguousarray(Kc), fc=np.ascontiguousarray(fc),
         S=S, qs0=qs0, master_share=master_share, col_len=col_len, n_unknowns=len(col_len),
         n_rotor=n_rotor, linear=tuple(linear))
@@ -469,7 +491,8 @@ def _solve_raw(prep: _Prepared, speeds: np.ndarray, u_start: np.ndarray | None, 
         np.ascontiguousarray(speeds, dtype=float), u0, prep.Kc, prep.fc, prep.master_share,
         prep.btype, prep.jidx, prep.ridx, prep.sidx, prep.films, prep.ring_mass,
         _klin(prep, speeds), prep.g, int(options.couette_arc), int(options.torque_radius),
-        _ratio_guess(prep, options), prep.col_len, float(tol), int(max_iterations), _EPS_CAP,
+        _ratio_guess(prep, options), prep.ring_fix, prep.col_len, float(tol),
+        int(max_iterations), _EPS_CAP,
         U, status, iters, resid, fail_bf, states, K, Cd)
     return _Raw(speeds, U, status, iters, resid, fail_bf, states, K, Cd)
 
@@ -557,7 +580,8 @@ def raw_eccentricities(prep: _Prepared, u: np.ndarray) -> np.ndarray:
         else:
             r = u[prep.ridx[b]:prep.ridx[b] + 2]
             out[b, 0] = np.hypot(*(j - r)) / prep.films[b, 0, 2]
-            out[b, 1] = np.hypot(*r) / prep.films[b, 1, 2]
+            if bt == _k.B_FRB_FULL:  # a semi-floating ring's position is prescribed, not solved
+                out[b, 1] = np.hypot(*r) / prep.films[b, 1, 2]
     return out
 
 
@@ -602,6 +626,9 @@ def _assemble_sweep(prep: _Prepared, raw: _Raw, ok: np.ndarray, options: FilmOpt
         if bt in (_k.B_FRB_FULL, _k.B_FRB_SEMI):
             ring[:, b] = U[:, prep.ridx[b]:prep.ridx[b] + 2]
             ratio[:, b] = U[:, prep.sidx[b]] if bt == _k.B_FRB_FULL else np.where(ok, 0.0, np.nan)
+    pin = np.full((ns, nb, 2), np.nan)
+    for b in np.flatnonzero(prep.btype == _k.B_FRB_SEMI):
+        pin[:, b] = force[:, b, 0] - force[:, b, 1] - prep.ring_mass[b] * prep.g
     bload = np.hypot(bforce[..., 0], bforce[..., 1])
     bpower = np.nansum(power, axis=2)
     bpower = np.where(ok[:, None], bpower, np.nan)
@@ -617,7 +644,7 @@ def _assemble_sweep(prep: _Prepared, raw: _Raw, ok: np.ndarray, options: FilmOpt
         film_position_m=pos, film_force_n=force, omega_film_rad_s=wio, journal_position_m=journal,
         ring_position_m=ring, bearing_force_n=bforce, ring_speed_ratio=ratio,
         bearing_load_n=bload, bearing_power_loss_w=bpower, rotor_displacement_m=rotor,
-        unknowns=U, options=options, model_name=model_name, _types=prep.types,
+        unknowns=U, pin_reaction_n=pin, options=options, model_name=model_name, _types=prep.types,
         _nodes=prep.nodes)
 
 
@@ -718,6 +745,7 @@ def _check_raw(prep: _Prepared, raw: _Raw, max_eccentricity: float, on_error: st
     pos = raw.states[..., 0:2]
     with np.errstate(invalid="ignore"):
         ecc = np.hypot(pos[..., 0], pos[..., 1]) / prep.films[None, :, :, 2]
+        ecc[:, prep.btype == _k.B_FRB_SEMI, 1] = np.nan  # prescribed ring position
         worst = np.nanmax(np.where(np.isfinite(ecc), ecc, -1.0).reshape(len(raw.speeds), -1),
                           axis=1, initial=0.0)
     ok = (raw.status == _k.ST_OK) & (worst <= max_eccentricity)

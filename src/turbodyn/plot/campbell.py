@@ -351,54 +351,61 @@ def label_curve_ends(fig, panels, x_end: float, xlim: tuple[float, float],
     more than `max_shift` label heights off its end; without, labels that do not fit are
     squeezed together.
     """
-    fig.draw_without_rendering()
-    renderer = fig.canvas.get_renderer()
-    scale = fig.dpi / 72.0
     gap_pt, lead_pt, margin_pt = 3.0, 13.0, 2.0
-    plans, strip_pt, width_pt = [], 0.0, 1.0
-    for a, entries, trim in panels:
-        lo, hi = a.get_ylim()
-        box = a.get_window_extent(renderer)
-        h_ax, width_pt = box.height / scale, box.width / scale
-        entries = [e for e in entries if lo <= e[1] <= hi]
-        if not entries:
-            continue
-        sizes = {}
-        for text in {e[0] for e in entries}:  # label extents [pt]
-            t = a.text(0, 0, text, fontsize=fontsize)
-            ext = t.get_window_extent(renderer)
-            sizes[text] = (ext.width / scale, ext.height / scale)
-            t.remove()
-        h_lab = max(h for _, h in sizes.values())
-        sep = (h_lab + 0.5) / h_ax
-        lo_b = (0.5 * h_lab + margin_pt) / h_ax
-        hi_b = 1.0 - lo_b
-        if trim:  # lowest rank first; skip a label that would push any too far off its end
-            kept: list = []
-            for e in sorted(entries, key=lambda e: e[3]):
-                trial = kept + [e]
-                y0 = np.array([(t[1] - lo) / (hi - lo) for t in trial])
-                if (len(trial) - 1) * sep <= hi_b - lo_b and np.all(
-                        np.abs(spread(y0, sep, lo_b, hi_b) - y0) * h_ax <= max_shift * h_lab):
-                    kept = trial
-            entries = kept
+    scale = fig.dpi / 72.0
+
+    def plan():
+        fig.draw_without_rendering()
+        renderer = fig.canvas.get_renderer()
+        out = []
+        for a, entries, trim in panels:
+            lo, hi = a.get_ylim()
+            h_ax = a.get_window_extent(renderer).height / scale
+            entries = [e for e in entries if lo <= e[1] <= hi]
+            sizes = {}
+            for text in {e[0] for e in entries}:  # label extents [pt]
+                t = a.text(0, 0, text, fontsize=fontsize)
+                ext = t.get_window_extent(renderer)
+                sizes[text] = (ext.width / scale, ext.height / scale)
+                t.remove()
             if not entries:
                 continue
-        if (len(entries) - 1) * sep > hi_b - lo_b:  # squeeze
-            sep = (hi_b - lo_b) / max(len(entries) - 1, 1)
-        y0 = np.array([(e[1] - lo) / (hi - lo) for e in entries])
-        yf = spread(y0, sep, lo_b, hi_b)
-        moved = np.abs(yf - y0) * h_ax > 2.5
-        x_off = lead_pt if moved.any() else gap_pt
-        strip_pt = max(strip_pt, x_off + max(sizes[e[0]][0] for e in entries) + margin_pt + 1.0)
-        plans.append((a, entries, yf, moved, x_off))
+            h_lab = max(h for _, h in sizes.values())
+            sep = (h_lab + 1.5) / h_ax
+            lo_b = (0.5 * h_lab + margin_pt) / h_ax
+            hi_b = 1.0 - lo_b
+            if trim:  # lowest rank first; skip a label that would push any too far off its end
+                kept: list = []
+                for e in sorted(entries, key=lambda e: e[3]):
+                    trial = kept + [e]
+                    y0 = np.array([(t[1] - lo) / (hi - lo) for t in trial])
+                    if (len(trial) - 1) * sep <= hi_b - lo_b and np.all(
+                            np.abs(spread(y0, sep, lo_b, hi_b) - y0) * h_ax
+                            <= max_shift * h_lab):
+                        kept = trial
+                entries = kept
+            if (len(entries) - 1) * sep > hi_b - lo_b:  # squeeze
+                sep = (hi_b - lo_b) / max(len(entries) - 1, 1)
+            y0 = np.array([(e[1] - lo) / (hi - lo) for e in entries])
+            yf = spread(y0, sep, lo_b, hi_b)
+            moved = np.abs(yf - y0) * h_ax > 2.5
+            out.append((a, entries, yf, moved, max(sizes[e[0]][0] for e in entries)))
+        return out
+
+    plans = plan()
     if not plans:
         return []
+    leaders = any(p[3].any() for p in plans)
+    strip_pt = (lead_pt if leaders else gap_pt) + max(p[4] for p in plans) + margin_pt + 1.0
+    width_pt = panels[0][0].get_window_extent(fig.canvas.get_renderer()).width / scale
     xlo, xhi = xlim
     frac = min(strip_pt / width_pt, 0.3)
     panels[0][0].set_xlim(xlo, xhi + (xhi - xlo) * frac / (1.0 - frac))  # shared x
+    plans = plan()  # again: the new limits may have moved the layout a little
     out = []
-    for a, entries, yf, moved, x_off in plans:
+    for a, entries, yf, moved, w_pt in plans:
+        x_off = lead_pt if moved.any() else gap_pt
+        x_off = min(x_off, max(strip_pt - w_pt - margin_pt - 1.0, gap_pt))
         for (text, y, colour, _), f, mv in zip(entries, yf, moved):
             lead = (dict(arrowstyle="-", color="#8C8C8C", lw=0.6, shrinkA=0.5, shrinkB=1.5,
                          relpos=(0.0, 0.5)) if mv else None)
