@@ -167,7 +167,6 @@ def test_static_deflection_input_errors():
 
 
 def test_film_bearing_static_equilibrium_is_delegated_and_balances_the_weight():
-    pytest.importorskip("turbodyn.bearings.equilibrium")
     from turbodyn.analysis.static import static_deflection
     from turbodyn.model.io import load_model
 

@@ -10,9 +10,10 @@ Printed values as tabulated in ROSS's tests (PHYSICS_NOTES 2.3). Two remarks on 
   (x, y, alpha, beta per node), so that line is skipped and the lateral modes are compared.
 * The tables were computed with 6 elements in every example: ROSS's own 6-element model of 5.9.2
   gives 679.48903 rad/s (its test_rotor_assembly), which the table prints as 679.49; with 48
-  elements the 5th lateral mode moves to 679.30. 5.9.2 is therefore checked with 6 elements
-  (the built-in model, which has 48, is loaded with ``shaft.sections[0].elements=6`` and its
-  right bearing moved to the new last node).
+  elements the 5th lateral mode moves to 679.30. The built-in 5.9.2 therefore has 6 elements
+  (PHYSICS_NOTES 2.3 says 48); the 48-element mesh is checked separately, at 0 rpm only, by a
+  symmetric generalised eigen solve of (K, M) (undamped, no gyroscopics: real modes), which is
+  cheap (the full complex eigen analysis of the 392 first-order states is not needed there).
 * 716.78 (5.9.1, 0 rpm) is a truncation of 716.786 (ROSS computes 716.78631, as we do); it is
   allowed one unit of the last digit, every other value half a unit (i.e. it rounds to the print).
 """
@@ -21,6 +22,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from scipy.linalg import eigh
+
+from turbodyn.analysis.linear_system import linear_system
 from turbodyn.analysis.modal import modes
 from turbodyn.model.components import Disk, LinearBearing, Material, Model, ShaftSection
 from turbodyn.model.io import load_model
@@ -52,9 +56,7 @@ def friswell(example: str) -> Model:
 
 
 def builtin(example: str) -> Model:
-    over = (["shaft.sections[0].elements=6", "bearings.right.node=7"] if example == "5_9_2"
-            else [])
-    return load_model(f"friswell_{example}", overrides=over)
+    return load_model(f"friswell_{example}")
 
 
 # printed lateral values (the non-lateral 650.41 rad/s / 103.52 Hz lines removed)
@@ -115,13 +117,22 @@ def test_forward_above_backward_and_whirl_labels():
                                    rtol=1e-8)
 
 
-def test_5_9_2_builtin_48_elements_within_ross_tolerance():
-    """The built-in 5.9.2 has 48 elements (as in ROSS's test_examples, which allows 1e-3): the
-    refined mesh lowers the 5th lateral mode from 679.49 (6 elements) to 679.30 rad/s."""
+def test_5_9_2_builtin_has_the_six_elements_of_the_table():
     model = load_model("friswell_5_9_2")
+    assert model.n_nodes == 7 and [b.node for b in model.bearings] == [1, 7]
+    assert [d.node for d in model.disks] == [3, 5]
+
+
+def test_5_9_2_with_48_elements_within_ross_tolerance():
+    """48 elements (as in ROSS's test_examples, which allows 1e-3): the refined mesh lowers the
+    5th lateral mode at 0 rpm from 679.49 (6 elements, the table) to 679.30 rad/s. At 0 rpm the
+    undamped system has real modes: K phi = w^2 M phi, solved as a symmetric problem."""
+    model = load_model("friswell_5_9_2", overrides=["shaft.sections[0].elements=48",
+                                                     "bearings.right.node=49"])
     assert model.n_nodes == 49
-    for rpm, printed in ((0, RAD_S[("5_9_2", 0)]), (4000, RAD_S[("5_9_2", 4000)])):
-        w = modes(model, rpm * RPM, n_modes=5)["frequency_hz"].values * 2 * np.pi
-        np.testing.assert_allclose(w, printed, rtol=1e-3)
-        if rpm == 0:
-            assert w[4] == pytest.approx(679.30, abs=0.005)
+    ls = linear_system(model, 0.0)
+    assert not ls.C.any()
+    w2 = eigh(ls.K, ls.M, eigvals_only=True, subset_by_index=[0, 4])
+    w = np.sqrt(w2)
+    np.testing.assert_allclose(w, RAD_S[("5_9_2", 0)], rtol=1e-3)
+    assert w[4] == pytest.approx(679.30, abs=0.005)

@@ -153,7 +153,6 @@ def test_stacked_systems_equal_linear_system():
 
 
 def test_floating_ring_model_has_ring_shapes():
-    pytest.importorskip("turbodyn.bearings.linearize")
     ds = modes(load_model("seed"), 100000 * np.pi / 30, n_modes=6)
     assert ds.sizes["ring"] == 2
     assert list(ds["ring"].values) == ["FRB1", "FRB2"]

@@ -425,7 +425,7 @@ def test_disk_from_geometry_by_hand():
 
 @pytest.mark.parametrize("name, n_nodes, disk_nodes, bearing_nodes, k, c", [
     ("friswell_5_9_1", 7, [3, 5], [1, 7], [[1e6, 0], [0, 1e6]], 0.0),
-    ("friswell_5_9_2", 49, [17, 33], [1, 49], [[1e6, 0], [0, 0.8e6]], 0.0),
+    ("friswell_5_9_2", 7, [3, 5], [1, 7], [[1e6, 0], [0, 0.8e6]], 0.0),
     ("friswell_5_9_5", 7, [3, 5], [1, 7], [[1e6, 0], [0, 1e6]], 3e3),
     ("friswell_5_9_9", 7, [7], [1, 5], [[1e7, 0], [0, 1e7]], 0.0),
 ])

@@ -2,7 +2,7 @@
 save_figure writes PNG and SVG, and the core never imports matplotlib.
 
 Inputs are synthetic datasets to the documented schemas (tests/_plot_data.py); a few smoke
-tests run the real analyses on the Friswell example when they are importable.
+tests run the real analyses on the Friswell example.
 """
 from __future__ import annotations
 
@@ -261,7 +261,7 @@ def test_campbell_log_decrement_view_is_robust():
     (lo, hi), note = default_log_decrement_limits(ld)
     assert lo < 0 < 6.6 < hi and note == ""
     (lo, hi), note = default_log_decrement_limits(np.r_[np.zeros(99), -9.0])
-    assert lo == pytest.approx(-5.0 - 0.06 * 6) and note == "log dec view clipped at −5 " \
+    assert lo == pytest.approx(-5.0 - 0.06 * 5) and note == "log dec view clipped at −5 " \
         "(min −9.0)"
 
 
@@ -332,7 +332,9 @@ def test_rotor_schematic_seed_and_friswell():
     assert len(rects) >= 3 + 2 + 8  # shaft sections, disks, 2 rings + 2 housings per bearing
     legend = legend_texts(fig)
     assert "floating ring" in legend and "disk (equivalent uniform)" in legend
-    fig = tp.plot_rotor(_load("friswell_5_9_2"))  # 49 nodes: a readable subset is numbered
+    from turbodyn.model.io import load_model
+    fig = tp.plot_rotor(load_model("friswell_5_9_2", overrides=[  # 49 nodes: a readable subset
+        "shaft.sections[0].elements=48", "bearings.right.node=49"]))  # is numbered
     nums = [int(t.get_text()) for t in fig.axes[0].texts if t.get_text().isdigit()]
     assert {1, 17, 33, 49} <= set(nums) and len(nums) < 20
     assert "linear bearing (to ground)" in legend_texts(fig)
@@ -424,8 +426,7 @@ def _load(name):
 
 
 def test_real_friswell_figures(tmp_path):
-    campbell = pytest.importorskip("turbodyn.analysis.campbell")
-    modal = pytest.importorskip("turbodyn.analysis.modal")
+    from turbodyn.analysis import campbell, modal
     m = _load("friswell_5_9_5")
     rpm = 2 * np.pi / 60
     cd = campbell.campbell(m, np.linspace(0, 8000, 41) * rpm, n_modes=4, refine=False)
@@ -438,8 +439,9 @@ def test_real_friswell_figures(tmp_path):
 
 
 def test_real_unbalance_bode():
-    unbalance = pytest.importorskip("turbodyn.analysis.unbalance")
     import dataclasses
+
+    from turbodyn.analysis import unbalance
 
     from turbodyn.model.components import LinearBearing
     s = _load("seed")

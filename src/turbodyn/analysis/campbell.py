@@ -38,7 +38,7 @@ from ..fe.assemble import RotorMatrices, assemble_rotor
 from ..model.components import Model
 from .modal import (RPM_PER_RAD_S, STABILITY_RTOL, _base_attrs, check_film_speeds,
                     check_n_modes, check_speeds, eigen_stack, linear_systems, modal_quantities,
-                    oscillating, select_modes, stable_mask, translation_indices)
+                    oscillating, rigid_body, select_modes, stable_mask, translation_indices)
 from .whirl import mode_whirl_sense, sense_to_label
 
 log = logging.getLogger(__name__)
@@ -264,6 +264,9 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
                               "long_name": "every eigenvalue of the system stable"}),
             "max_real_eigenvalue_1_s": ("speed", np.max(lam_all.real, axis=-1), {"units": "1/s",
                                         "long_name": "largest real part of all eigenvalues"}),
+            "n_rigid_body_eigenvalues": ("speed", np.count_nonzero(rigid_body(lam_all), axis=-1),
+                                         {"units": "1", "long_name": "zero (rigid-body) "
+                                          "eigenvalues, left out of the branches"}),
             "critical_speeds_rpm": ("critical", crit["speed"] * RPM_PER_RAD_S, {"units": "rpm"}),
             "critical_speed_rad_s": ("critical", crit["speed"], {"units": "rad/s"}),
             "critical_frequency_hz": ("critical", crit["freq"], {"units": "Hz"}),

@@ -12,6 +12,13 @@ bearings) are not modes: `modes` reports them in a separate variable
 `overdamped_eigenvalue_1_s`, and `campbell` leaves them out of the tracked branches (they do
 count for the stability of the system).
 
+Zero eigenvalues (|lambda| <= ZERO_RTOL max|lambda|: rounding noise around 0) are rigid-body
+motions, present when nothing holds the system statically: e.g. semi-floating rings, whose
+outer squeeze films have damping but no stiffness, let the rotor and rings float as a rigid
+body (2 translations, 2 tilts: 4 zero eigenvalues). They are neither modes nor overdamped
+motions; `modes` counts them (attribute `n_rigid_body_eigenvalues`), `campbell` per speed, and
+they count as marginally stable.
+
 The module also holds the batched machinery used by `campbell` and `unbalance`: the system
 matrices at many speeds (`linear_systems`, stacked, with the rotor assembled once) and a
 batched eigen solve.
@@ -43,16 +50,27 @@ ROUNDING_RTOL = 1e-10
 #: eigenvalues with |Im| <= OSCILLATION_RTOL |lambda| are real (overdamped): LAPACK returns a
 #: double real root as a conjugate pair with Im ~ 1e-15 |lambda|
 OSCILLATION_RTOL = 1e-7
+#: eigenvalues with |lambda| <= ZERO_RTOL max|lambda| of their spectrum are zero (rigid-body
+#: motions; their rounding noise is ~1e-15 max|lambda| and may come as a complex pair)
+ZERO_RTOL = 1e-10
+
+
+def rigid_body(lam: np.ndarray) -> np.ndarray:
+    """True for the zero (rigid-body) eigenvalues; the last axis holds a whole spectrum."""
+    a = np.abs(lam)
+    return a <= ZERO_RTOL * np.max(a, axis=-1, keepdims=True)
 
 
 def oscillating(lam: np.ndarray) -> np.ndarray:
-    """True for the oscillating member (Im > 0) of each complex-conjugate pair."""
-    return lam.imag > OSCILLATION_RTOL * np.abs(lam)
+    """True for the oscillating member (Im > 0) of each complex-conjugate pair (last axis: a
+    whole spectrum; zero eigenvalues excluded)."""
+    return (lam.imag > OSCILLATION_RTOL * np.abs(lam)) & ~rigid_body(lam)
 
 
 def overdamped(lam: np.ndarray) -> np.ndarray:
-    """True for the real (overdamped) eigenvalues, numerically split double roots included."""
-    return np.abs(lam.imag) <= OSCILLATION_RTOL * np.abs(lam)
+    """True for the real (overdamped) eigenvalues, numerically split double roots included
+    (last axis: a whole spectrum; zero eigenvalues excluded)."""
+    return (np.abs(lam.imag) <= OSCILLATION_RTOL * np.abs(lam)) & ~rigid_body(lam)
 
 
 # --------------------------------------------------------------------------- input checks
@@ -336,7 +354,9 @@ def modes(model: Model, speed_rad_s: float, n_modes: int | None = None) -> xr.Da
         log.warning("n_modes=%d requested but the system has %d oscillating modes", n_modes, n_osc)
     lam_s, vec_s, _ = select_modes(lam[None], vec[None], count)
     lam_s, vec_s = lam_s[0], vec_s[0]
-    return _modes_dataset(model, sysm.dofs, speed, lam_s, vec_s, real_roots)
+    ds = _modes_dataset(model, sysm.dofs, speed, lam_s, vec_s, real_roots)
+    ds.attrs["n_rigid_body_eigenvalues"] = int(np.count_nonzero(rigid_body(lam)))
+    return ds
 
 
 def _modes_dataset(model: Model, dofs: DofMap, speed: float, lam: np.ndarray, vec: np.ndarray,

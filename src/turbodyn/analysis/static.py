@@ -115,6 +115,7 @@ def _film_static(model: Model, speed: float) -> xr.Dataset:
         "eccentricity_ratio", "attitude_angle_deg", "line_of_centres_angle_deg",
         "min_film_thickness_m", "film_load_n", "power_loss_w")}
     ring_pos = np.full((nb, 2), np.nan)
+    pin = np.full((nb, 2), np.nan)
     ratio = np.full(nb, np.nan)
     for b, s in enumerate(states):
         for f, film in enumerate((s.inner, s.outer)):
@@ -128,6 +129,8 @@ def _film_static(model: Model, speed: float) -> xr.Dataset:
             film_vars["power_loss_w"][b, f] = film.power_loss_w
         if s.ring_position_m is not None:
             ring_pos[b] = s.ring_position_m
+        if s.pin_reaction_n is not None:
+            pin[b] = s.pin_reaction_n
         if s.ring_speed_ratio is not None and isinstance(model.bearings[b], FloatingRingBearing):
             ratio[b] = s.ring_speed_ratio
     units = {"eccentricity_ratio": "1", "attitude_angle_deg": "deg",
@@ -143,6 +146,9 @@ def _film_static(model: Model, speed: float) -> xr.Dataset:
                              {"units": "m", "long_name": "ring centre relative to housing"})
     ds["ring_speed_ratio"] = ("bearing", ratio, {"units": "1",
                               "long_name": "ring speed / rotor speed"})
+    ds["pin_reaction_n"] = (("bearing", "direction"), pin, {
+        "units": "N", "long_name": "force of the pin / housing contact on a semi-floating ring "
+                                   "(NaN for other bearings)"})
     ds.attrs["equilibrium_iterations"] = int(eq.iterations)
     ds.attrs["equilibrium_residual"] = float(eq.residual)
     return ds

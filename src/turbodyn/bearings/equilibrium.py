@@ -518,10 +518,7 @@ def _error_for(prep: _Prepared, raw: _Raw, i: int,
         b, f = (int(v) for v in raw.fail_bf[i])
         name = prep.names[b]
         label = _film_label(prep, b, f)
-        semi = prep.btype[b] == _k.B_FRB_SEMI and f == 1
-        why = ("the ring of a semi-floating bearing does not spin, so its outer film is a pure "
-               "squeeze film without static load capacity" if semi and w != 0.0 else
-               "its surfaces do not move (surface-speed sum 0), and a short film without "
+        why = ("its surfaces do not move (surface-speed sum 0), and a short film without "
                "surface motion has no static load capacity")
         return EquilibriumError(
             f"no hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, {label} "
@@ -698,8 +695,8 @@ def static_equilibrium(model: Model, speed_rad_s: float, *, initial=None,
     Raises
     ------
     EquilibriumError
-        No hydrodynamic equilibrium (zero speed with load, semi-floating outer film under load,
-        a load the film cannot carry, or no convergence); the message names the bearing, the
+        No hydrodynamic equilibrium (zero speed with load, a load the film cannot carry, or no
+        convergence); the message names the bearing, the
         film and the speed in rpm.
     AnalysisInputError
         The rotor is not statically supported (bearings at fewer than two nodes), bad input.

@@ -9,6 +9,13 @@ for a plain bearing):
 F the film force on the inner body, evaluated analytically (`_kernels.film_jacobian`) at the
 equilibrium with the ring speed frozen at its equilibrium value. These are the types and the
 conventions of `turbodyn.analysis.linear_system`, which assembles them.
+
+The outer film of a semi-floating ring (ring pinned, omega_ring = 0) is a squeeze-film damper
+linearised about the ring's prescribed static position (`_kernels.squeeze_film_coefficients`):
+K = 0 (no surface motion, no pressure at rest) and the direction-averaged half-Sommerfeld
+damping, exactly pi mu R L^3 / (2 C^3) for a centred ring. Such a ring has no static stiffness
+to ground, so the linear model has zero eigenvalues: the rotor and its rings float as a rigid
+body on the squeeze films (`turbodyn.analysis.modal` sets these rigid-body eigenvalues apart).
 """
 from __future__ import annotations
 

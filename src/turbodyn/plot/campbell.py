@@ -425,8 +425,9 @@ def place_labels(fig, ax, x, y, texts, curves, pad_pt: float = 2.0, obstacles=()
     """Annotate points (data coords) greedily where the label box hits the fewest obstacles.
 
     Obstacles: the axes edges, labels already placed, `obstacles` (artists such as other
-    labels), the points themselves and `curves` ((x, y, weight) polylines, sampled densely). Candidates are the four diagonal offsets, then
-    the same pushed out by one and two steps (with a leader line). Coincident points with the
+    labels), the points themselves and `curves` ((x, y, weight) polylines, sampled densely).
+    Candidates are the four diagonal offsets, then the same pushed out by one to four steps
+    (with a leader line). Coincident points with the
     same text get one label. Runs one layout pass (draw_without_rendering) first so the
     geometry is final.
     """

@@ -140,16 +140,15 @@ def w_factor(J, c, n2, Wr, piv):
         Wr = c I - J[r, r] - J[r, P(cols of V)] / c      (r = the rows/cols of V and rest)
 
     which is (n - n2)^3 instead of n^3 work. Returns False if singular."""
-    n = J.shape[0]
+    n = J.shape[1]
     m = n - n2
+    ic = 1.0 / c
     for a in range(m):
         i = n2 + a
         for b in range(m):
-            j = n2 + b
-            v = -J[i, j]
-            if j < 2 * n2:
-                v -= J[i, j - n2] / c
-            Wr[a, b] = v
+            Wr[a, b] = -J[i, n2 + b]
+        for b in range(n2):
+            Wr[a, b] -= J[i, b] * ic
         Wr[a, a] += c
     return lu_factor(Wr, piv)
 
@@ -157,19 +156,20 @@ def w_factor(J, c, n2, Wr, piv):
 @njit(cache=True)
 def w_solve(J, c, n2, Wr, piv, r, scratch):
     """Solve W x = r in place (r becomes x) with the factors of w_factor."""
-    n = J.shape[0]
+    n = J.shape[1]
     m = n - n2
+    ic = 1.0 / c
     for a in range(m):
         i = n2 + a
-        s = r[i]
+        s = 0.0
         for p in range(n2):
-            s += J[i, p] * r[p] / c
-        scratch[a] = s
+            s += J[i, p] * r[p]
+        scratch[a] = r[i] + s * ic
     lu_solve(Wr, piv, scratch)
     for a in range(m):
         r[n2 + a] = scratch[a]
     for p in range(n2):
-        r[p] = (r[p] + r[n2 + p]) / c
+        r[p] = (r[p] + r[n2 + p]) * ic
 
 
 # --- pieces of the loop -----------------------------------------------------------------------
@@ -243,6 +243,9 @@ def _rodas4_step(rhs, jac_mat, pf, pi, seg, t, y0, h, autonomous, W, piv, f0, ft
     if autonomous:
         for i in range(n):
             ft[i] = 0.0
+    elif jac_mat.shape[0] > n:  # the Jacobian function also gave df/dt (row n)
+        for i in range(n):
+            ft[i] = jac_mat[n, i]
     else:
         dt = max(1e-3 * h, 1e-12 * max(abs(t), 1.0))
         rhs(t + dt, y0, pf, pi, seg, ft)
@@ -306,13 +309,14 @@ CHUNK_SIG = types.Tuple((types.int64, types.float64, types.float64, types.float6
     types.float64, types.float64, types.int64,  # sample_t0, sample_dt, next_k
     types.float64[:, ::1], types.float64[::1], types.int64[::1],  # out_y, out_t, stats
     types.boolean, types.boolean, types.float64[::1],  # use_event, autonomous, event_t (out)
-    types.int64)  # n2: number of position states (P' = V), 0 for a general first-order system
+    types.int64,  # n2: number of position states (P' = V), 0 for a general first-order system
+    types.boolean)  # jac_dt: jac also writes df/dt into row n of an (n + 1, n) matrix
 
 
 @njit(CHUNK_SIG, cache=True)
 def integrate_chunk(rhs, jac, event, pf, pi, y, t, h, err_prev, t_chunk_end, t_final, tstops,
                     rtol, atol, h_min, h_max, max_steps, sample_t0, sample_dt, next_k,
-                    out_y, out_t, stats, use_event, autonomous, event_t, n2):
+                    out_y, out_t, stats, use_event, autonomous, event_t, n2, jac_dt):
     """Integrate from t until t >= t_chunk_end (or t_final, or an event).
 
     `y` is updated in place to the state at the returned time. Samples at
@@ -322,7 +326,7 @@ def integrate_chunk(rhs, jac, event, pf, pi, y, t, h, err_prev, t_chunk_end, t_f
     the event time event_t[0] (located on the dense output), which is also the returned t.
     """
     n = y.shape[0]
-    J = np.empty((n, n))
+    J = np.empty((n + 1 if jac_dt and not autonomous else n, n))
     W = np.empty((n - n2, n - n2))
     piv = np.empty(n - n2, dtype=np.int64)
     scratch = np.empty(n - n2)
@@ -455,6 +459,41 @@ def no_event(t, y, pf, pi, seg):
 
 
 # --- Python driver ----------------------------------------------------------------------------
+class CompiledFunction(types.WrapperAddressProtocol):
+    """A compiled function passed to `integrate_chunk` with its machine address resolved once.
+
+    Passing a numba dispatcher as a first-class function costs about 1 ms per call of
+    `integrate_chunk` (numba looks up the compile result and its address every time); this
+    wrapper implements numba's wrapper-address protocol with the address cached.
+    """
+
+    def __init__(self, dispatcher, sig):
+        from numba.experimental.function_type import _get_wrapper_address
+        self.dispatcher = dispatcher  # keeps the compiled code alive
+        self._sig = sig
+        self._addr = _get_wrapper_address(dispatcher, sig)
+
+    def __wrapper_address__(self):
+        return self._addr
+
+    def signature(self):
+        return self._sig
+
+
+_WRAPPED = {}
+
+
+def compiled(fn, sig):
+    """`fn` as a `CompiledFunction` (cached per function); wrappers pass through."""
+    if isinstance(fn, types.WrapperAddressProtocol):
+        return fn
+    key = (id(fn), str(sig))
+    w = _WRAPPED.get(key)
+    if w is None or w.dispatcher is not fn:
+        w = _WRAPPED[key] = CompiledFunction(fn, sig)
+    return w
+
+
 class Integration:
     """A chunked Rodas4 integration of y' = rhs(t, y) from t0 to t_final.
 
@@ -467,9 +506,10 @@ class Integration:
 
     def __init__(self, rhs, jac, y0, t0, t_final, *, pf, pi, event=None, tstops=None,
                  rtol=1e-6, atol=1e-9, sample_dt, h0=None, h_min=1e-14, h_max=None,
-                 max_steps=10_000_000, chunk_s=None, autonomous=False, n_second_order=0):
-        self.rhs, self.jac = rhs, jac
-        self.event = event if event is not None else no_event
+                 max_steps=10_000_000, chunk_s=None, autonomous=False, n_second_order=0,
+                 jac_dt=False, chunk_wall_s=None):
+        self.rhs, self.jac = compiled(rhs, RHS_SIG), compiled(jac, JAC_SIG)
+        self.event = compiled(event if event is not None else no_event, EVENT_SIG)
         self.use_event = event is not None
         self.pf = np.ascontiguousarray(pf, dtype=np.float64)
         self.pi = np.ascontiguousarray(pi, dtype=np.int64)
@@ -489,11 +529,16 @@ class Integration:
         self.chunk_s = min(self.chunk_s, span) if span > 0 else 1.0
         self.h_max = float(h_max) if h_max else self.chunk_s
         self.h_max = min(self.h_max, self.chunk_s)
+        # chunks grow (doubling) while one takes less than half of chunk_wall_s of wall time,
+        # up to chunk_s_max: fewer Python round trips; the step sequence does not depend on it
+        self.chunk_wall_s = float(chunk_wall_s) if chunk_wall_s else 0.0
+        self.chunk_s_max = max(self.chunk_s, min(0.05, span / 20.0)) if span > 0 else self.chunk_s
         self.h = float(h0) if h0 else min(1e-6 * max(span, 1e-12), self.h_max)
         self.h_min = float(h_min)
         self.max_steps = int(max_steps)
         self.autonomous = bool(autonomous)
         self.n2 = int(n_second_order)
+        self.jac_dt = bool(jac_dt)
         if self.n2 < 0 or 2 * self.n2 > n:
             raise ValueError(f"n_second_order must lie in 0..{n // 2} (got {self.n2})")
         self.err_prev = 1.0
@@ -504,7 +549,11 @@ class Integration:
         self.message = ""
         self.event_time = None
         self._event_t = np.zeros(1)
+        self._alloc_output()
+
+    def _alloc_output(self):
         cap = int(math.ceil(self.chunk_s / self.sample_dt)) * 2 + 8
+        n = self.y.size
         self._out_y = np.empty((cap, n))
         self._out_t = np.empty(cap)
 
@@ -512,15 +561,17 @@ class Integration:
         return {k: int(v) for k, v in zip(STAT_NAMES, self.stats)}
 
     def blocks(self):
+        import time
         while True:
             t_chunk_end = min(self.t + self.chunk_s, self.t_final)
             left = self.max_steps - int(self.stats[N_ACCEPTED])
+            w0 = time.perf_counter()
             code, t, h, ep, n_out, k = integrate_chunk(
                 self.rhs, self.jac, self.event, self.pf, self.pi, self.y, self.t, self.h,
                 self.err_prev, t_chunk_end, self.t_final, self.tstops, self.rtol, self.atol,
                 self.h_min, self.h_max, left, self.t0, self.sample_dt, self.next_k,
                 self._out_y, self._out_t, self.stats, self.use_event, self.autonomous,
-                self._event_t, self.n2)
+                self._event_t, self.n2, self.jac_dt)
             self.t, self.h, self.err_prev, self.next_k, self.code = t, h, ep, k, code
             if code == FINISHED:
                 self.status, self.message = "completed", "completed"
@@ -530,10 +581,15 @@ class Integration:
             elif code in (MAX_STEPS, STEP_TOO_SMALL):
                 self.status = "failed"
                 self.message = f"{STATUS_TEXT[code]} (t = {t:.9g} s, h = {h:.3g} s)"
+            wall = time.perf_counter() - w0
             if n_out:
                 yield self._out_t[:n_out].copy(), self._out_y[:n_out].copy()
             if code != CONTINUE:
                 return
+            if (self.chunk_wall_s and wall < 0.5 * self.chunk_wall_s
+                    and self.chunk_s < self.chunk_s_max):
+                self.chunk_s = min(2.0 * self.chunk_s, self.chunk_s_max)
+                self._alloc_output()
 
 
 def solve(rhs, jac, y0, t0, t_final, **kw):

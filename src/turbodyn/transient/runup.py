@@ -227,7 +227,7 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
            progress: Callable[[dict], None] | None = None, out_path=None,
            max_steps: int = 50_000_000, chunk_s: float = 2e-3, film_options=None,
            store_state: bool = False, h_max_s: float | None = None,
-           spool_dir=None) -> RunUpResult:
+           spool_dir=None, chunk_wall_s: float | None = 0.2) -> RunUpResult:
     """Integrate the nonlinear rotor-bearing equations along a speed profile.
 
     Parameters
@@ -304,8 +304,8 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
                         event=eccentricity_event if eccentricity_limit else None,
                         tstops=tk[1:-1], rtol=rtol, atol=atol_vec, sample_dt=sample_dt,
                         h0=min(1e-7, sample_dt), h_max=h_max_s, max_steps=max_steps,
-                        chunk_s=min(chunk_s, duration_s),
-                        n_second_order=system.n_positions)
+                        chunk_s=min(chunk_s, duration_s), chunk_wall_s=chunk_wall_s,
+                        n_second_order=system.n_positions, jac_dt=True)
     sink = SampleSink(spool_dir)
     status, message = "failed", ""
     t_wall0 = time.perf_counter()

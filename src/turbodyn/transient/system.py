@@ -83,6 +83,36 @@ def housing_at(pf, pi, t):
 
 
 @njit(cache=True)
+def housing_acc(pf, pi, t):
+    """Housing acceleration (ax, ay)."""
+    if pi[P_HOUSING] == 0:
+        return 0.0, 0.0
+    o = pi[O_HOUS]
+    ax, ay, px, py, w = pf[o], pf[o + 1], pf[o + 2], pf[o + 3], pf[o + 4]
+    return -ax * w * w * math.cos(w * t + px), -ay * w * w * math.cos(w * t + py)
+
+
+@njit(cache=True)
+def _linear_slopes(pf, pi, b, omega, dkc):
+    """dkc[0:8] = d(K, C)/d(omega) of linear bearing b (0 outside its table or without one);
+    the same table interval as `_linear_coefficients`."""
+    for i in range(8):
+        dkc[i] = 0.0
+    ns = pi[P_BEARINGS + BI * b + 4]
+    if ns == 0:
+        return
+    ot = pi[P_BEARINGS + BI * b + 3]
+    if omega <= pf[ot] or omega >= pf[ot + ns - 1]:
+        return
+    j = 0
+    while pf[ot + j + 1] < omega:
+        j += 1
+    ds = pf[ot + j + 1] - pf[ot + j]
+    for i in range(8):
+        dkc[i] = (pf[ot + ns + 8 * (j + 1) + i] - pf[ot + ns + 8 * j + i]) / ds
+
+
+@njit(cache=True)
 def _linear_coefficients(pf, pi, b, omega, kc):
     """kc[0:4] = K (row-major), kc[4:8] = C of linear bearing b at rotor speed omega."""
     ob = pi[O_BPAR] + NBPAR * b
@@ -165,7 +195,6 @@ def rotor_rhs(t, y, pf, pi, seg, out):
     r0 = ng
     rv0 = 2 * ng + 2 * nring
     s0 = 2 * ng + 4 * nring
-    kc = np.empty(8)
     for b in range(nb):
         bt = pi[P_BEARINGS + BI * b]
         ri = pi[P_BEARINGS + BI * b + 1]
@@ -173,6 +202,7 @@ def rotor_rhs(t, y, pf, pi, seg, out):
         ob = pi[O_BPAR] + NBPAR * b
         xj, yj, vxj, vyj = _journal(pf, pi, b, y, ng)
         if bt == BT_LINEAR:
+            kc = np.empty(8)
             _linear_coefficients(pf, pi, b, om, kc)
             dx = xj - ux
             dy = yj - uy
@@ -231,7 +261,10 @@ def rotor_jac(t, y, pf, pi, seg, J):
     rmode = pi[P_RMODE]
     om, omd, phi = profile_at(pf, pi, seg, t)
     ux, uy, uvx, uvy = housing_at(pf, pi, t)
-    for i in range(n):
+    uax, uay = housing_acc(pf, pi, t)
+    # J has n + 1 rows when the integrator asks for the time derivative df/dt (row n)
+    want_dt = J.shape[0] > n
+    for i in range(J.shape[0]):
         for j in range(n):
             J[i, j] = 0.0
     oak = pi[O_AK]
@@ -242,14 +275,35 @@ def rotor_jac(t, y, pf, pi, seg, J):
         for j in range(ng):
             J[v0 + i, j] = -pf[oak + i * ng + j]
             J[v0 + i, v0 + j] = -om * pf[oag + i * ng + j]
+    if want_dt:
+        # gyroscopic term -Omega AG v and the unbalance forces (phi' = Omega, Omega'' = 0 on a piece)
+        for i in range(ng):
+            sg = 0.0
+            for j in range(ng):
+                sg -= pf[oag + i * ng + j] * y[v0 + j]
+            J[n, v0 + i] = omd * sg
+        ou = pi[O_UNB]
+        for u in range(pi[P_NUNB]):
+            base = ou + u * (2 + 2 * ng)
+            me = pf[base]
+            ang = phi + pf[base + 1]
+            ca = math.cos(ang)
+            sa = math.sin(ang)
+            dfx = me * (3.0 * om * omd * ca - om * om * om * sa)
+            dfy = me * (3.0 * om * omd * sa + om * om * om * ca)
+            for i in range(ng):
+                J[n, v0 + i] += pf[base + 2 + 2 * i] * dfx + pf[base + 3 + 2 * i] * dfy
     r0 = ng
     rv0 = 2 * ng + 2 * nring
     s0 = 2 * ng + 4 * nring
     kc = np.empty(8)
+    dkc = np.empty(8)
     wi = np.empty((4, 7))
     wo = np.empty((4, 7))
     dfj = np.empty((2, 4))  # d(journal force)/d(journal x, y, vx, vy)
     for b in range(nb):
+        dfx_t = 0.0  # d(journal force)/dt at fixed state
+        dfy_t = 0.0
         bt = pi[P_BEARINGS + BI * b]
         ri = pi[P_BEARINGS + BI * b + 1]
         si = pi[P_BEARINGS + BI * b + 2]
@@ -264,12 +318,27 @@ def rotor_jac(t, y, pf, pi, seg, J):
                 dfj[r, 1] = -kc[2 * r + 1]
                 dfj[r, 2] = -kc[4 + 2 * r]
                 dfj[r, 3] = -kc[4 + 2 * r + 1]
+            if want_dt:
+                _linear_slopes(pf, pi, b, om, dkc)
+                dx = xj - ux
+                dy = yj - uy
+                dvx = vxj - uvx
+                dvy = vyj - uvy
+                dfx_t = (-omd * (dkc[0] * dx + dkc[1] * dy + dkc[4] * dvx + dkc[5] * dvy)
+                         + kc[0] * uvx + kc[1] * uvy + kc[4] * uax + kc[5] * uay)
+                dfy_t = (-omd * (dkc[2] * dx + dkc[3] * dy + dkc[6] * dvx + dkc[7] * dvy)
+                         + kc[2] * uvx + kc[3] * uvy + kc[6] * uax + kc[7] * uay)
         elif bt == BT_PLAIN:
             fk.film_jacobian(xj - ux, yj - uy, vxj - uvx, vyj - uvy, om, 0.0, pf[ob], pf[ob + 1],
                              pf[ob + 2], pf[ob + 3], arc, rmode, wi)
             for r in range(2):
                 for c in range(4):
                     dfj[r, c] = wi[r, 1 + c]
+            if want_dt:
+                dfx_t = wi[0, 5] * omd - (wi[0, 1] * uvx + wi[0, 2] * uvy + wi[0, 3] * uax
+                                          + wi[0, 4] * uay)
+                dfy_t = wi[1, 5] * omd - (wi[1, 1] * uvx + wi[1, 2] * uvy + wi[1, 3] * uax
+                                          + wi[1, 4] * uay)
         else:
             xr = y[r0 + 2 * ri]
             yr = y[r0 + 2 * ri + 1]
@@ -318,6 +387,16 @@ def rotor_jac(t, y, pf, pi, seg, J):
                     J[row, cR + c] += (-wi[3, 1 + c] + wo[2, 1 + c]) / ir
                     J[row, cV + c] += (-wi[3, 3 + c] + wo[2, 3 + c]) / ir
                 J[row, row] += (wi[3, 6] + wo[2, 5]) / ir
+            if want_dt:
+                # inner film: through Omega only; outer film: through the housing motion only
+                dfx_t = wi[0, 5] * omd
+                dfy_t = wi[1, 5] * omd
+                for r in range(2):
+                    dgo = -(wo[r, 1] * uvx + wo[r, 2] * uvy + wo[r, 3] * uax + wo[r, 4] * uay)
+                    J[n, cV + r] = (-wi[r, 5] * omd + dgo) / mr
+                if si >= 0:
+                    dto = -(wo[2, 1] * uvx + wo[2, 2] * uvy + wo[2, 3] * uax + wo[2, 4] * uay)
+                    J[n, s0 + si] = (wi[3, 5] * omd + dto) / pf[ob + 9]
         # rotor rows: d(journal force)/d(rotor coordinates)
         for i in range(ng):
             mx = pf[omt + 2 * i]
@@ -333,6 +412,8 @@ def rotor_jac(t, y, pf, pi, seg, J):
                     dv += m * (dfj[r, 2] * tx + dfj[r, 3] * ty)
                 J[v0 + i, j] += dq
                 J[v0 + i, v0 + j] += dv
+            if want_dt:
+                J[n, v0 + i] += mx * dfx_t + my * dfy_t
 
 
 @njit(cache=True)
