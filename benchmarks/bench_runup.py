@@ -86,14 +86,16 @@ def numpy_rhs(model):
 
 
 MEM_SCRIPT = """
-import resource, sys
+import resource, sys, tempfile, os
 from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
 m = load_model('seed')
+d = tempfile.mkdtemp()
 r = run_up(m, LinearProfile(1000.0, 3000.0, 10.0), duration_s=10.0, rtol={rtol}, atol={atol},
-           unbalance_offset_m=5e-6, sample_rate_hz={fs}, eccentricity_limit=None)
+           unbalance_offset_m=5e-6, sample_rate_hz={fs}, eccentricity_limit=None,
+           out_path=os.path.join(d, 'ru.nc'), keep_in_memory={keep})
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, r.status, r.wall_time_s,
-      r.dataset.sizes['time'], r.dataset.nbytes)
+      r.dataset.sizes['time'], os.path.getsize(os.path.join(d, 'ru.nc')))
 """
 
 
@@ -106,6 +108,7 @@ def main(argv=None):
     ap.add_argument("--sample-rate-hz", type=float, default=20_000.0)
     ap.add_argument("--baseline-s", type=float, default=1e-3)
     ap.add_argument("--skip-memory", action="store_true")
+    ap.add_argument("--skip-baseline", action="store_true")
     ap.add_argument("--json", default=None)
     a = ap.parse_args(argv)
 
@@ -120,7 +123,8 @@ def main(argv=None):
     for _ in range(a.repeats):
         res = run_up(model, prof, rtol=a.rtol, atol=a.atol, **kw)
         walls.append(res.wall_time_s)
-        print(f"run: {res.wall_time_s:.2f} s wall, {res.status}, {res.stats}", flush=True)
+        print(f"run: {res.wall_time_s:.2f} s wall, {res.status}, {res.stats}, "
+              f"{res.wall_time_s / res.stats['n_accepted'] * 1e6:.1f} us/step", flush=True)
     t0 = time.perf_counter()
     ref = run_up(model, prof, rtol=a.ref_rtol, atol=a.atol * 1e-2, **kw)
     print(f"reference rtol {a.ref_rtol}: {time.perf_counter() - t0:.1f} s, {ref.stats}", flush=True)
@@ -132,7 +136,36 @@ def main(argv=None):
                                         for k in m["ring_speed_ratio_end"]},
            "dominant_subsync_rel_err": _rel(m["dominant_subsynchronous_hz"],
                                             mr["dominant_subsynchronous_hz"])}
-    # naive baseline: LSODA + numpy RHS on a short interval, extrapolated
+    baseline = None
+    if not a.skip_baseline:
+        baseline = _baseline(model, res, a)
+    walls_sorted = sorted(walls)
+    out = {"case": "seed, 1000->3000 Hz in 0.5 s, e = 5 um both disks in phase, 6.4 mPa s",
+           "rtol": a.rtol, "atol_m": a.atol, "sample_rate_hz": a.sample_rate_hz,
+           "wall_s": walls, "wall_per_simulated_s_median": statistics.median(walls) / 0.5,
+           "us_per_step_median": statistics.median(walls) / res.stats["n_accepted"] * 1e6,
+           "us_per_step_best": walls_sorted[0] / res.stats["n_accepted"] * 1e6,
+           "load_average": list(__import__("os").getloadavg()),
+           "stats": res.stats, "reference_rtol": a.ref_rtol, "reference_stats": ref.stats,
+           "metrics": m, "reference_metrics": mr, "accuracy": acc, "baseline": baseline}
+    if not a.skip_memory:
+        for keep in (True, False):
+            code = MEM_SCRIPT.format(rtol=a.rtol, atol=a.atol, fs=a.sample_rate_hz, keep=keep)
+            p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+            parts = p.stdout.split()
+            out[f"memory_10s_keep_in_memory_{keep}"] = (
+                {"peak_rss_mb": int(parts[0]) / 1024, "status": parts[1],
+                 "wall_s": float(parts[2]), "samples": int(parts[3]),
+                 "file_mb": int(parts[4]) / 2**20}
+                if p.returncode == 0 else {"error": p.stderr[-2000:]})
+    print(json.dumps(out, indent=2, default=str))
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(out, fh, indent=2, default=str)
+
+
+def _baseline(model, res, a):
+    """naive baseline: LSODA + numpy RHS on a short interval, extrapolated"""
     from scipy.integrate import solve_ivp
     from turbodyn.transient.runup import equilibrium_state
     from turbodyn.transient.system import build_system
@@ -145,27 +178,9 @@ def main(argv=None):
     t0 = time.perf_counter()
     sol = solve_ivp(f, (0, a.baseline_s), z0, method="LSODA", rtol=a.rtol, atol=1e-12)
     wb = time.perf_counter() - t0
-    baseline = {"method": "scipy solve_ivp LSODA, numpy RHS (numpy film twin)",
-                "interval_s": a.baseline_s, "wall_s": wb, "nfev": int(sol.nfev),
-                "wall_per_simulated_s_extrapolated": wb / a.baseline_s, "success": bool(sol.success)}
-    out = {"case": "seed, 1000->3000 Hz in 0.5 s, e = 5 um both disks in phase, 6.4 mPa s",
-           "rtol": a.rtol, "atol_m": a.atol, "sample_rate_hz": a.sample_rate_hz,
-           "wall_s": walls, "wall_per_simulated_s_median": statistics.median(walls) / 0.5,
-           "stats": res.stats, "reference_rtol": a.ref_rtol, "reference_stats": ref.stats,
-           "metrics": m, "reference_metrics": mr, "accuracy": acc, "baseline": baseline}
-    if not a.skip_memory:
-        code = MEM_SCRIPT.format(rtol=a.rtol, atol=a.atol, fs=a.sample_rate_hz)
-        t0 = time.perf_counter()
-        p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-        parts = p.stdout.split()
-        out["memory_10s"] = ({"peak_rss_mb": int(parts[0]) / 1024, "status": parts[1],
-                              "wall_s": float(parts[2]), "samples": int(parts[3]),
-                              "dataset_mb": int(parts[4]) / 2**20}
-                             if p.returncode == 0 else {"error": p.stderr[-2000:]})
-    print(json.dumps(out, indent=2, default=str))
-    if a.json:
-        with open(a.json, "w") as fh:
-            json.dump(out, fh, indent=2, default=str)
+    return {"method": "scipy solve_ivp LSODA, numpy RHS (numpy film twin)",
+            "interval_s": a.baseline_s, "wall_s": wb, "nfev": int(sol.nfev),
+            "wall_per_simulated_s_extrapolated": wb / a.baseline_s, "success": bool(sol.success)}
 
 
 if __name__ == "__main__":

@@ -17,6 +17,12 @@ References:
   q = q1 W tabulated against speed the onset is at W* = c w_r / q1, whirling forward at w_r.
 * Friswell 5.9.1 (gyroscopic): forward frequencies above backward ones; Campbell crossings equal
   the independent critical-speed-map solution (a Hermitian eigenproblem, no speed sweep).
+* Birth and death: with damping c(W) in x only, the x translation obeys m x'' + c x' + k x = 0,
+  oscillating exactly where c < 2 sqrt(k m), at w_d = sqrt(k/m - (c/2m)^2); the x tilt likewise
+  with m -> I/(L/2)^2. Where c dips below critical damping twice, each x mode appears and
+  disappears twice, on one branch (the second time it is recognised by its shape).
+* Seed: every oscillating eigenvalue below 400 Hz of `modes` at each speed (an independent
+  single-speed solve) lies on a reported branch.
 """
 from __future__ import annotations
 
@@ -64,6 +70,74 @@ def test_crossing_modes_keep_their_identity_by_shape():
     np.testing.assert_allclose(f, expected[:, order], rtol=1e-8)
     assert not np.all(np.diff(f[-1]) > 0)  # no longer sorted at the end
     assert np.all(ds["tracking_mac"].values > 0.999)
+
+
+def test_branches_are_born_and_die_where_the_damping_crosses_critical():
+    k = 1e6
+    table = np.array([0.0, 250.0, 500.0, 750.0, 1000.0])
+    cx = np.array([2e4, 2e3, 2e4, 2e3, 2e4])  # x damping dips below critical twice
+    C = np.zeros((5, 2, 2))
+    C[:, 0, 0] = cx
+    model, m, inertia = rigid_rotor(np.stack([k * np.eye(2)] * 5), C, speeds=table)
+    speeds = np.linspace(0.0, 1000.0, 81)
+    ds = campbell(model, speeds, n_modes=4)
+    c = np.interp(speeds, table, cx)
+    r2 = (L / 2) ** 2 / inertia
+    f = ds["frequency_hz"].values
+    wn = np.sqrt(k / m)
+    found = []
+    for c_crit, w2 in ((2 * np.sqrt(k * m), k / m - (c / (2 * m)) ** 2),          # x translation
+                       (2 * np.sqrt(k / r2), k * r2 - (c * r2 / 2) ** 2)):       # x tilt
+        exists = c < c_crit
+        assert np.min(np.abs(c / c_crit - 1)) > 0.01  # no grid speed at critical damping
+        assert 0 < exists.sum() < exists.size - 10 and np.all(w2[exists] > 0)
+        fd = np.sqrt(np.where(exists, w2, np.nan)) / (2 * np.pi)
+        err = np.nanmax(np.abs(f - fd[:, None]), axis=0)
+        b = int(np.argmin(err))  # the branch that follows this mode
+        found.append(b)
+        assert err[b] < 1e-8 * wn
+        np.testing.assert_array_equal(np.isfinite(f[:, b]), exists)  # born, died, re-born, died
+        absent = ~exists
+        assert np.all(np.isnan(ds["eigenvalue_imag_rad_s"].values[absent, b]))  # NaN, not 0
+        assert np.all(np.isnan(ds["tracking_mac"].values[absent, b]))
+        assert set(ds["whirl"].values[absent, b]) == {""}
+        assert not ds["stable"].values[absent, b].any()
+        assert np.all(ds["tracking_mac"].values[exists, b] > 0.999)
+    assert found[0] != found[1]
+    # the y modes (undamped) exist everywhere at their undamped frequencies
+    for w in (np.sqrt(k / m), np.sqrt(k * r2)):
+        assert np.any(np.all(np.abs(f - w / (2 * np.pi)) < 1e-8 * wn, axis=0))
+
+
+def test_seed_campbell_holds_every_low_mode_at_every_speed():
+    """Modes that start oscillating mid-sweep (overdamped pairs of the ring films turning into
+    oscillating modes) are branches of their own."""
+    pytest.importorskip("turbodyn.bearings.linearize")
+    from turbodyn.analysis.modal import modes
+    model = load_model("seed")
+    speeds = np.linspace(1000, 200000, 60) * np.pi / 30
+    ds = campbell(model, speeds, n_modes=6)
+    lam = ds["eigenvalue_real_1_s"].values + 1j * ds["eigenvalue_imag_rad_s"].values
+    born = ~np.isfinite(lam[0]) & np.isfinite(lam[-1])
+    assert born.sum() >= 3  # e.g. the ~5 Hz backward mode and a branch born near 140 krpm
+    for i, w in enumerate(speeds):
+        md = modes(model, float(w))
+        ref = (md["eigenvalue_real_1_s"].values + 1j * md["eigenvalue_imag_rad_s"].values)
+        for x in ref[md["frequency_hz"].values < 400.0]:
+            assert np.nanmin(np.abs(lam[i] - x)) < 1e-8 * abs(x), (w * 30 / np.pi, x)
+        # and the reporting rule: the 6 lowest modes at every speed are on branches
+        assert np.sum(np.isfinite(lam[i])) >= 6
+        for x in ref[:6]:
+            assert np.nanmin(np.abs(lam[i] - x)) < 1e-8 * abs(x)
+
+
+def test_no_oscillating_mode_at_any_speed(monkeypatch):
+    import turbodyn.analysis.campbell as cb
+    model, _, _ = rigid_rotor(1e6 * np.eye(2), np.zeros((2, 2)))
+    monkeypatch.setattr(cb, "oscillating", lambda lam: np.zeros(lam.shape, dtype=bool))
+    with pytest.raises(AnalysisInputError) as exc:
+        campbell(model, [0.0, 10.0])
+    assert str(exc.value) == "model 'rigid': no oscillating modes at any speed of the sweep"
 
 
 def test_jeffcott_critical_speeds():
@@ -214,6 +288,74 @@ def test_floating_ring_seed_rotor_is_unstable_from_the_start():
     assert ds.attrs["instability_onset_rpm"] == pytest.approx(20000.0)
     assert ds.attrs["instability_note"].startswith("unstable already at the first speed")
     assert not ds["system_stable"].values.any()
-    assert np.all(np.isfinite(ds["frequency_hz"].values))
-    unstable = ~ds["stable"].values
+    # at every speed the 6 lowest modes are on branches; branches born later are NaN before
+    assert np.all(np.isfinite(ds["frequency_hz"].values).sum(axis=1) >= 6)
+    unstable = ~ds["stable"].values & np.isfinite(ds["frequency_hz"].values)
     assert unstable.any() and set(ds["whirl"].values[unstable]) == {"forward"}
+
+
+def test_plain_bearing_rotor_has_an_oil_whirl_threshold():
+    """The built-in seed rotor on two plain short bearings through every film analysis, and
+    its linear stability threshold: stable at low speed, unstable from a finite speed on,
+    whirling there at about half the running speed (the classic oil whirl).
+
+    Why about 1/2: at small eccentricity the short film's cross-coupled stiffness is
+    K_xy = -K_yx = c Omega / 2 with c its direct damping (the oil in the clearance moves at half
+    the journal surface speed); a circular whirl at w feeds energy in at the rate of
+    K_xy - c w, so it is undamped exactly when w = Omega / 2. The nearly unloaded bearing B1
+    (eps ~ 0.01) shows that relation; the loaded one, the shaft flexibility and the other
+    bearing's direct stiffness pull the whirl ratio at the onset a little off 0.5, hence the
+    window 0.4..0.55."""
+    from turbodyn.analysis.modal import modes
+    from turbodyn.analysis.unbalance import unbalance_response
+    from turbodyn.bearings.equilibrium import static_equilibrium
+    from turbodyn.bearings.linearize import bearing_coefficients
+
+    rpm = np.pi / 30
+    m = load_model("plain_bearing_rotor")
+    w = 30e3 * rpm
+    eq = static_equilibrium(m, w)
+    assert eq["B1"].ring_position_m is None and eq["B1"].inner.eccentricity_ratio < 0.02
+    assert eq["B2"].load_n + eq["B1"].load_n * np.sign(eq["B1"].force_n[1]) == pytest.approx(
+        (0.118 + 0.326 + 7860 * np.pi / 4 * 0.011**2 * 0.105) * 9.80665, rel=1e-9)
+    co = bearing_coefficients(m, w)
+    assert co["B1"].outer is None
+    k, c = co["B1"].inner.stiffness_n_m, co["B1"].inner.damping_n_s_m
+    assert k[0, 1] == pytest.approx(c[0, 0] * w / 2, rel=1e-3)
+    assert k[1, 0] == pytest.approx(-c[1, 1] * w / 2, rel=1e-3)
+    md = modes(m, w, n_modes=4)
+    assert "ring" not in md.dims and md.attrs["n_rigid_body_eigenvalues"] == 0
+    ub = unbalance_response(m, np.linspace(1e3, 60e3, 12) * rpm)
+    assert np.all(np.isfinite(ub["amplitude_m"].values)) and ub["amplitude_m"].max() > 0
+
+    speeds = np.linspace(1e3, 20e3, 39) * rpm
+    ds = campbell(m, speeds, n_modes=6)
+    onset = ds.attrs["instability_onset_rpm"]
+    assert ds["system_stable"].values[0] and not ds["system_stable"].values[-1]
+    assert 1e3 < onset < 20e3
+    assert ds.attrs["instability_note"].startswith("onset located by Brent")
+    ratio = ds.attrs["instability_onset_frequency_hz"] * 60.0 / onset
+    assert 0.4 < ratio < 0.55, ratio
+
+
+def test_semi_floating_rotor_sets_the_rigid_body_eigenvalues_apart():
+    """Pinned rings on squeeze films have no static stiffness to ground: the rotor and its
+    rings float as a rigid body (2 translations, 2 tilts), 4 zero eigenvalues. modes and
+    campbell count them and keep them out of the modes and the branches."""
+    from dataclasses import replace
+
+    from turbodyn.analysis.modal import modes
+    seed = load_model("seed")
+    semi = replace(seed, bearings=tuple(replace(b, kind="semi_floating") for b in seed.bearings))
+    rpm = np.pi / 30
+    md = modes(semi, 50e3 * rpm)
+    assert md.attrs["n_rigid_body_eigenvalues"] == 4
+    assert 2 * md.sizes["mode"] + md.sizes["overdamped"] + 4 == 2 * (4 * 4 + 2 * 2)
+    assert md["frequency_hz"].values.min() > 0.1
+    assert np.all(md["overdamped_eigenvalue_1_s"].values < -1.0)
+    speeds = np.linspace(2e3, 200e3, 34) * rpm
+    ds = campbell(semi, speeds, n_modes=6)
+    assert np.all(ds["n_rigid_body_eigenvalues"].values == 4)
+    assert np.nanmin(ds["frequency_hz"].values) > 0.1
+    assert np.isfinite(ds.attrs["instability_onset_rpm"])
+    assert campbell(seed, speeds[:3], n_modes=2)["n_rigid_body_eigenvalues"].values.max() == 0

@@ -204,16 +204,79 @@ def test_zero_speed_raises_naming_bearing_film_and_rpm():
     assert exc.value.speed_rad_s == 0.0
 
 
-def test_semi_floating_outer_film_cannot_carry_gravity():
+def _semi(model: Model, **prescribed) -> Model:
+    return replace(model, bearings=tuple(replace(b, kind="semi_floating", **prescribed)
+                                         for b in model.bearings))
+
+
+def _ocvirk_eps(load, w, R, L, C, mu):
+    """Short-bearing eccentricity for a load (Friswell et al. 2010 sec. 5.5, the quartic in
+    eps^2 of the modified Sommerfeld number)."""
+    ss = 2 * R * w * mu * L**3 / (8 * C**2 * load)
+    roots = np.roots([1, -4, 6 - ss**2 * (16 - np.pi**2), -(4 + np.pi**2 * ss**2), 1])
+    eps2 = [z.real for z in roots if abs(z.imag) < 1e-9 and 0 < z.real < 1]
+    return math.sqrt(eps2[0])
+
+
+@pytest.mark.parametrize("rpm", [5e3, 50e3, 200e3])
+def test_semi_floating_ring_is_pinned_and_its_inner_film_is_a_plain_bearing(rpm):
+    """A semi-floating ring does not spin and sits where the model puts it (centred by
+    default); its outer squeeze film carries nothing statically (the pin does), so the inner
+    film is a plain bearing at journal speed carrying the bearing load: Ocvirk."""
+    semi = _semi(_seed())
+    w = rpm * RPM
+    eq = static_equilibrium(semi, w)
+    full = static_equilibrium(_seed(), w)
+    for b in semi.bearings:
+        st = eq[b.name]
+        assert st.ring_speed_ratio == 0.0 and st.ring_speed_rad_s == 0.0
+        assert np.array_equal(st.ring_position_m, [0.0, 0.0])
+        assert st.outer.eccentricity_ratio == 0.0 and st.outer.load_n == 0.0
+        assert st.outer.omega_inner_rad_s == 0.0 and st.outer.power_loss_w == 0.0
+        assert st.inner.omega_inner_rad_s == w and st.inner.omega_outer_rad_s == 0.0
+        # the statically determinate bearing load is the same as with full-floating rings
+        np.testing.assert_allclose(st.force_n, full[b.name].force_n, rtol=1e-10, atol=1e-12)
+        eps = _ocvirk_eps(st.load_n, w, b.journal_radius_m, b.inner.length_m,
+                          b.inner.clearance_m, b.inner.viscosity_pa_s)
+        assert st.inner.eccentricity_ratio == pytest.approx(eps, rel=1e-9)
+        assert math.tan(math.radians(st.inner.attitude_angle_deg)) == pytest.approx(
+            np.pi * math.sqrt(1 - eps**2) / (4 * eps), rel=1e-9)
+        # pin reaction on the ring: inner-film load plus the ring weight, outer film none
+        np.testing.assert_allclose(st.pin_reaction_n, st.inner.force_n + [0.0, b.ring_mass_kg * G0],
+                                   rtol=1e-14, atol=1e-14)
+        assert full[b.name].pin_reaction_n is None
+    assert eq.residual <= 1e-10
+
+
+def test_semi_floating_ring_at_a_prescribed_eccentric_position():
     m = _seed()
-    semi = replace(m, bearings=tuple(replace(b, kind="semi_floating") for b in m.bearings))
-    with pytest.raises(EquilibriumError, match=r"at 50000 rpm: bearing 'FRB1', outer film .*"
-                                               r"semi-floating") as exc:
-        static_equilibrium(semi, 50e3 * RPM)
-    assert exc.value.film == "outer"
-    # without gravity nothing loads the films: all concentric, the ring does not spin
-    eq = static_equilibrium(replace(semi, gravity=Gravity(enabled=False)), 50e3 * RPM)
-    assert eq["FRB1"].outer.eccentricity_ratio == 0.0 and eq["FRB1"].ring_speed_rad_s == 0.0
+    w = 60e3 * RPM
+    centred = static_equilibrium(_semi(m), w)
+    eq = static_equilibrium(_semi(m, outer_static_eccentricity_ratio=0.6,
+                                  outer_static_angle_rad=math.radians(-120.0)), w)
+    for b in m.bearings:
+        st = eq[b.name]
+        e = 0.6 * b.outer.clearance_m
+        np.testing.assert_allclose(st.ring_position_m, [e * math.cos(math.radians(-120.0)),
+                                                        e * math.sin(math.radians(-120.0))],
+                                   rtol=1e-15, atol=1e-22)
+        assert st.outer.eccentricity_ratio == pytest.approx(0.6, rel=1e-14)
+        assert st.outer.load_n == 0.0  # a still film at rest generates no pressure
+        # the inner film does not care where the ring is
+        np.testing.assert_allclose(st.inner.position_m, centred[b.name].inner.position_m,
+                                   rtol=1e-12, atol=1e-20)
+        np.testing.assert_allclose(st.journal_position_m, st.ring_position_m + st.inner.position_m,
+                                   rtol=1e-14, atol=1e-21)
+        np.testing.assert_allclose(st.pin_reaction_n, centred[b.name].pin_reaction_n, rtol=1e-12,
+                                   atol=1e-12 * st.load_n)
+    sweep = equilibrium_sweep(_semi(m, outer_static_eccentricity_ratio=0.6), [w, 2 * w])
+    np.testing.assert_allclose(sweep.pin_reaction_n[0], [eq[n].pin_reaction_n for n in sweep.names],
+                               rtol=1e-12, atol=1e-15)
+    assert np.all(sweep.ring_speed_ratio == 0.0)
+    # without gravity nothing loads the films: all concentric, the pin carries nothing
+    eq0 = static_equilibrium(replace(_semi(m), gravity=Gravity(enabled=False)), 50e3 * RPM)
+    assert eq0["FRB1"].inner.eccentricity_ratio == 0.0
+    assert np.array_equal(eq0["FRB1"].pin_reaction_n, [0.0, 0.0])
 
 
 def test_load_the_film_cannot_carry_raises():

@@ -176,3 +176,23 @@ def test_film_bearing_static_equilibrium_is_delegated_and_balances_the_weight():
     assert abs(force[0]) < 1e-8 * ds.attrs["weight_n"]
     assert ds["eccentricity_ratio"].dims == ("bearing", "film")
     assert np.all((ds["ring_speed_ratio"].values > 0.2) & (ds["ring_speed_ratio"].values < 0.5))
+    assert np.isnan(ds["pin_reaction_n"].values).all()  # full-floating rings: no pin
+
+
+def test_semi_floating_static_deflection_reports_the_pin_reaction():
+    """Pinned rings: the pins carry the bearing loads plus the ring weights (the outer squeeze
+    films carry nothing statically), so the pin reactions sum to the rotor + ring weight."""
+    from dataclasses import replace
+
+    from turbodyn.analysis.static import static_deflection
+    from turbodyn.model.io import load_model
+
+    seed = load_model("seed")
+    semi = replace(seed, bearings=tuple(replace(b, kind="semi_floating") for b in seed.bearings))
+    ds = static_deflection(semi, 100000 * np.pi / 30)
+    pin = ds["pin_reaction_n"].values
+    rings = sum(b.ring_mass_kg for b in semi.bearings) * 9.80665
+    assert pin.sum(axis=0) == pytest.approx([0.0, ds.attrs["weight_n"] + rings], rel=1e-8,
+                                            abs=1e-12)
+    assert np.all(ds["ring_speed_ratio"].values == 0.0)
+    assert np.all(ds["eccentricity_ratio"].sel(film="outer").values == 0.0)

@@ -11,7 +11,8 @@ from turbodyn.bearings import _kernels as K
 from turbodyn.bearings.equilibrium import static_equilibrium
 from turbodyn.bearings.film import (CouetteArc, FilmGeometry, FilmOptions, TorqueRadius,
                                     film_forces, film_forces_reference, film_jacobian,
-                                    ocvirk_attitude_angle, ocvirk_eccentricity, ocvirk_load)
+                                    ocvirk_attitude_angle, ocvirk_eccentricity, ocvirk_load,
+                                    squeeze_film_coefficients)
 from turbodyn.bearings.linearize import bearing_coefficients
 from turbodyn.errors import AnalysisInputError
 from turbodyn.model.components import (Film, Material, Model, PlainJournalBearing, PointMass,
@@ -160,6 +161,58 @@ def test_analytic_jacobian_matches_converging_central_differences():
             errs.append(np.max(np.abs(fd - jac) / row_max))
         assert errs[1] < 1e-7
         assert errs[1] < 0.05 * errs[0] or errs[1] < 1e-9  # second-order convergence
+
+
+# ------------------------------------------------------------------------------------------
+# squeeze-film damper: the outer film of a semi-floating ring (no rotation)
+# ------------------------------------------------------------------------------------------
+
+RO, LO, CO = 8e-3, 9e-3, 74e-6  # the seed's outer film
+C_SFD = np.pi * MU * RO * LO**3 / (2 * CO**3)  # centred pi-film damper, closed form
+
+
+@pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")  # exact zero torques
+def test_centred_squeeze_film_is_a_linear_damper_matching_the_closed_form():
+    """At the centre the pressurised half-turn faces the velocity for every direction and the
+    force is exactly -c v, c = pi mu R L^3 / (2 C^3) (half the uncavitated 2 pi film's)."""
+    for ang in 0.3 + np.linspace(0.0, 2 * np.pi, 6, endpoint=False):
+        v = 3e-3 * np.array([np.cos(ang), np.sin(ang)])
+        ref = quad_film(0.0, 0.0, v[0], v[1], 0.0, 0.0, R=RO, L=LO, C=CO)
+        np.testing.assert_allclose(ref[:2], -C_SFD * v, rtol=1e-9, atol=1e-12 * C_SFD)
+        got = K.film_forces(0.0, 0.0, v[0], v[1], 0.0, 0.0, RO, LO, CO, MU, 0, 0)
+        np.testing.assert_allclose(got[:2], -C_SFD * v, rtol=1e-12)
+    # what the film kernel linearises to at rest: no stiffness, the centred damping
+    _, jac = film_jacobian(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FilmGeometry(RO, LO, CO, MU))
+    assert not jac[:2, :2].any()
+    np.testing.assert_allclose(-jac[:2, 2:4], C_SFD * np.eye(2), rtol=1e-14)
+    k, c = squeeze_film_coefficients(0.0, 0.0, FilmGeometry(RO, LO, CO, MU))
+    assert not k.any()
+    np.testing.assert_allclose(c, C_SFD * np.eye(2), rtol=1e-14)
+
+
+@pytest.mark.parametrize("eps, ang", [(0.2, -90.0), (0.5, 30.0), (0.8, 200.0)])
+def test_eccentric_squeeze_film_damping_is_the_direction_average(eps, ang):
+    """Off centre the pi-film damping depends on the direction of the velocity (the arc turns
+    with it); the linear coefficient is its mean over all directions, quadrature of the kernel's
+    film Jacobian at a small velocity in each direction. It equals half the 2 pi film's:
+    C_rr = c (1 + 2 eps^2) / k^5, C_tt = c / k^3 along / across the line of centres."""
+    film = FilmGeometry(RO, LO, CO, MU)
+    a = np.radians(ang)
+    x, y = eps * CO * np.cos(a), eps * CO * np.sin(a)
+    thetas = np.linspace(0.0, 2 * np.pi, 720, endpoint=False)
+    mean = np.zeros((2, 2))
+    for th in thetas:
+        _, jac = film_jacobian(x, y, 1e-6 * np.cos(th), 1e-6 * np.sin(th), 0.0, 0.0, film)
+        mean -= jac[:2, 2:4] / thetas.size
+    k, c = squeeze_film_coefficients(x, y, film)
+    assert not k.any()
+    np.testing.assert_allclose(c, mean, rtol=1e-10, atol=1e-12 * np.abs(mean).max())
+    kk = np.sqrt(1 - eps**2)
+    q = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+    closed = q @ np.diag([C_SFD * (1 + 2 * eps**2) / kk**5, C_SFD / kk**3]) @ q.T
+    np.testing.assert_allclose(c, closed, rtol=1e-13, atol=1e-13 * np.abs(closed).max())
+    with pytest.raises(AnalysisInputError, match="eccentricity ratio"):
+        squeeze_film_coefficients(CO, 0.0, film)
 
 
 # ------------------------------------------------------------------------------------------

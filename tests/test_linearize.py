@@ -88,11 +88,18 @@ def test_equilibrium_is_a_fixed_point_of_the_nonlinear_equations():
     assert np.max(np.abs(f)) < 1e-9 * 5.1  # rotor weight ~5.1 N
 
 
-@pytest.mark.parametrize("rpm", [30e3, 120e3])
-def test_linear_eigenvalues_match_jacobian_of_nonlinear_equations(rpm):
+def _semi(model: Model) -> Model:
+    return replace(model, bearings=tuple(replace(b, kind="semi_floating")
+                                         for b in model.bearings))
+
+
+@pytest.mark.parametrize("kind, rpm", [("full", 30e3), ("full", 120e3), ("semi", 30e3)])
+def test_linear_eigenvalues_match_jacobian_of_nonlinear_equations(kind, rpm):
     """State matrix of linear_system (which calls bearing_coefficients) against the Jacobian
-    of the nonlinear first-order equations by central differences of the film forces."""
-    m = _seed()
+    of the nonlinear first-order equations by central differences of the film forces. With
+    semi-floating rings (centred: there the squeeze film force is linear in the velocity) the
+    4 zero eigenvalues of the rigid rotor-and-rings motion are left out of the comparison."""
+    m = _seed() if kind == "full" else _semi(_seed())
     w = rpm * RPM
     ls = linear_system(m, w)
     n = ls.M.shape[0]
@@ -108,8 +115,8 @@ def test_linear_eigenvalues_match_jacobian_of_nonlinear_equations(rpm):
     dF_dv = np.zeros((n, n))
     # the force curves on the scale of each film's eccentricity (F_r ~ eps^2 near the centre):
     # step well below the smallest one (FRB1's inner film is nearly concentric at speed)
-    e_min = min(np.hypot(*getattr(eq[b.name], f).position_m) for b in m.bearings
-                for f in ("inner", "outer"))
+    e_min = min(e for e in (np.hypot(*getattr(eq[b.name], f).position_m) for b in m.bearings
+                            for f in ("inner", "outer")) if e > 0)
     hq = 1e-3 * e_min
     hv = hq * w
     for j in range(n):
@@ -132,6 +139,9 @@ def test_linear_eigenvalues_match_jacobian_of_nonlinear_equations(rpm):
 
     lam_lin = np.linalg.eigvals(A_lin)
     lam_nl = np.linalg.eigvals(A_nl)
+    zero = np.abs(lam_lin) < 1e-10 * np.abs(lam_lin).max()
+    assert np.count_nonzero(zero) == (4 if kind == "semi" else 0)
+    lam_lin = lam_lin[~zero]
     lowest = lam_lin[np.argsort(np.abs(lam_lin))][:8]
     for lam in lowest:
         nearest = lam_nl[np.argmin(np.abs(lam_nl - lam))]
@@ -203,6 +213,31 @@ def test_linear_system_uses_these_coefficients():
     b = linear_system(m, w, coefficients=co)
     np.testing.assert_allclose(a.K, b.K, rtol=1e-12, atol=0)
     np.testing.assert_allclose(a.C, b.C, rtol=1e-12, atol=0)
+
+
+def test_semi_floating_coefficients_plain_inner_film_and_squeeze_film_damper():
+    """Centred pinned rings: the inner film is exactly the plain bearing of the same geometry
+    (the built-in plain_bearing_rotor is the seed on those plain bearings), the outer film a
+    squeeze-film damper: K = 0, C = pi mu R L^3 / (2 C^3) I (docs/film_model.md 4.1)."""
+    from turbodyn.model.io import load_model
+    w = 80e3 * RPM
+    semi = _semi(_seed())
+    co = bearing_coefficients(semi, w)
+    plain = bearing_coefficients(load_model("plain_bearing_rotor"), w)
+    for (name, c), p in zip(co.items(), plain.values()):
+        b = semi.bearing(name)
+        np.testing.assert_allclose(c.inner.stiffness_n_m, p.inner.stiffness_n_m, rtol=1e-9,
+                                   atol=1e-9 * np.abs(p.inner.stiffness_n_m).max())
+        np.testing.assert_allclose(c.inner.damping_n_s_m, p.inner.damping_n_s_m, rtol=1e-9,
+                                   atol=1e-9 * np.abs(p.inner.damping_n_s_m).max())
+        assert not c.outer.stiffness_n_m.any()
+        c_sfd = np.pi * b.outer.viscosity_pa_s * b.ring_outer_radius_m * b.outer.length_m**3 / (
+            2 * b.outer.clearance_m**3)
+        np.testing.assert_allclose(c.outer.damping_n_s_m, c_sfd * np.eye(2), rtol=1e-14)
+    # the sweep path gives the same
+    sw = bearing_coefficients_sweep(semi, [w])
+    np.testing.assert_allclose(sw.damping_n_s_m[0, :, 1], [c.outer.damping_n_s_m
+                                                          for c in co.values()], rtol=1e-14)
 
 
 def test_plain_bearing_has_no_outer_film_and_speed_mismatch_is_rejected():

@@ -92,6 +92,7 @@ def test_base_is_valid():
 
 # ---- every message, with its path, rule and value -------------------------------------------
 FRB_EXTRA = {"bearings": {"frb": FRB}}
+SEMI_EXTRA = {"bearings": {"frb": FRB | {"kind": "semi_floating"}}}
 CASES = [
     # missing fields and tables
     (edit("shaft.sections[0].length_mm", delete=True),
@@ -212,6 +213,20 @@ CASES = [
      "bearings.frb.ring_mass_kg: must be > 0 (got -1)"),
     (edit("bearings.frb.ring_polar_inertia_kg_m2", 0, extra=FRB_EXTRA),
      "bearings.frb.ring_polar_inertia_kg_m2: must be > 0 (got 0)"),
+    (edit("bearings.frb.outer_static_eccentricity_ratio", 1.0, extra=SEMI_EXTRA),
+     "bearings.frb.outer_static_eccentricity_ratio: must be >= 0 and < 1 (got 1)"),
+    (edit("bearings.frb.outer_static_eccentricity_ratio", -0.1, extra=SEMI_EXTRA),
+     "bearings.frb.outer_static_eccentricity_ratio: must be >= 0 and < 1 (got -0.1)"),
+    (edit("bearings.frb.outer_static_eccentricity_ratio", "bottom", extra=SEMI_EXTRA),
+     'bearings.frb.outer_static_eccentricity_ratio: must be a number (got "bottom")'),
+    (edit("bearings.frb.outer_static_angle_deg", [0, -90], extra=SEMI_EXTRA),
+     "bearings.frb.outer_static_angle_deg: must be a number (got [0, -90])"),
+    (edit("bearings.frb.outer_static_eccentricity_ratio", 0.3, extra=FRB_EXTRA),
+     'bearings.frb.outer_static_eccentricity_ratio: only for kind = "semi_floating" (the '
+     "position of a full-floating ring follows from its force balance)"),
+    (edit("bearings.frb.outer_static_angle_deg", -90, extra=FRB_EXTRA),
+     'bearings.frb.outer_static_angle_deg: only for kind = "semi_floating" (the position of a '
+     "full-floating ring follows from its force balance)"),
     (edit("bearings.frb.inner", {"clearance_um": -34, "length_mm": 6.5}, extra=FRB_EXTRA),
      "bearings.frb.inner.clearance_um: must be > 0 (got -34)"),
     (edit("bearings.frb.outer", {"clearance_um": 74, "length_mm": 0}, extra=FRB_EXTRA),
@@ -481,6 +496,17 @@ def test_defaults_and_conversions():
     assert m.sections[1].inner_diameter_m == pytest.approx(4e-3, rel=1e-15)
     frb = m.bearing("frb")
     assert frb.kind == "semi_floating" and frb.ring_polar_inertia_kg_m2 == 3.3641e-7
+    # semi-floating ring: centred by default (the angle, -90 deg = bottom, is then unused)
+    assert frb.outer_static_eccentricity_ratio == 0.0
+    assert frb.outer_static_angle_rad == -math.pi / 2 and frb.ring_static_position_m == (0, 0)
+    d["bearings"]["frb"].update(outer_static_eccentricity_ratio=0.5)
+    frb = model_from_dict(d).bearing("frb")
+    assert frb.ring_static_position_m == pytest.approx((0.0, -0.5 * 74e-6), abs=1e-19)
+    d["bearings"]["frb"].update(outer_static_angle_deg=30)
+    frb = model_from_dict(d).bearing("frb")
+    assert frb.outer_static_angle_rad == pytest.approx(math.pi / 6, rel=1e-15)
+    assert frb.ring_static_position_m == pytest.approx(
+        (37e-6 * math.cos(math.pi / 6), 37e-6 * 0.5), rel=1e-15)
     assert frb.inner.viscosity_pa_s == 0.01 and frb.outer.viscosity_pa_s == 5e-3  # oil default
     p = m.bearing("p")
     assert p == PlainJournalBearing("p", 4, 6e-3, Film(30e-6, 5e-3, 0.01))
@@ -538,7 +564,9 @@ def _rich_model() -> dict:
                             "kyy_n_m": 9.9e5, "cxx_n_s_m": [1, 2, 3, 4, 5, 6, 7.7],
                             "cxy_n_s_m": 0.3, "cyy_n_s_m": 7}
     d["bearings"]["frb"] = copy.deepcopy(FRB) | {"ring_polar_inertia_kg_m2": 3.3641e-7,
-                                                   "kind": "semi_floating", "node": 4}
+                                                   "kind": "semi_floating", "node": 4,
+                                                   "outer_static_eccentricity_ratio": 0.35,
+                                                   "outer_static_angle_deg": -101.7}
     d["bearings"]["frb2"] = copy.deepcopy(FRB) | {"ring_outer_radius_mm": 8.123,
                                                     "journal_radius_mm": 5.4321}
     d["bearings"]["plain"] = {"type": "plain", "node": 1, "journal_radius_mm": 7.77,
@@ -563,6 +591,9 @@ def test_round_trip_rich_model_with_tabulated_bearing(tmp_path):
     assert '[materials."alu minium"]' in text
     assert "ring_polar_inertia_kg_m2 = 3.3641e-07" in text
     assert "# ring_polar_inertia_kg_m2: the geometric default" in text  # frb2: omitted
+    assert "outer_static_eccentricity_ratio = 0.35" in text
+    assert "outer_static_angle_deg = -101.7" in text
+    assert text.count("outer_static_angle_deg") == 1  # written for the semi-floating ring only
     f = save_model(m, tmp_path / "rich.toml")
     m2 = load_model(f)
     assert m2 == m and m2.source_text == text
@@ -641,7 +672,8 @@ OVERRIDE_CASES = [
      'you mean "viscosity_pa_s"? valid keys: clearance_um, length_mm, viscosity_pa_s)'),
     ("bearings.FRB1.zzz=1",
      '--set bearings.FRB1.zzz: unknown key "zzz" in bearings.FRB1 (valid keys: type, kind, node, '
-     'journal_radius_mm, ring_outer_radius_mm, ring_mass_kg, ring_polar_inertia_kg_m2, inner, '
+     'journal_radius_mm, ring_outer_radius_mm, ring_mass_kg, ring_polar_inertia_kg_m2, '
+     'outer_static_eccentricity_ratio, outer_static_angle_deg, inner, '
      'outer)'),
     ("gravity.enabld=false",
      '--set gravity.enabld: unknown key "enabld" in gravity (did you mean "enabled"? valid keys: '

@@ -6,14 +6,25 @@ Method
    (`modal.linear_systems`; film bearings through `bearing_coefficients_sweep`) and all
    eigenproblems are solved in one batched `numpy.linalg.eig` call.
 2. Tracking: at each speed the lowest ``2 n_modes + 2`` oscillating modes are candidates. The
-   ``n_modes`` branches start as the lowest modes at the first speed and are continued from speed
-   to speed by shape: the mass-weighted modal assurance criterion
+   branches start as the candidates at the first speed and are continued from speed to speed by
+   shape: the mass-weighted modal assurance criterion
    MAC(a, b) = |a^H M b|^2 / ((a^H M a)(b^H M b)) of the complex displacement shapes (all DOFs:
    translations, rotations and rings, made commensurate by the mass matrix) between the
    branch's shape at the previous speed and every candidate, assigned one-to-one with the
    Hungarian method (`scipy.optimize.linear_sum_assignment`, cost 1 - MAC plus a small
    frequency-difference tie-breaker). Crossing modes therefore keep their identity, and forward
    and backward partners (MAC = 0 between them for an axisymmetric rotor) are never swapped.
+   Branches are born and die: a candidate that matches no branch for a cost below BIRTH_COST
+   (MAC above about 0.25) starts a new branch (an overdamped pair turning into an oscillating
+   mode as the speed rises, common with floating-ring films, or a mode entering the candidate
+   window); a branch that no candidate matches does not exist at that speed (NaN) and is
+   continued again if a later candidate matches its last shape. Degenerate modes (eigenvalues
+   equal within DEGENERATE_RTOL |lambda|, e.g. the x and y modes of an isotropic rotor at rest)
+   are compared through their common subspace, as their shapes are an arbitrary basis of it.
+   Reported are the branches that are among the ``n_modes`` lowest oscillating modes at one
+   speed of the sweep or more (each over its whole life), in order of birth (branches present
+   at the first speed first, in frequency order): at every speed the ``n_modes`` lowest modes
+   lie on reported branches, and there can be more than ``n_modes`` branches.
 3. Critical speeds: for every branch and harmonic h, sign changes of Im(lambda) - h Omega on the
    grid, located by linear interpolation and refined (`refine=True`) with Brent's method: at each
    trial speed the system is rebuilt and the branch's eigenpair is continued from the nearer grid
@@ -45,6 +56,13 @@ log = logging.getLogger(__name__)
 
 #: weight of the relative frequency difference added to 1 - MAC in the assignment cost
 FREQUENCY_TIE_BREAK = 1e-2
+#: cost, in the assignment, of starting a new branch: a candidate continues a branch only if
+#: 1 - MAC (+ tie-breaker) is below it, i.e. MAC above about 0.25
+BIRTH_COST = 0.75
+#: candidates whose eigenvalues differ by less than this fraction of |lambda| are degenerate
+#: (e.g. the x and y modes of an isotropic rotor without gyroscopic coupling): their shapes are
+#: an arbitrary basis of a common subspace, and are compared as that subspace
+DEGENERATE_RTOL = 1e-6
 
 
 def check_harmonics(harmonics) -> tuple[float, ...]:
@@ -134,47 +152,117 @@ class _LostBranch(Exception):
     pass
 
 
-def _track(lam_c: np.ndarray, sh_c: np.ndarray, msh_c: np.ndarray, valid: np.ndarray, m: int):
-    """Assign candidates to m branches speed by speed. Returns (perm (S, m), mac (S, m)).
+def _degenerate_groups(lam: np.ndarray, k: int) -> list[np.ndarray]:
+    """Runs of (nearly) equal eigenvalues among the first k (frequency-sorted) candidates."""
+    close = np.abs(np.diff(lam[:k])) <= DEGENERATE_RTOL * np.abs(lam[1:k])
+    groups, j = [], 0
+    while j < k - 1:
+        if close[j]:
+            e = j + 1
+            while e < k - 1 and close[e]:
+                e += 1
+            groups.append(np.arange(j, e + 1))
+            j = e + 1
+        else:
+            j += 1
+    return groups
 
-    sh_c: mass-normalised candidate shapes (S, n, nc); msh_c: M times them.
+
+def _subspace_mac(sh: np.ndarray, msh: np.ndarray, idx: np.ndarray, msh_other: np.ndarray
+                  ) -> np.ndarray:
+    """MAC of the mass-unit shapes whose M-products are the columns of msh_other with the span
+    of the shapes sh[:, idx] (= the ordinary MAC for a single shape)."""
+    b = np.conj(sh[:, idx]).T @ msh_other
+    g = np.conj(sh[:, idx]).T @ msh[:, idx]
+    return np.clip(np.real(np.sum(np.conj(b) * (np.linalg.pinv(g, hermitian=True) @ b),
+                                  axis=0)), 0.0, 1.0)
+
+
+def _track(lam_c: np.ndarray, sh_c: np.ndarray, msh_c: np.ndarray, valid: np.ndarray):
+    """Assign the candidates to branches speed by speed; branches are born and die.
+
+    sh_c: mass-normalised candidate shapes (S, n, nc); msh_c: M times them; valid (S, nc): a
+    prefix of each row (`select_modes` sorts by frequency). Every valid candidate either
+    continues a branch (one-to-one, Hungarian method, cost 1 - MAC plus the frequency
+    tie-breaker, against the branch's shape where it last existed: the previous speed, or an
+    earlier one for a branch that has died) or, where no branch matches it for less than
+    BIRTH_COST, starts a new one. A branch matched by no candidate does not exist at that speed
+    (dead) until a candidate matches its last shape again.
+
+    Returns (perm (S, B), mac (S, B)) for the B branches in order of birth (the same speed: in
+    frequency order): perm = the candidate on the branch, -1 where the branch does not exist;
+    mac = MAC with the branch's previous shape, 1 where the branch starts, NaN where it does
+    not exist.
     """
-    S = sh_c.shape[0]
-    perm = np.zeros((S, m), dtype=int)
-    macs = np.ones((S, m))
-    perm[0] = np.arange(m)
-    if S == 1:
-        return perm, macs
-    # MAC and frequency tie-breaker between every candidate at speed i-1 and at speed i, batched
-    mac_x = np.abs(np.conj(sh_c[:-1]).transpose(0, 2, 1) @ msh_c[1:]) ** 2
+    S, n, nc = sh_c.shape
+    nv = np.count_nonzero(valid, axis=1)
     f = np.where(valid, lam_c.imag, np.nan)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        df = np.abs(f[1:, None, :] - f[:-1, :, None]) / (np.abs(f[1:, None, :])
-                                                          + np.abs(f[:-1, :, None]))
-    cost_x = 1.0 - mac_x + FREQUENCY_TIE_BREAK * np.where(np.isfinite(df), df, 1.0)
-    cost_x[~np.broadcast_to(valid[1:, None, :], cost_x.shape)] = 10.0
-    last = np.zeros(m, dtype=int)  # speed index where each branch was last valid
-    rows_all = np.arange(m)
-    for i in range(1, S):
-        prev = perm[i - 1]
-        cost = cost_x[i - 1][prev]
-        mac = mac_x[i - 1][prev]
-        stale = last != i - 1
-        if stale.any():  # a branch lost at i-1: compare with its last valid shape instead
-            k = np.nonzero(stale)[0]
-            ref = sh_c[last[k], :, perm[last[k], k]]
-            mac = mac.copy()
-            mac[k] = np.abs(np.conj(ref) @ msh_c[i]) ** 2
-            cost = cost.copy()
-            cost[k] = np.where(valid[i], 1.0 - mac[k], 10.0)
+    if S > 1:  # MAC and frequency tie-breaker between the candidates at speed i-1 and i, batched
+        mac_x = np.abs(np.conj(sh_c[:-1]).transpose(0, 2, 1) @ msh_c[1:]) ** 2
+        # degenerate groups: MAC with the group's subspace, on either side
+        with np.errstate(invalid="ignore"):
+            close = np.abs(np.diff(lam_c, axis=1)) <= DEGENERATE_RTOL * np.abs(lam_c[:, 1:])
+        for i in np.nonzero(np.any(close & valid[:, 1:], axis=1))[0]:
+            for idx in _degenerate_groups(lam_c[i], int(nv[i])):
+                if i + 1 < S:  # group at i against the candidates at i + 1
+                    mac_x[i][idx] = np.maximum(mac_x[i][idx], _subspace_mac(
+                        sh_c[i], msh_c[i], idx, msh_c[i + 1]))
+                if i > 0:  # group at i against the candidates at i - 1
+                    mac_x[i - 1][:, idx] = np.maximum(mac_x[i - 1][:, idx], _subspace_mac(
+                        sh_c[i], msh_c[i], idx, msh_c[i - 1])[:, None])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            df = np.abs(f[1:, None, :] - f[:-1, :, None]) / (np.abs(f[1:, None, :])
+                                                              + np.abs(f[:-1, :, None]))
+        cost_x = 1.0 - mac_x + FREQUENCY_TIE_BREAK * np.where(np.isfinite(df), df, 1.0)
+    cap = max(2 * nc, 1)
+    perm = np.full((S, cap), -1)
+    macs = np.full((S, cap), np.nan)
+    last = np.full(cap, -1)  # speed index where each branch last existed
+    nb = 0  # branches so far
+    for i in range(S):
+        k = int(nv[i])
+        if k == 0:
+            continue
+        cost = np.full((k, nb + k), BIRTH_COST)  # candidates x (branches, births)
+        if nb:  # then i > 0
+            prev = perm[i - 1, :nb]
+            alive = prev >= 0
+            n_alive = int(np.count_nonzero(alive))
+            if n_alive == nb:
+                cost[:, :nb] = cost_x[i - 1][prev, :k].T
+            else:
+                if n_alive:
+                    cost[:, np.nonzero(alive)[0]] = cost_x[i - 1][prev[alive], :k].T
+                # dead branches: compare with the shape where they last existed
+                d = np.nonzero(~alive)[0]
+                j = perm[last[d], d]
+                mac_d = np.empty((nb, k))
+                mac_d[d] = np.abs(np.conj(sh_c[last[d], :, j]) @ msh_c[i, :, :k]) ** 2
+                fd = f[last[d], j][:, None]
+                dfd = np.abs(f[i, :k] - fd) / (np.abs(f[i, :k]) + np.abs(fd))
+                cost[:, d] = (1.0 - mac_d[d] + FREQUENCY_TIE_BREAK * dfd).T
         rows, cols = linear_sum_assignment(cost)
-        perm[i, rows] = cols
-        macs[i, rows] = mac[rows, cols]
-        ok = valid[i, perm[i]]
-        last = np.where(ok, i, last)
-        if not ok.all():
-            macs[i, rows_all[~ok]] = np.nan
-    return perm, macs
+        cont = cols < nb
+        if cont.any():
+            cc, rr = cols[cont], rows[cont]
+            al = alive[cc]
+            macs[i, cc[al]] = mac_x[i - 1][prev[cc[al]], rr[al]]
+            if not al.all():
+                macs[i, cc[~al]] = mac_d[cc[~al], rr[~al]]
+        born = k - int(np.count_nonzero(cont))
+        if nb + born > cap:  # more branches than slots: grow
+            grow = max(cap, nb + born - cap)
+            perm = np.concatenate([perm, np.full((S, grow), -1)], axis=1)
+            macs = np.concatenate([macs, np.full((S, grow), np.nan)], axis=1)
+            last = np.concatenate([last, np.full(grow, -1)])
+            cap += grow
+        slots = np.where(cont, cols, -1)
+        slots[~cont] = np.arange(nb, nb + born)
+        macs[i, slots[~cont]] = 1.0
+        nb += born
+        perm[i, slots] = rows
+        last[slots] = i
+    return perm[:, :nb], macs[:, :nb]
 
 
 def _max_real(lam: np.ndarray) -> np.ndarray:
@@ -197,7 +285,9 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
     speeds_rad_s : array_like
         Strictly increasing rotor speeds [rad/s], >= 0 (> 0 with film bearings).
     n_modes : int
-        Number of tracked branches (the lowest modes at the first speed).
+        The branches reported are those among the `n_modes` lowest oscillating modes at one
+        speed or more (see the module docstring): at least `n_modes` where the model has that
+        many oscillating modes, possibly more (branches born or crossing during the sweep).
     harmonics : sequence of float
         Excitation orders h of the lines f = h Omega / 2 pi whose crossings are critical speeds.
     refine : bool
@@ -219,19 +309,25 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
     n = sysm.dofs.n_dof
     nodes_i, rings_i = translation_indices(sysm.dofs)
     trans = np.concatenate([nodes_i.ravel(), rings_i.ravel()])
-    n_osc0 = int(np.count_nonzero(oscillating(lam_all[0])))
-    m = min(n_modes, n_osc0)
-    if m < n_modes:
-        log.warning("n_modes=%d requested; %d oscillating modes at the first speed", n_modes, m)
-    if m == 0:
-        raise AnalysisInputError(f"model {model.name!r}: no oscillating modes at the first speed")
-    nc = min(n, 2 * m + 2)
+    n_osc = int(np.max(np.count_nonzero(oscillating(lam_all), axis=-1)))
+    if n_osc == 0:
+        raise AnalysisInputError(f"model {model.name!r}: no oscillating modes at any speed of "
+                                 f"the sweep")
+    if n_osc < n_modes:
+        log.warning("n_modes=%d requested; at most %d oscillating modes at any speed",
+                    n_modes, n_osc)
+    nc = min(n, 2 * n_modes + 2)
     lam_c, vec_c, valid = select_modes(lam_all, vec_all, nc)
     sh_c, msh_c = _mass_unit(vec_c, sysm.M)
-    perm, macs = _track(lam_c, sh_c, msh_c, valid, m)
+    perm, macs = _track(lam_c, sh_c, msh_c, valid)
+    # reported: the branches that are among the n_modes lowest modes at some speed
+    keep = np.any((perm >= 0) & (perm < n_modes), axis=0)
+    perm, macs = perm[:, keep], macs[:, keep]
+    m = perm.shape[1]
+    ok = perm >= 0
+    perm = np.where(ok, perm, 0)
     lam = np.take_along_axis(lam_c, perm, axis=1)
-    ok = np.take_along_axis(valid, perm, axis=1)
-    lam = np.where(ok, lam, np.nan + 0j)
+    lam = np.where(ok, lam, complex(np.nan, np.nan))
     sh = np.take_along_axis(vec_c[:, trans, :], perm[:, None, :], axis=2)  # (S, T, m)
     xy = np.moveaxis(sh.reshape(speeds.size, -1, 2, m), -1, 1)  # (S, m, nodes+rings, 2)
     sense = mode_whirl_sense(xy[..., 0], xy[..., 1])
@@ -259,7 +355,7 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
             "eigenvalue_imag_rad_s": (("speed", "mode"), lam.imag, {"units": "rad/s"}),
             "tracking_mac": (("speed", "mode"), macs, {"units": "1",
                              "long_name": "MAC between the branch shapes at this and the previous "
-                                          "speed (1 at the first speed)"}),
+                                          "speed (1 where the branch starts)"}),
             "system_stable": ("speed", _max_real(lam_all) <= 0, {"units": "1",
                               "long_name": "every eigenvalue of the system stable"}),
             "max_real_eigenvalue_1_s": ("speed", np.max(lam_all.real, axis=-1), {"units": "1/s",

@@ -12,7 +12,8 @@ bearings) are not modes: `modes` reports them in a separate variable
 `overdamped_eigenvalue_1_s`, and `campbell` leaves them out of the tracked branches (they do
 count for the stability of the system).
 
-Zero eigenvalues (|lambda| <= ZERO_RTOL max|lambda|: rounding noise around 0) are rigid-body
+Zero eigenvalues (|lambda| <= ZERO_RTOL max|lambda|, at most ZERO_ATOL_1_S: rounding noise
+around 0) are rigid-body
 motions, present when nothing holds the system statically: e.g. semi-floating rings, whose
 outer squeeze films have damping but no stiffness, let the rotor and rings float as a rigid
 body (2 translations, 2 tilts: 4 zero eigenvalues). They are neither modes nor overdamped
@@ -22,12 +23,23 @@ they count as marginally stable.
 The module also holds the batched machinery used by `campbell` and `unbalance`: the system
 matrices at many speeds (`linear_systems`, stacked, with the rotor assembled once) and a
 batched eigen solve.
+
+Threads: the batched dense problems (one small eigenproblem or solve per speed) are split into
+chunks of speeds solved concurrently on a few threads (`batched`; numpy's LAPACK calls release
+the GIL): parallel over speeds, where BLAS threading inside a 40 x 40 problem only costs. The
+number of threads is the environment variable TURBODYN_NUM_THREADS if set, else the number of
+CPUs available to the process (at most 8), and 1 inside a multiprocessing worker (the process
+pool is then the parallelism). Results do not depend on it (each speed is solved alone).
 """
 from __future__ import annotations
 
 import logging
+import multiprocessing
+import os
+import threading
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import xarray as xr
@@ -50,15 +62,19 @@ ROUNDING_RTOL = 1e-10
 #: eigenvalues with |Im| <= OSCILLATION_RTOL |lambda| are real (overdamped): LAPACK returns a
 #: double real root as a conjugate pair with Im ~ 1e-15 |lambda|
 OSCILLATION_RTOL = 1e-7
-#: eigenvalues with |lambda| <= ZERO_RTOL max|lambda| of their spectrum are zero (rigid-body
-#: motions; their rounding noise is ~1e-15 max|lambda| and may come as a complex pair)
+#: eigenvalues with |lambda| <= min(ZERO_RTOL max|lambda|, ZERO_ATOL_1_S) are zero (rigid-body
+#: motions; their rounding noise is ~1e-15 max|lambda| and may come as a complex pair). The
+#: absolute cap keeps the genuine low modes of very stiff (graded) models, whose max|lambda|
+#: can be 1e12 1/s and more, out of it: no rotor mode has a period of hours.
 ZERO_RTOL = 1e-10
+ZERO_ATOL_1_S = 1e-3
 
 
 def rigid_body(lam: np.ndarray) -> np.ndarray:
     """True for the zero (rigid-body) eigenvalues; the last axis holds a whole spectrum."""
     a = np.abs(lam)
-    return a <= ZERO_RTOL * np.max(a, axis=-1, keepdims=True)
+    tol = np.minimum(ZERO_RTOL * np.max(a, axis=-1, keepdims=True), ZERO_ATOL_1_S)
+    return a <= tol
 
 
 def oscillating(lam: np.ndarray) -> np.ndarray:
@@ -71,6 +87,56 @@ def overdamped(lam: np.ndarray) -> np.ndarray:
     """True for the real (overdamped) eigenvalues, numerically split double roots included
     (last axis: a whole spectrum; zero eigenvalues excluded)."""
     return (np.abs(lam.imag) <= OSCILLATION_RTOL * np.abs(lam)) & ~rigid_body(lam)
+
+
+# --------------------------------------------------------------------------- threads
+#: fewest speeds per thread worth a chunk of their own
+MIN_CHUNK = 24
+_POOL: ThreadPoolExecutor | None = None
+_POOL_LOCK = threading.Lock()
+
+
+def worker_threads() -> int:
+    """Threads for the batched per-speed solves (see the module docstring)."""
+    env = os.environ.get("TURBODYN_NUM_THREADS", "").strip()
+    if env:
+        try:
+            return max(1, int(env))
+        except ValueError:
+            log.warning("TURBODYN_NUM_THREADS=%r is not an integer: using 1 thread", env)
+            return 1
+    if multiprocessing.parent_process() is not None:
+        return 1
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not on Linux
+        cpus = os.cpu_count() or 1
+    return max(1, min(cpus, 8))
+
+
+def batched(fn: Callable, *arrays: np.ndarray, threads: int | None = None):
+    """fn(*arrays) for stacks along axis 0, in chunks of speeds on several threads.
+
+    `fn` must treat the leading axis as independent problems (numpy.linalg's gufuncs do) and
+    return an array or a tuple of arrays with that leading axis; the chunks are concatenated
+    back in order, so the result equals fn(*arrays).
+    """
+    global _POOL
+    size = arrays[0].shape[0]
+    k = min(threads if threads is not None else worker_threads(), size // MIN_CHUNK)
+    if k <= 1:
+        return fn(*arrays)
+    with _POOL_LOCK:
+        if _POOL is None or _POOL._max_workers < k:  # noqa: SLF001 - grow on demand
+            _POOL = ThreadPoolExecutor(max_workers=k, thread_name_prefix="turbodyn")
+        pool = _POOL
+    bounds = np.linspace(0, size, k + 1).astype(int)
+    futures = [pool.submit(fn, *(a[lo:hi] for a in arrays))
+               for lo, hi in zip(bounds[:-1], bounds[1:])]
+    parts = [f.result() for f in futures]
+    if isinstance(parts[0], tuple):
+        return tuple(np.concatenate(p, axis=0) for p in zip(*parts))
+    return np.concatenate(parts, axis=0)
 
 
 # --------------------------------------------------------------------------- input checks
@@ -135,26 +201,23 @@ FilmArrays = Mapping[str, Mapping[str, tuple[np.ndarray, np.ndarray]]]
 def film_coefficients(model: Model, speeds: np.ndarray) -> FilmArrays:
     """Film bearing coefficients at every speed, as arrays over the speeds.
 
-    Uses `turbodyn.bearings.linearize.bearing_coefficients_sweep` when available (one compiled
-    pass, each equilibrium continued from the previous speed), else `bearing_coefficients`
-    speed by speed. An EquilibriumError (no equilibrium at some speed) propagates.
+    One compiled pass of the equilibrium and linearisation, each equilibrium continued from the
+    previous speed (the lean path of `turbodyn.bearings.linearize.bearing_coefficients_sweep`:
+    no equilibrium result objects). An EquilibriumError (no equilibrium at some speed)
+    propagates.
     """
-    from ..bearings import linearize  # film physics, imported only when needed
+    from ..bearings.linearize import coefficient_arrays  # film physics, only when needed
 
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
-    if hasattr(linearize, "bearing_coefficients_sweep"):
-        sweep = linearize.bearing_coefficients_sweep(model, speeds)
-        out = {}
-        for b, name in enumerate(sweep.names):
-            bearing = model.bearing(name)
-            if isinstance(bearing, LinearBearing):
-                continue
-            films = ("inner", "outer") if isinstance(bearing, FloatingRingBearing) else ("inner",)
-            out[name] = {f: (sweep.stiffness_n_m[:, b, i], sweep.damping_n_s_m[:, b, i])
-                         for i, f in enumerate(films)}
-        return out
-    return per_speed_to_arrays(model, [linearize.bearing_coefficients(model, float(s))
-                                       for s in speeds])
+    names, K, Cd = coefficient_arrays(model, speeds)
+    out = {}
+    for b, name in enumerate(names):
+        bearing = model.bearings[b]
+        if isinstance(bearing, LinearBearing):
+            continue
+        films = ("inner", "outer") if isinstance(bearing, FloatingRingBearing) else ("inner",)
+        out[name] = {f: (K[:, b, i], Cd[:, b, i]) for i, f in enumerate(films)}
+    return out
 
 
 def per_speed_to_arrays(model: Model, coefs: Sequence[Mapping[str, BearingCoefficients]]
@@ -259,7 +322,7 @@ def eigen_stack(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> tuple[np.ndarray
     """Eigenvalues (S, 2n) and displacement parts of the eigenvectors (S, n, 2n).
 
     Batched `numpy.linalg.eig` of the first-order matrices A (one LAPACK call per speed, no
-    Python loop).
+    Python loop; chunks of speeds on several threads, `batched`).
     """
     n = M.shape[0]
     C = np.asarray(C).reshape(-1, n, n)
@@ -267,10 +330,15 @@ def eigen_stack(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> tuple[np.ndarray
     minv = np.linalg.inv(M)
     A = np.zeros((K.shape[0], 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
-    A[:, n:, :n] = -(minv @ K)
-    A[:, n:, n:] = -(minv @ C)
+    np.matmul(-minv, K, out=A[:, n:, :n])
+    np.matmul(-minv, C, out=A[:, n:, n:])
+    lam, vec = batched(_eig_displacements, A)
+    return lam, vec
+
+
+def _eig_displacements(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     lam, vec = np.linalg.eig(A)
-    return lam, vec[:, :n, :]
+    return lam, np.ascontiguousarray(vec[:, :A.shape[-1] // 2, :])
 
 
 def select_modes(lam: np.ndarray, vec: np.ndarray, count: int
@@ -283,7 +351,7 @@ def select_modes(lam: np.ndarray, vec: np.ndarray, count: int
     key = np.where(oscillating(lam), lam.imag, np.inf)
     order = np.argsort(key, axis=-1, kind="stable")[:, :count]
     valid = np.isfinite(np.take_along_axis(key, order, axis=-1))
-    lam_s = np.where(valid, np.take_along_axis(lam, order, axis=-1), np.nan + 0j)
+    lam_s = np.where(valid, np.take_along_axis(lam, order, axis=-1), complex(np.nan, np.nan))
     vec_s = np.take_along_axis(vec, order[:, None, :], axis=-1)
     vec_s = np.where(valid[:, None, :], vec_s, 0.0)
     return lam_s, vec_s, valid

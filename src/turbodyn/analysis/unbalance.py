@@ -32,8 +32,8 @@ from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor
 from ..model.components import LinearBearing, Model, Unbalance
 from .linear_system import dof_map
-from .modal import (DIRECTIONS, RPM_PER_RAD_S, _base_attrs, check_film_speeds, check_speeds,
-                    linear_systems, translation_indices)
+from .modal import (DIRECTIONS, RPM_PER_RAD_S, _base_attrs, batched, check_film_speeds,
+                    check_speeds, linear_systems, translation_indices)
 from .whirl import BACKWARD, FORWARD, orbit_ellipse
 
 
@@ -137,7 +137,8 @@ def _solve_direct(sysm, speeds: np.ndarray, F0: np.ndarray, index=None) -> np.nd
     Q = np.zeros((w.size, F0.size), dtype=complex)
     moving = w > 0  # at standstill the unbalance force and the response vanish
     if np.any(moving):
-        Q[moving] = np.linalg.solve(Z[moving], ((w[moving] ** 2)[:, None] * F0)[..., None])[..., 0]
+        rhs = np.ascontiguousarray(((w[moving] ** 2)[:, None] * F0)[..., None])
+        Q[moving] = batched(np.linalg.solve, Z[moving], rhs)[..., 0]
     return Q
 
 

@@ -17,7 +17,7 @@ from .equilibrium import (BearingState, Equilibrium, EquilibriumSweep, FilmState
                           equilibrium_sweep, static_equilibrium)
 from .film import (CouetteArc, FilmForces, FilmGeometry, FilmOptions, TorqueRadius, bearing_films,
                    film_forces, film_forces_reference, film_jacobian, ocvirk_attitude_angle,
-                   ocvirk_eccentricity, ocvirk_load)
+                   ocvirk_eccentricity, ocvirk_load, squeeze_film_coefficients)
 from .linearize import CoefficientSweep, bearing_coefficients, bearing_coefficients_sweep
 from .ring import petroff_ring_speed_ratio, ring_speed, ring_torque
 
@@ -25,7 +25,8 @@ __all__ = [
     "BearingState", "Equilibrium", "EquilibriumSweep", "FilmState", "equilibrium_sweep",
     "static_equilibrium", "CouetteArc", "FilmForces", "FilmGeometry", "FilmOptions",
     "TorqueRadius", "bearing_films", "film_forces", "film_forces_reference", "film_jacobian",
-    "ocvirk_attitude_angle", "ocvirk_eccentricity", "ocvirk_load", "CoefficientSweep",
+    "ocvirk_attitude_angle", "ocvirk_eccentricity", "ocvirk_load", "squeeze_film_coefficients",
+    "CoefficientSweep",
     "bearing_coefficients", "bearing_coefficients_sweep", "petroff_ring_speed_ratio",
     "ring_speed", "ring_torque",
 ]

@@ -34,7 +34,7 @@ from . import _kernels as _k
 __all__ = [
     "CouetteArc", "TorqueRadius", "FilmOptions", "FilmGeometry", "FilmForces", "bearing_films",
     "film_forces", "film_jacobian", "film_forces_reference", "ocvirk_load",
-    "ocvirk_attitude_angle", "ocvirk_eccentricity",
+    "ocvirk_attitude_angle", "ocvirk_eccentricity", "squeeze_film_coefficients",
 ]
 
 
@@ -165,6 +165,22 @@ def film_jacobian(x: float, y: float, vx: float, vy: float, omega_inner: float,
                      float(omega_outer), *film.as_tuple(), int(options.couette_arc),
                      int(options.torque_radius), out)
     return out[:, 0].copy(), out[:, 1:].copy()
+
+
+def squeeze_film_coefficients(x: float, y: float, film: FilmGeometry
+                              ) -> tuple[np.ndarray, np.ndarray]:
+    """Linearised (K [N/m], C [N s/m]) of a non-rotating film at rest at (x, y) [m].
+
+    The outer film of a semi-floating ring (a squeeze-film damper): K = 0 and the
+    direction-averaged half-Sommerfeld damping (compiled kernel
+    `turbodyn.bearings._kernels.squeeze_film_coefficients`; docs/film_model.md section 4.1);
+    at the centre C = pi mu R L^3 / (2 C^3) times the identity.
+    """
+    _check_position(x, y, film)
+    K = np.empty((2, 2))
+    C = np.empty((2, 2))
+    _k.squeeze_film_coefficients(float(x), float(y), *film.as_tuple(), K, C)
+    return K, C
 
 
 def film_forces_reference(x, y, vx, vy, omega_inner, omega_outer, radius, length, clearance,

@@ -33,7 +33,8 @@ from .equilibrium import (DEFAULT_MAX_ECCENTRICITY, DEFAULT_TOL, Equilibrium, Eq
                           _start_vector)
 from .film import FilmOptions
 
-__all__ = ["bearing_coefficients", "bearing_coefficients_sweep", "CoefficientSweep"]
+__all__ = ["bearing_coefficients", "bearing_coefficients_sweep", "coefficient_arrays",
+           "CoefficientSweep"]
 
 
 @dataclass(frozen=True)
@@ -172,3 +173,32 @@ def bearing_coefficients_sweep(model: Model, speeds_rad_s: Sequence[float], *,
     K[~eq.converged] = np.nan
     Cd[~eq.converged] = np.nan
     return CoefficientSweep(speeds, prep.names, K, Cd, eq, prep.types)
+
+
+def coefficient_arrays(model: Model, speeds_rad_s: Sequence[float], *,
+                       options: FilmOptions = FilmOptions(), tol: float = DEFAULT_TOL,
+                       max_iterations: int = 50,
+                       max_eccentricity: float = DEFAULT_MAX_ECCENTRICITY
+                       ) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:
+    """The lean path of `bearing_coefficients_sweep`: only the coefficient arrays.
+
+    Same compiled pass (equilibrium continued from speed to speed, then the linearisation), but
+    no equilibrium result objects are built, for the analyses that need the coefficients only
+    (`turbodyn.analysis.modal.linear_systems`, many times per Campbell diagram).
+
+    Returns
+    -------
+    names : tuple of str
+        Bearings in `model.bearings` order.
+    stiffness_n_m, damping_n_s_m : ndarray (ns, nb, 2, 2, 2)
+        As in `CoefficientSweep`, except that entries of absent films are 0 (not NaN).
+
+    Raises
+    ------
+    EquilibriumError
+        At the first speed without an acceptable equilibrium.
+    """
+    prep = _prepare(model)
+    raw = _solve_raw(prep, _check_speeds(speeds_rad_s), None, tol, max_iterations, options)
+    _check_raw(prep, raw, max_eccentricity, "raise")
+    return prep.names, raw.K, raw.Cd

@@ -3,8 +3,21 @@
 Each subcommand lives in `cli/cmd_<name>.py` and provides `register(subparsers)`, which adds
 its parser and sets `func=run`; `run(args) -> int` returns the exit status.
 Exit status: 0 ok, 2 invalid input (model or arguments), 3 analysis failed, 130 interrupted.
+
+BLAS threads: the analyses solve many small dense problems (batched 40 x 40 eigenproblems,
+20 x 20 solves), which run faster on one BLAS thread than on several (thread start-up and
+contention outweigh the parallel work; on a loaded 2-core machine several times faster). The
+command therefore asks for one thread unless the user has set the variables: set
+OPENBLAS_NUM_THREADS / OMP_NUM_THREADS / MKL_NUM_THREADS explicitly to override. This must
+happen before numpy is first imported, hence here, before any other import.
 """
 from __future__ import annotations
+
+import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+del _var
 
 import argparse
 import importlib

@@ -20,7 +20,7 @@ from ..fe.assemble import DOFS_PER_NODE
 from ..model.components import Model
 from . import rosenbrock as rb
 from .profile import ConstantSpeed, SpeedProfile, TableProfile
-from .stream import SampleSink
+from .stream import NetCDFStream, SampleSink
 from .system import (BT_FRB_FULL, BT_FRB_SEMI, BT_LINEAR, BT_PLAIN, HousingExcitation,
                      RotorSystem, build_system, eccentricity_event, max_eccentricity_ratio,
                      rotor_jac, rotor_rhs)
@@ -227,7 +227,8 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
            progress: Callable[[dict], None] | None = None, out_path=None,
            max_steps: int = 50_000_000, chunk_s: float = 2e-3, film_options=None,
            store_state: bool = False, h_max_s: float | None = None,
-           spool_dir=None, chunk_wall_s: float | None = 0.2) -> RunUpResult:
+           spool_dir=None, chunk_wall_s: float | None = 0.2,
+           keep_in_memory: bool = True) -> RunUpResult:
     """Integrate the nonlinear rotor-bearing equations along a speed profile.
 
     Parameters
@@ -256,7 +257,16 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
     progress : callable(dict), optional
         Called after each chunk with t_s, duration_s, speed_hz, fraction, wall_s, eta_s.
     out_path : path, optional
-        Write the dataset (NetCDF) there, also after an interruption or failure.
+        Stream the samples into this NetCDF file while integrating (netCDF-3, record dimension
+        `time`; see `stream.NetCDFStream`): after every chunk the file is valid and holds all
+        samples so far; at the end its attributes carry the final status (also 'interrupted'
+        or 'failed').
+    keep_in_memory : bool
+        Also keep the samples in memory (default). False (needs `out_path`): memory stays flat
+        however long the run; `.dataset` then reads the file lazily.
+    chunk_wall_s : float or None
+        Chunks of simulated time grow from `chunk_s` while one takes less than half of this
+        wall time (fewer Python round trips; the results do not depend on it). None: fixed.
     store_state : bool
         Add the raw state vector ('state', dims time x state) to the dataset.
 
@@ -306,18 +316,37 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
                         h0=min(1e-7, sample_dt), h_max=h_max_s, max_steps=max_steps,
                         chunk_s=min(chunk_s, duration_s), chunk_wall_s=chunk_wall_s,
                         n_second_order=system.n_positions, jac_dt=True)
-    sink = SampleSink(spool_dir)
+    base_attrs = _base_attrs(model, system, prof, sample_rate_hz, rtol, atol, modal_reduction,
+                             duration_s, eccentricity_limit, housing_excitation)
+    writer = None
+    if out_path is not None:
+        template = _dataset(system, _empty_block(system, system.n_state, store_state),
+                            np.zeros(0), np.zeros(0), np.zeros(0),
+                            base_attrs | {"status": "running", "message": "running",
+                                          "wall_time_s": 0.0}
+                            | {f"stats_{k}": 0 for k in rb.STAT_NAMES})
+        writer = NetCDFStream(out_path, netcdf_ready(template, model, _settings(base_attrs)))
+    elif not keep_in_memory:
+        raise AnalysisInputError("keep_in_memory=False needs out_path (the samples go there)")
+    sink = SampleSink(spool_dir, keep=keep_in_memory, writer=writer)
+
+    def emit(tb, yb):
+        om = prof.speed_rad_s(tb, duration_s)
+        block = derived_outputs(system, tb, yb, om, housing_excitation)
+        if store_state:
+            block["state"] = yb
+        block["time_s"] = tb
+        block["speed_hz"] = om / TWO_PI
+        block["rotor_angle_rad"] = prof.angle_rad(tb, duration_s)
+        sink.append(block)
+
     status, message = "failed", ""
     t_wall0 = time.perf_counter()
-    ts_all, phis = [], []
+    t_last = -np.inf
     try:
         for tb, yb in it.blocks():
-            om = prof.speed_rad_s(tb, duration_s)
-            block = derived_outputs(system, tb, yb, om, housing_excitation)
-            if store_state:
-                block["state"] = yb
-            block["_t"] = tb
-            sink.append(block)
+            emit(tb, yb)
+            t_last = tb[-1]
             if progress is not None:
                 wall = time.perf_counter() - t_wall0
                 frac = it.t / duration_s
@@ -334,10 +363,6 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         message = f"{type(exc).__name__}: {exc}"
         log.exception("run-up failed")
     wall = time.perf_counter() - t_wall0
-    sink.close()
-    # the state at the stop time as the last sample when the run stopped early
-    arrays = sink.arrays() if sink.n else _empty_block(system, system.n_state, store_state) | {"_t": np.zeros(0)}
-    t = arrays.pop("_t")
     event_attrs = {}
     if status == "event":
         tev = float(it.event_time)
@@ -351,40 +376,80 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
                    f"eccentricity ratio {worst:.4f}")
         event_attrs = {"event_time_s": tev, "event_speed_hz": sp, "event_bearing": bname,
                        "event_film": fname, "event_eccentricity_ratio": float(worst)}
-        if t.size == 0 or t[-1] < tev:
-            om = prof.speed_rad_s(np.array([tev]), duration_s)
-            last = derived_outputs(system, np.array([tev]), y_ev[None, :], om, housing_excitation)
-            if store_state:
-                last["state"] = y_ev[None, :]
-            for k in arrays:
-                arrays[k] = np.concatenate([arrays[k], last[k]], axis=0)
-            t = np.append(t, tev)
+        if t_last < tev:  # the state at the event as the last sample
+            emit(np.array([tev]), y_ev[None, :].copy())
+    sink.close()
     if status != "completed":
         log.warning("run-up %s: %s", status, message)
     stats = it.stats_dict()
-    attrs = {"analysis": "runup", "sample_rate_hz": float(sample_rate_hz), "rtol": float(rtol),
-             "atol": float(atol), "status": status, "message": message,
-             "wall_time_s": float(wall), "method": "rodas4p",
-             "modal_reduction": ("none" if modal_reduction is None else
-                                 f"{modal_reduction:g} Hz, {system.ng} modes"),
-             "profile": prof.describe(), "duration_s": duration_s,
-             "eccentricity_limit": float(eccentricity_limit) if eccentricity_limit else 0.0,
-             "unbalance": json.dumps(system.unbalance_info),
-             "housing_excitation": (json.dumps(housing_excitation.__dict__)
-                                    if housing_excitation is not None else "none"),
-             "turbodyn_version": __version__,
-             "model_name": model.name,
-             "model_toml": getattr(model, "source_text", "") or "",
-             "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")}
+    attrs = base_attrs | {"status": status, "message": message, "wall_time_s": float(wall)}
     attrs.update({f"stats_{k}": v for k, v in stats.items()})
     attrs.update(event_attrs)
-    omega = prof.speed_rad_s(t, duration_s)
-    phi = prof.angle_rad(t, duration_s)
-    ds = _dataset(system, arrays, t, omega, phi, attrs)
+    path = None
+    if writer is not None:
+        path = writer.close(netcdf_ready(xr.Dataset(attrs=attrs), model,
+                                         _settings(base_attrs)).attrs)
+    if keep_in_memory:
+        if sink.n:
+            arrays = sink.arrays()
+        else:
+            arrays = _empty_block(system, system.n_state, store_state)
+            arrays |= {k: np.zeros(0) for k in ("time_s", "speed_hz", "rotor_angle_rad")}
+        t = arrays.pop("time_s")
+        arrays.pop("speed_hz")
+        arrays.pop("rotor_angle_rad")
+        omega = prof.speed_rad_s(t, duration_s)
+        phi = prof.angle_rad(t, duration_s)
+        ds = _dataset(system, arrays, t, omega, phi, attrs)
+    else:  # samples stay on disk; the dataset reads them lazily
+        ds = xr.open_dataset(path, engine="scipy")
     res = RunUpResult(ds, status, message, stats, wall, system, it.y.copy(), float(it.t))
-    if out_path is not None:
-        res.path = save_runup(ds, out_path, model)
+    res.path = path
     return res
+
+
+def _base_attrs(model, system, prof, sample_rate_hz, rtol, atol, modal_reduction, duration_s,
+                eccentricity_limit, housing_excitation) -> dict:
+    return {"analysis": "runup", "sample_rate_hz": float(sample_rate_hz), "rtol": float(rtol),
+            "atol": float(atol), "method": "rodas4p",
+            "modal_reduction": ("none" if modal_reduction is None else
+                                f"{modal_reduction:g} Hz, {system.ng} modes"),
+            "profile": prof.describe(), "duration_s": duration_s,
+            "eccentricity_limit": float(eccentricity_limit) if eccentricity_limit else 0.0,
+            "unbalance": json.dumps(system.unbalance_info),
+            "housing_excitation": (json.dumps(housing_excitation.__dict__)
+                                   if housing_excitation is not None else "none"),
+            "turbodyn_version": __version__,
+            "model_name": model.name,
+            "model_toml": getattr(model, "source_text", "") or "",
+            "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")}
+
+
+def _settings(attrs) -> dict:
+    return {k: attrs[k] for k in ("sample_rate_hz", "rtol", "atol", "profile",
+                                  "modal_reduction", "duration_s") if k in attrs}
+
+
+def netcdf_ready(ds: xr.Dataset, model=None, settings=None) -> xr.Dataset:
+    """`ds` as `results_io.save_dataset` writes it (netCDF-3 types, provenance attributes)."""
+    import hashlib
+
+    from ..results_io import _attr, model_toml_text
+    out = ds.copy()
+    for name in list(out.coords):
+        c = out.coords[name]
+        attrs = {k: _attr(v) for k, v in c.attrs.items()}
+        vals = c.values.astype(np.int32) if c.dtype.kind == "i" else c.values
+        out.coords[name] = (c.dims, vals, attrs)
+    attrs = {k: _attr(v) for k, v in ds.attrs.items()}
+    if model is not None:
+        text = model_toml_text(model)
+        attrs["model_name"] = model.name
+        attrs["model_toml"] = text
+        attrs["model_sha256"] = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    attrs["analysis_settings"] = json.dumps(settings or {}, default=str, sort_keys=True)
+    out.attrs = attrs
+    return out
 
 
 def save_runup(ds: xr.Dataset, path, model=None) -> Path:

@@ -247,6 +247,8 @@ def _acc_cols(J, row, coef, pf, pi, b, ng, col_q, col_v, cx, cy, cvx, cvy):
     for j in range(ng):
         tx = pf[o + j]
         ty = pf[o + ng + j]
+        if tx == 0.0 and ty == 0.0:
+            continue
         J[row, col_q + j] += coef * (cx * tx + cy * ty)
         J[row, col_v + j] += coef * (cvx * tx + cvy * ty)
 
@@ -397,23 +399,25 @@ def rotor_jac(t, y, pf, pi, seg, J):
                 if si >= 0:
                     dto = -(wo[2, 1] * uvx + wo[2, 2] * uvy + wo[2, 3] * uax + wo[2, 4] * uay)
                     J[n, s0 + si] = (wi[3, 5] * omd + dto) / pf[ob + 9]
-        # rotor rows: d(journal force)/d(rotor coordinates)
-        for i in range(ng):
-            mx = pf[omt + 2 * i]
-            my = pf[omt + 2 * i + 1]
-            for j in range(ng):
-                tx = pf[otb + j]
-                ty = pf[otb + ng + j]
-                dq = 0.0
-                dv = 0.0
-                for r in range(2):
-                    m = mx if r == 0 else my
-                    dq += m * (dfj[r, 0] * tx + dfj[r, 1] * ty)
-                    dv += m * (dfj[r, 2] * tx + dfj[r, 3] * ty)
-                J[v0 + i, j] += dq
-                J[v0 + i, v0 + j] += dv
-            if want_dt:
-                J[n, v0 + i] += mx * dfx_t + my * dfy_t
+        # rotor rows: d(journal force)/d(rotor coordinates) = MTB dfj TB, a rank-2 update;
+        # with all FE DOFs (T = I) a TB row has 2 non-zeros, so zero columns are skipped
+        for j in range(ng):
+            tx = pf[otb + j]
+            ty = pf[otb + ng + j]
+            if tx == 0.0 and ty == 0.0:
+                continue
+            aq0 = dfj[0, 0] * tx + dfj[0, 1] * ty
+            aq1 = dfj[1, 0] * tx + dfj[1, 1] * ty
+            av0 = dfj[0, 2] * tx + dfj[0, 3] * ty
+            av1 = dfj[1, 2] * tx + dfj[1, 3] * ty
+            for i in range(ng):
+                mx = pf[omt + 2 * i]
+                my = pf[omt + 2 * i + 1]
+                J[v0 + i, j] += mx * aq0 + my * aq1
+                J[v0 + i, v0 + j] += mx * av0 + my * av1
+        if want_dt:
+            for i in range(ng):
+                J[n, v0 + i] += pf[omt + 2 * i] * dfx_t + pf[omt + 2 * i + 1] * dfy_t
 
 
 @njit(cache=True)
