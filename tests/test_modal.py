@@ -161,3 +161,22 @@ def test_floating_ring_model_has_ring_shapes():
                            np.abs(ds["ring_shape"].values).reshape(6, -1)], axis=1)
     np.testing.assert_allclose(both.max(axis=1), 1.0)
     assert set(ds["whirl"].values) <= {"forward", "backward", "mixed"}
+
+
+def test_batched_per_speed_solves_equal_the_single_call(monkeypatch, caplog):
+    """The per-speed problems split over threads give what one batched call gives."""
+    from turbodyn.analysis.modal import batched, worker_threads
+    rng = np.random.default_rng(1)
+    A = rng.standard_normal((100, 12, 12))
+    b = rng.standard_normal((100, 12, 1))
+    lam1, _ = np.linalg.eig(A)
+    lam2, vec2 = batched(np.linalg.eig, A, threads=3)
+    assert lam2.shape == (100, 12) and vec2.shape == (100, 12, 12)
+    np.testing.assert_allclose(lam2, lam1, rtol=1e-12)
+    assert np.max(np.abs(A @ vec2 - vec2 * lam2[:, None, :])) < 1e-10
+    np.testing.assert_allclose(batched(np.linalg.solve, A, b, threads=2), np.linalg.solve(A, b),
+                               rtol=1e-12)
+    monkeypatch.setenv("TURBODYN_NUM_THREADS", "3")
+    assert worker_threads() == 3
+    monkeypatch.setenv("TURBODYN_NUM_THREADS", "many")
+    assert worker_threads() == 1 and "TURBODYN_NUM_THREADS='many'" in caplog.text

@@ -96,6 +96,15 @@ _POOL: ThreadPoolExecutor | None = None
 _POOL_LOCK = threading.Lock()
 
 
+def _forget_pool() -> None:  # a forked child has none of the parent's threads
+    global _POOL, _POOL_LOCK
+    _POOL, _POOL_LOCK = None, threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_forget_pool)
+
+
 def worker_threads() -> int:
     """Threads for the batched per-speed solves (see the module docstring)."""
     env = os.environ.get("TURBODYN_NUM_THREADS", "").strip()
