@@ -19,9 +19,11 @@ imports turbodyn, loads the model, times the first call of each analysis in the 
 condensation not yet cached), then one warm call of each (wall time and process CPU time, all
 threads). Reported: medians (and minima) over the rounds. Configurations: BLAS on one thread
 (OPENBLAS_NUM_THREADS = OMP_NUM_THREADS = MKL_NUM_THREADS = 1, what the `turbodyn` command
-sets) and the BLAS default (as numpy starts when nothing is set). turbodyn's own split of the
-per-speed eigen solves over threads (TURBODYN_NUM_THREADS, default: the available CPUs) is left
-at its default in both. A warm-up process first fills the numba cache of each source tree.
+sets) and the BLAS default (as numpy starts when nothing is set), both with turbodyn's own
+split of the per-speed eigen solves and solves over threads at its default
+(TURBODYN_NUM_THREADS unset: the available CPUs); and BLAS on one thread without that split
+(TURBODYN_NUM_THREADS=1; a source tree without the split ignores the variable). A warm-up
+process first fills the numba cache of each source tree.
 `--before DIR` times a second source tree (e.g. `git archive <commit> src | tar -x -C /tmp/before`
 then `--before /tmp/before/src`) in the same rounds, and the results of both trees are compared
 (instability onset, critical speeds, response maximum).
@@ -41,10 +43,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 SRC = os.path.join(ROOT, "src")
 
+ONE = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 CONFIGS = {
-    "BLAS 1 thread": {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1",
-                      "MKL_NUM_THREADS": "1"},
+    "BLAS 1 thread": ONE,
     "BLAS default": {},
+    "BLAS 1 thread, no split": ONE | {"TURBODYN_NUM_THREADS": "1"},
 }
 BLAS_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 

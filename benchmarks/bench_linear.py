@@ -44,8 +44,8 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-import peer_models  # noqa: E402
-from ross_peer import quiet_import_ross, versions  # noqa: E402
+import peer_models
+from ross_peer import quiet_import_ross, versions
 
 RPM = np.pi / 30.0
 CAMPBELL_SPEEDS = np.linspace(0.0, 200_000.0, 401) * RPM
@@ -60,29 +60,54 @@ def _timed(fn) -> tuple[float, float]:
     return time.perf_counter() - t0, time.process_time() - c0
 
 
-def timeit_pair(fn_td, fn_ross, repeats_ross: int, td_per_ross: int = 3) -> dict:
-    """Interleaved timings of turbodyn and ROSS, after one warm-up call of each.
+def _one_thread(fn):
+    """fn run with TURBODYN_NUM_THREADS=1 (read by turbodyn at each call)."""
+    def run():
+        old = os.environ.get("TURBODYN_NUM_THREADS")
+        os.environ["TURBODYN_NUM_THREADS"] = "1"
+        try:
+            return fn()
+        finally:
+            if old is None:
+                del os.environ["TURBODYN_NUM_THREADS"]
+            else:
+                os.environ["TURBODYN_NUM_THREADS"] = old
+    return run
 
-    Each round runs ROSS once and turbodyn `td_per_ross` times, so that both see the same
-    background load (the machine may be shared). Wall time (perf_counter) and process CPU time
-    (all threads of this process; less sensitive to other processes' load) are both kept.
-    Returns medians, all samples and the speedups (ratio of medians).
+
+def timeit_pair(fn_td, fn_ross, repeats_ross: int, td_per_ross: int = 3) -> dict:
+    """Interleaved timings of turbodyn (default threads and 1 thread) and ROSS.
+
+    After one warm-up call of each, each round runs ROSS once and each turbodyn variant
+    `td_per_ross` times, so that all see the same background load (the machine may be shared).
+    Wall time (perf_counter) and process CPU time (all threads of this process) are both kept.
+    Returns medians, all samples and the speedups (ratios of medians).
     """
-    fn_td()
-    fn_ross()
-    tw, tc, rw, rc = [], [], [], []
+    variants = {"turbodyn": fn_td, "turbodyn_1thread": _one_thread(fn_td)}
+    for f in (*variants.values(), fn_ross):
+        f()
+    wall = {k: [] for k in (*variants, "ross")}
+    cpu = {k: [] for k in wall}
     for _ in range(repeats_ross):
         w, c = _timed(fn_ross)
-        rw.append(w)
-        rc.append(c)
+        wall["ross"].append(w)
+        cpu["ross"].append(c)
         for _ in range(td_per_ross):
-            w, c = _timed(fn_td)
-            tw.append(w)
-            tc.append(c)
+            for k, f in variants.items():
+                w, c = _timed(f)
+                wall[k].append(w)
+                cpu[k].append(c)
     med = statistics.median
-    return {"turbodyn_s": med(tw), "ross_s": med(rw), "turbodyn_cpu_s": med(tc),
-            "ross_cpu_s": med(rc), "speedup": med(rw) / med(tw), "speedup_cpu": med(rc) / med(tc),
-            "turbodyn_all_s": tw, "ross_all_s": rw, "turbodyn_cpu_all_s": tc, "ross_cpu_all_s": rc}
+    out = {}
+    for k, ws in wall.items():
+        out[f"{k}_s"], out[f"{k}_cpu_s"] = med(ws), med(cpu[k])
+        out[f"{k}_all_s"], out[f"{k}_cpu_all_s"] = ws, cpu[k]
+    for k in variants:
+        sfx = k[len("turbodyn"):]
+        out[f"speedup{sfx}"] = out["ross_s"] / out[f"{k}_s"]
+        out[f"speedup{sfx}_cpu"] = out["ross_cpu_s"] / out[f"{k}_cpu_s"]
+    out["blas_threads_env"] = os.environ.get("OPENBLAS_NUM_THREADS", "default")
+    return out
 
 
 # --------------------------------------------------------------------------- in-process
@@ -99,7 +124,7 @@ def bench_campbell(repeats_ross: int) -> dict:
     f_td = np.sort(ds["eigenvalue_imag_rad_s"].values[0])
     f_rs = np.sort(np.asarray(cr.wd)[0])
     return t | {"n_speeds": CAMPBELL_SPEEDS.size,
-            "lowest_wd_0rpm_turbodyn": f_td.tolist(), "lowest_wd_0rpm_ross": f_rs.tolist()}
+                    "lowest_wd_0rpm_turbodyn": f_td.tolist(), "lowest_wd_0rpm_ross": f_rs.tolist()}
 
 
 def bench_unbalance(repeats_ross: int) -> dict:
@@ -225,20 +250,23 @@ def machine() -> dict:
 
 def markdown(res: dict) -> str:
     L = ["| benchmark | ROSS [s] | turbodyn [s] | speedup | goal |", "|---|---|---|---|---|"]
-    c = res.get("campbell")
-    if c:
-        L.append(f"| Campbell, {c['n_speeds']} speeds 0..200k rpm, {N_MODES} modes: wall | "
-                 f"{c['ross_s']:.2f} | {c['turbodyn_s']:.3f} | {c['speedup']:.0f}x | >= 50x |")
-        L.append(f"| Campbell: process CPU time | {c['ross_cpu_s']:.2f} | {c['turbodyn_cpu_s']:.3f} "
-                 f"| {c['speedup_cpu']:.0f}x | |")
-    u = res.get("unbalance")
-    if u and "error" not in u:
-        L.append(f"| unbalance response, {u['n_speeds']} speeds 0..200k rpm: wall | "
-                 f"{u['ross_s']:.2f} | {u['turbodyn_s']:.3f} | {u['speedup']:.0f}x | >= 50x |")
-        L.append(f"| unbalance: process CPU time | {u['ross_cpu_s']:.2f} | {u['turbodyn_cpu_s']:.3f} "
-                 f"| {u['speedup_cpu']:.0f}x | |")
-    elif u:
-        L.append(f"| unbalance response | - | - | - | {u['error']} |")
+    titles = {
+        "campbell": f"Campbell, {CAMPBELL_SPEEDS.size} speeds 0..200k rpm, {N_MODES} modes",
+        "unbalance": f"unbalance response, {UNBALANCE_SPEEDS.size} speeds 0..200k rpm",
+    }
+    for key, what in titles.items():
+        c = res.get(key)
+        if not c:
+            continue
+        if "error" in c:
+            L.append(f"| {what} | - | - | - | {c['error']} |")
+            continue
+        L.append(f"| {what}: wall | {c['ross_s']:.2f} | {c['turbodyn_s']:.3f} | "
+                 f"{c['speedup']:.0f}x | >= 50x |")
+        L.append(f"| {key}: wall, turbodyn on 1 thread | {c['ross_s']:.2f} | "
+                 f"{c['turbodyn_1thread_s']:.3f} | {c['speedup_1thread']:.0f}x | |")
+        L.append(f"| {key}: process CPU time | {c['ross_cpu_s']:.2f} | "
+                 f"{c['turbodyn_cpu_s']:.3f} | {c['speedup_cpu']:.0f}x | |")
     s = res.get("startup", {})
 
     def t3(d):
@@ -246,7 +274,8 @@ def markdown(res: dict) -> str:
 
     if s:
         it, ir = s["import turbodyn"], s["import ross"]
-        L.append(f"| `import` in a fresh process (inside / process wall / process CPU) | {t3(ir)} | "
+        L.append("| `import` in a fresh process (inside / process wall / process CPU) | "
+                 f"{t3(ir)} | "
                  f"{t3(it)} | {ir['wall_s'] / it['wall_s']:.0f}x | < 0.5 s |")
         ia = s["import turbodyn + analyses + io"]
         L.append(f"| `import` turbodyn + io + modal + campbell + unbalance (same) | - | {t3(ia)} "

@@ -11,6 +11,7 @@ the static equilibrium. Reports
 * peak resident memory of a 10 s simulated run-up (separate process, ru_maxrss).
 
     .venv/bin/python benchmarks/bench_runup.py [--repeats 3] [--rtol 1e-5] [--json out.json]
+        [--method rodas4p|ros34pw2] [--jac-reuse AGE,LO,HI]
 """
 from __future__ import annotations
 
@@ -110,6 +111,9 @@ def main(argv=None):
     ap.add_argument("--skip-memory", action="store_true")
     ap.add_argument("--skip-baseline", action="store_true")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--method", default="rodas4p", choices=["rodas4p", "ros34pw2"])
+    ap.add_argument("--jac-reuse", default="1,2,1",
+                    help="ros34pw2: max Jacobian age, keep-step band lo,hi (1,2,1: no reuse)")
     a = ap.parse_args(argv)
 
     from turbodyn.model.io import load_model
@@ -119,9 +123,12 @@ def main(argv=None):
     kw = dict(duration_s=0.5, unbalance_offset_m=5e-6, sample_rate_hz=a.sample_rate_hz,
               eccentricity_limit=None)  # the seed passes 0.95 (outer film, ~2600 Hz)
     run_up(model, prof, **(kw | {"duration_s": 1e-3}))  # warm (load compiled code)
+    reuse = tuple(float(x) for x in a.jac_reuse.split(","))
+    mkw = {"method": a.method, "jac_reuse": reuse}
+    run_up(model, prof, **(kw | {"duration_s": 1e-3}), **mkw)
     walls, res = [], None
     for _ in range(a.repeats):
-        res = run_up(model, prof, rtol=a.rtol, atol=a.atol, **kw)
+        res = run_up(model, prof, rtol=a.rtol, atol=a.atol, **kw, **mkw)
         walls.append(res.wall_time_s)
         print(f"run: {res.wall_time_s:.2f} s wall, {res.status}, {res.stats}, "
               f"{res.wall_time_s / res.stats['n_accepted'] * 1e6:.1f} us/step", flush=True)
@@ -141,7 +148,7 @@ def main(argv=None):
         baseline = _baseline(model, res, a)
     walls_sorted = sorted(walls)
     out = {"case": "seed, 1000->3000 Hz in 0.5 s, e = 5 um both disks in phase, 6.4 mPa s",
-           "rtol": a.rtol, "atol_m": a.atol, "sample_rate_hz": a.sample_rate_hz,
+           "method": a.method, "jac_reuse": reuse, "rtol": a.rtol, "atol_m": a.atol, "sample_rate_hz": a.sample_rate_hz,
            "wall_s": walls, "wall_per_simulated_s_median": statistics.median(walls) / 0.5,
            "us_per_step_median": statistics.median(walls) / res.stats["n_accepted"] * 1e6,
            "us_per_step_best": walls_sorted[0] / res.stats["n_accepted"] * 1e6,

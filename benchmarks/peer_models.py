@@ -16,7 +16,8 @@ ross_example    `ross.rotor_example()`: 6 elements of 0.25 m, solid 50 mm, ROSS 
                 (rho 7810, E 211 GPa, G 81.2 GPa); disks 70 mm wide, bore 50 mm, outer 280 mm at
                 ROSS nodes 2 and 4; bearings kxx = 1 MN/m, kyy = 0.8 MN/m (anisotropic), no damping.
 ross_example_cc `rotor_example()` geometry with anisotropic, cross-coupled bearings:
-                K = [[1e6, 2e5], [-2.5e5, 0.8e6]] N/m, C = [[300, 20], [20, 150]] N s/m at both ends,
+                K = [[1e6, 2e5], [-2.5e5, 0.8e6]] N/m, C = [[300, 20], [20, 150]] N s/m at both
+                ends,
                 plus a 2 kg point mass at turbodyn node 4 (a massless-inertia DiskElement in ROSS);
                 exercises the kxy / kyx / cxy signs and point masses.
 """
@@ -37,7 +38,7 @@ from turbodyn.model.components import (
 
 # --------------------------------------------------------------------------------------------
 # data
-SEED_STEEL = dict(rho=7860.0, E=200e9, G=200e9 / 2.6)
+SEED_STEEL = {"rho": 7860.0, "E": 200e9, "G": 200e9 / 2.6}
 SEED_LENGTHS_M = (0.033, 0.039, 0.033)
 SEED_D_M = 0.011
 SEED_DISKS = (  # (name, turbodyn node, m, Ip, It)
@@ -49,7 +50,7 @@ SEED_K_N_M = 1e6
 SEED_C_N_S_M = 100.0
 SEED_UNBALANCE_OFFSET_M = 5e-6  # same offset on both disks, phase 0 (dissertation eq. 2.2)
 
-ROSS_STEEL = dict(rho=7810.0, E=211e9, G=81.2e9)  # ross.materials.steel
+ROSS_STEEL = {"rho": 7810.0, "E": 211e9, "G": 81.2e9}  # ross.materials.steel
 EX_N_EL, EX_L_M, EX_D_M = 6, 0.25, 0.05
 EX_DISK_NODES = (3, 5)  # turbodyn nodes (ROSS nodes 2 and 4)
 EX_DISK_WIDTH_M, EX_DISK_ID_M, EX_DISK_OD_M = 0.07, 0.05, 0.28
@@ -61,7 +62,8 @@ CC_C = np.array([[300.0, 20.0], [20.0, 150.0]])
 CC_POINT_MASS = (4, 2.0)  # (turbodyn node, kg)
 
 
-def disk_from_geometry(rho: float, width: float, i_d: float, o_d: float) -> tuple[float, float, float]:
+def disk_from_geometry(rho: float, width: float, i_d: float, o_d: float
+                       ) -> tuple[float, float, float]:
     """(m, Ip, Id) of a uniform annular disk, as ROSS `DiskElement.from_geometry`.
 
     m = rho pi w (Do^2 - Di^2) / 4, Ip = m (Do^2 + Di^2) / 8, Id = Ip / 2 + m w^2 / 12.

@@ -34,10 +34,10 @@ import numpy as np
 import scipy.linalg as sla
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import peer_models  # noqa: E402
+import peer_models
 
-from turbodyn.analysis.linear_system import linear_system  # noqa: E402
-from turbodyn.fe.assemble import assemble_rotor, element_sections  # noqa: E402
+from turbodyn.analysis.linear_system import linear_system
+from turbodyn.fe.assemble import assemble_rotor, element_sections
 
 RPM = np.pi / 30.0
 SPEEDS_RPM = {
@@ -261,14 +261,14 @@ def unbalance_diffs(case: str, speeds_rpm=None) -> dict:
 
 
 def versions() -> dict[str, str]:
-    from importlib.metadata import version
+    from importlib.metadata import PackageNotFoundError, version
 
     out = {"python": sys.version.split()[0]}
     for p in ("ross-rotordynamics", "turbodyn", "numpy", "scipy", "numba", "xarray", "plotly",
               "pandas"):
         try:
             out[p] = version(p)
-        except Exception:  # pragma: no cover
+        except PackageNotFoundError:  # pragma: no cover
             out[p] = "absent"
     return out
 

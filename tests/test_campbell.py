@@ -112,7 +112,6 @@ def test_branches_are_born_and_die_where_the_damping_crosses_critical():
 def test_seed_campbell_holds_every_low_mode_at_every_speed():
     """Modes that start oscillating mid-sweep (overdamped pairs of the ring films turning into
     oscillating modes) are branches of their own."""
-    pytest.importorskip("turbodyn.bearings.linearize")
     from turbodyn.analysis.modal import modes
     model = load_model("seed")
     speeds = np.linspace(1000, 200000, 60) * np.pi / 30

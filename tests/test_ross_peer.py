@@ -24,8 +24,8 @@ rs = pytest.importorskip("ross")
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
 
-import peer_models  # noqa: E402
-import ross_peer  # noqa: E402
+import peer_models
+import ross_peer
 
 RTOL = ross_peer.TOLERANCE  # 1e-6
 RPM = np.pi / 30.0
@@ -86,7 +86,8 @@ def test_rebuilt_rotor_example_is_ross_rotor_example(built):
     for m in ("M", "K", "C"):
         fa, fb = getattr(a, m), getattr(b, m)
         args = () if m == "M" else (100.0,)
-        np.testing.assert_allclose(fb(*args), fa(*args), rtol=0, atol=1e-12 * np.abs(fa(*args)).max())
+        ref = fa(*args)
+        np.testing.assert_allclose(fb(*args), ref, rtol=0, atol=1e-12 * np.abs(ref).max())
     np.testing.assert_allclose(b.G(), a.G(), rtol=0, atol=1e-12 * np.abs(a.G()).max())
 
 

@@ -166,3 +166,63 @@ def test_max_steps_is_a_failure_not_a_crash():
                      sample_dt=1.0, max_steps=50, autonomous=True)
     assert it.status == "failed" and "maximum number of steps" in it.message
     assert t.size > 0 and t[-1] <= it.t
+
+
+# --- ROS34PW2 (W-method, Jacobian/LU reuse) ----------------------------------------------------
+@njit(JAC_SIG, cache=True)
+def harm_wrong_jac(t, y, pf, pi, seg, J):
+    """A deliberately wrong Jacobian (a W-method keeps its order with any matrix)."""
+    J[0, 0] = -0.3
+    J[0, 1] = 1.0
+    J[1, 0] = -3.0
+    J[1, 1] = 0.5
+
+
+@pytest.mark.parametrize("jac", [harm_jac, harm_wrong_jac], ids=["exact", "wrong"])
+def test_ros34pw2_order_3_with_any_jacobian(jac):
+    ref = solve_ivp(lambda t, y: [y[1], -y[0] - 0.1 * y[0] ** 3], (0, 5.0), [1.0, 0.0],
+                    method="DOP853", rtol=1e-13, atol=1e-13).y[:, -1]
+    hs = np.array([0.1, 0.05, 0.025])
+    errs = []
+    for h in hs:
+        t, y, it = solve(harm, jac, [1.0, 0.0], 0.0, 5.0, pf=PF, pi=PI, rtol=1e6, atol=1e6,
+                         sample_dt=5.0, h0=h, h_max=h, autonomous=True, method="ros34pw2",
+                         jac_reuse=(1, 2.0, 1.0))
+        assert abs(it.stats_dict()["n_accepted"] - round(5.0 / h)) <= 1
+        errs.append(np.abs(y[-1] - ref).max())
+    slope = np.polyfit(np.log(hs), np.log(errs), 1)[0]
+    assert 2.6 < slope < 3.6, (errs, slope)
+
+
+@pytest.mark.parametrize("reuse", [(1, 2.0, 1.0), (10, 1.0, 1.3)], ids=["fresh", "reuse"])
+def test_ros34pw2_van_der_pol_and_prothero_robinson(reuse):
+    T = 2000.0
+    ref = solve_ivp(lambda t, y: [y[1], 1000 * (1 - y[0] ** 2) * y[1] - y[0]], (0, T), [2.0, 0.0],
+                    method="Radau", rtol=1e-11, atol=1e-11,
+                    jac=lambda t, y: [[0, 1], [-2000 * y[0] * y[1] - 1, 1000 * (1 - y[0] ** 2)]])
+    t, y, it = solve(vdp, vdp_jac, [2.0, 0.0], 0.0, T, pf=PF, pi=PI, rtol=1e-7, atol=1e-7,
+                     sample_dt=50.0, autonomous=True, method="ros34pw2", jac_reuse=reuse)
+    assert it.status == "completed"
+    assert abs(y[-1, 0] - ref.y[0, -1]) < 1e-4
+    st = it.stats_dict()
+    if reuse[0] > 1:
+        assert st["n_jacobian"] < st["n_accepted"] and st["n_lu"] < st["n_accepted"], st
+    t, y, it = solve(pr, pr_jac, [1.0], 0.0, 10.0, pf=np.array([1e6]), pi=PI, rtol=1e-8,
+                     atol=1e-10, sample_dt=0.5, method="ros34pw2", jac_reuse=reuse)
+    assert it.status == "completed" and abs(it.y[0] - math.cos(10.0)) < 1e-8
+    assert np.abs(y[:, 0] - np.cos(t)).max() < 1e-6  # Hermite dense output
+
+
+def test_ros34pw2_knots_nan_event():
+    t, y, it = solve(ramp, zero_jac, [0.0], 0.0, 1.0, pf=PF, pi=PI, rtol=1e-8, atol=1e-8,
+                     sample_dt=0.1, tstops=[0.3], method="ros34pw2")
+    assert np.allclose(y[:, 0], np.where(t <= 0.3, t, 0.3 - 2.0 * (t - 0.3)), atol=1e-12)
+    t, y, it = solve(nan_far, minus_one, [1.0], 0.0, 2.0, pf=PF, pi=PI, rtol=1e-8, atol=1e-10,
+                     sample_dt=0.5, h0=1.0, method="ros34pw2")
+    assert it.status == "completed" and it.stats_dict()["n_rejected"] >= 1
+    assert np.allclose(y[:, 0], np.exp(-t), rtol=1e-6)
+    t, y, it = solve(minus_one_rhs, minus_one, [1.0], 0.0, 5.0, pf=PF, pi=PI, rtol=1e-9,
+                     atol=1e-12, sample_dt=0.01, event=below_half, method="ros34pw2")
+    assert it.status == "event"
+    assert it.event_time == pytest.approx(math.log(2.0), abs=1e-8)
+    assert it.y[0] == pytest.approx(0.5, abs=1e-8)

@@ -76,3 +76,63 @@ def test_analytic_time_derivative_matches_finite_differences(housing):
     assert np.abs(J[n] - fd).max() < 1e-6 * scale
     for sl in (s.sl_v, slice(s.n_positions + s.ng, n)):
         assert np.abs(J[n, sl] - fd[sl]).max() <= 1e-5 * np.abs(fd[sl]).max() + 1e-300
+
+
+def _growing_oscillation_fit(t, x):
+    """Least-squares x = c + a exp(s t) cos(w t + p); initial w from the FFT peak, s = 0.
+    Returns (s [1/s], w [rad/s], rms residual / std(x))."""
+    from scipy.optimize import least_squares
+    tt = t - t[0]
+    xd = x - x.mean()
+    sc = np.std(xd)
+    f = np.fft.rfftfreq(t.size, t[1] - t[0])
+    w0 = 2 * math.pi * f[np.argmax(np.abs(np.fft.rfft(xd * np.hanning(t.size))))]
+
+    def r(p):
+        c, s, w, a, ph = p
+        return (c + a * np.exp(s * tt) * np.cos(w * tt + ph) - x) / sc
+
+    best = None
+    for ph in np.linspace(0.0, 2 * math.pi, 8, endpoint=False):
+        sol = least_squares(r, [x.mean(), 0.0, w0, sc * math.sqrt(2), ph],
+                            x_scale=[sc, 1.0, w0, sc, 1.0])
+        if best is None or sol.cost < best.cost:
+            best = sol
+    return best.x[1], best.x[2], math.sqrt(2 * best.cost / t.size)
+
+
+def test_whirl_onset_matches_linear_unstable_mode():
+    """(d)(ii) Plain-bearing rotor at 1.1 x its linear stability threshold, no unbalance:
+    from the static equilibrium plus 0.2 um at both journals the oscillation grows with the
+    unstable eigenvalue of the linearised system (analysis.modal.modes): frequency
+    Im(lambda)/2pi within 0.2 %, growth rate Re(lambda) within 2 % (measured: 2e-4 and
+    < 0.7 %) (fitted from 0.05 s, when the
+    stable modes, Re <= -148 1/s, have died out, to 0.3 s: amplitude still < 1 um, C = 34 um)."""
+    from turbodyn.analysis.campbell import campbell
+    from turbodyn.analysis.modal import modes
+    m = load_model("plain_bearing_rotor")
+    onset = campbell(m, np.linspace(2 * math.pi * 5, 2 * math.pi * 200, 40),
+                     n_modes=4).attrs["instability_onset_rad_s"]
+    assert 2 * math.pi * 30 < onset < 2 * math.pi * 50  # 40.1 Hz
+    w = 1.1 * onset
+    md = modes(m, w)
+    k = int(np.argmax(md.eigenvalue_real_1_s.values))
+    lam = complex(md.eigenvalue_real_1_s.values[k], md.eigenvalue_imag_rad_s.values[k])
+    assert lam.real > 0 and np.sort(md.eigenvalue_real_1_s.values)[-2] < -100.0
+    s = build_system(m, unbalance_offset_m=0.0)
+    y0 = equilibrium_state(s, w)
+    for node in (2, 3):  # journal x DOFs
+        y0[4 * (node - 1)] += 0.2e-6
+    res = run_up(m, ConstantSpeed(w / (2 * math.pi)), duration_s=0.3, rtol=1e-7, atol=1e-12,
+                 unbalance_offset_m=0.0, initial_state=y0, sample_rate_hz=2000.0,
+                 eccentricity_limit=None)
+    assert res.status == "completed"
+    ds = res.dataset
+    win = ds.time_s.values >= 0.05
+    for b in ("B1", "B2"):
+        for var in ("journal_rel_x_m", "journal_rel_y_m"):
+            x = ds[var].sel(bearing=b).values[win]
+            growth, omega, resid = _growing_oscillation_fit(ds.time_s.values[win], x)
+            assert resid < 0.02, (b, var, resid)
+            assert omega == pytest.approx(lam.imag, rel=2e-3), (b, var, omega, lam.imag)
+            assert growth == pytest.approx(lam.real, rel=2e-2), (b, var, growth, lam.real)

@@ -91,16 +91,18 @@ class _Solver:
     def __init__(self, model: Model, rotor: RotorMatrices):
         self.model, self.rotor = model, rotor
         self.calls = 0
+        self._minus_minv = None  # -M^-1: M does not depend on the speed
 
     def state_matrix(self, speed: float) -> np.ndarray:
         self.calls += 1
         s = linear_systems(self.model, [speed], rotor=self.rotor)
         n = s.M.shape[0]
-        minv = np.linalg.inv(s.M)
+        if self._minus_minv is None:
+            self._minus_minv = -np.linalg.inv(s.M)
         A = np.zeros((2 * n, 2 * n))
         A[:n, n:] = np.eye(n)
-        A[n:, :n] = -(minv @ s.K[0])
-        A[n:, n:] = -(minv @ s.C[0])
+        np.matmul(self._minus_minv, s.K[0], out=A[n:, :n])
+        np.matmul(self._minus_minv, s.C[0], out=A[n:, n:])
         return A
 
     def eigvals(self, speed: float) -> np.ndarray:

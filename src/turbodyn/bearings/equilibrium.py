@@ -433,9 +433,9 @@ def _build(model: Model) -> _Prepared:
         types=tuple(_TYPE_NAME[int(t)] for t in btype),
         nodes=tuple(int(b.node) for b in bearings), bearings=bearings,
         btype=btype, jidx=jidx, ridx=ridx, sidx=sidx, films=films, ring_mass=ring_mass,
-        ring_fix=ring_fix, g=np.asarray(model.gravity.vector_m_s2, dtype=float), master_dofs=master_dofs,
-        slave_dofs=slave_dofs, Kc=np.ascontiguousarray(Kc), fc=np.ascontiguousarray(fc),
-        S=S, qs0=qs0, master_share=master_share, col_len=col_len, n_unknowns=len(col_len),
+        ring_fix=ring_fix, g=np.asarray(model.gravity.vector_m_s2, dtype=float),
+        master_dofs=master_dofs, slave_dofs=slave_dofs, Kc=np.ascontiguousarray(Kc),
+        fc=np.ascontiguousarray(fc), S=S, qs0=qs0, master_share=master_share, col_len=col_len, n_unknowns=len(col_len),
         n_rotor=n_rotor, linear=tuple(linear))
 
 

@@ -228,7 +228,8 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
            max_steps: int = 50_000_000, chunk_s: float = 2e-3, film_options=None,
            store_state: bool = False, h_max_s: float | None = None,
            spool_dir=None, chunk_wall_s: float | None = 0.2,
-           keep_in_memory: bool = True) -> RunUpResult:
+           keep_in_memory: bool = True, method: str = "rodas4p",
+           jac_reuse=(10, 1.0, 1.5)) -> RunUpResult:
     """Integrate the nonlinear rotor-bearing equations along a speed profile.
 
     Parameters
@@ -315,9 +316,10 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
                         tstops=tk[1:-1], rtol=rtol, atol=atol_vec, sample_dt=sample_dt,
                         h0=min(1e-7, sample_dt), h_max=h_max_s, max_steps=max_steps,
                         chunk_s=min(chunk_s, duration_s), chunk_wall_s=chunk_wall_s,
-                        n_second_order=system.n_positions, jac_dt=True)
+                        n_second_order=system.n_positions, jac_dt=True, method=method,
+                        jac_reuse=jac_reuse)
     base_attrs = _base_attrs(model, system, prof, sample_rate_hz, rtol, atol, modal_reduction,
-                             duration_s, eccentricity_limit, housing_excitation)
+                             duration_s, eccentricity_limit, housing_excitation, method)
     writer = None
     if out_path is not None:
         template = _dataset(system, _empty_block(system, system.n_state, store_state),
@@ -409,9 +411,9 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
 
 
 def _base_attrs(model, system, prof, sample_rate_hz, rtol, atol, modal_reduction, duration_s,
-                eccentricity_limit, housing_excitation) -> dict:
+                eccentricity_limit, housing_excitation, method="rodas4p") -> dict:
     return {"analysis": "runup", "sample_rate_hz": float(sample_rate_hz), "rtol": float(rtol),
-            "atol": float(atol), "method": "rodas4p",
+            "atol": float(atol), "method": method,
             "modal_reduction": ("none" if modal_reduction is None else
                                 f"{modal_reduction:g} Hz, {system.ng} modes"),
             "profile": prof.describe(), "duration_s": duration_s,

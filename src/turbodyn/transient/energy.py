@@ -1,0 +1,147 @@
+"""Energy balance of a run-up (validation (c) of issue 4; docs/runup.md, "Energy balance").
+
+For the equations of `turbodyn.transient.system` (all FE DOFs, T = I) the balance over [t0, t1]
+
+    W_drive + W_unbalance = dE_lateral + dE_gravity + dE_ring + dE_ring_spin + dE_spin + D_film
+
+holds exactly, with
+
+* E_lateral = 1/2 q'^T M q' + 1/2 q^T K q (rotor) + 1/2 m_r |R'|^2 (rings);
+* E_gravity = -q^T f_g - m_r g . R (f_g the consistent gravity load);
+* E_ring_spin = 1/2 I_r Omega_r^2, E_spin = 1/2 I_p Omega^2 (rotor spin, I_p = total polar inertia);
+* W_unbalance = int q'^T f_u dt: the unbalance is modelled as a force only (eq. 2.2), so it is an
+  external power input on the lateral motion (no unbalance-mass kinetic energy, no reaction
+  torque on the spin);
+* W_drive = int (I_p Omega Omega' - sum_b T_journal,b Omega) dt: the torque that prescribes the
+  spin supplies the spin energy and makes up for the shear torques of the films on the journal.
+  The gyroscopic term does no work on the lateral motion (q'^T G q' = 0, G skew; reported as
+  `gyroscopic_work_j`, zero to round-off), so no gyroscopic drive power appears;
+* D_film = -int sum_films [F . (v_inner - v_outer) + T_inner omega_inner + T_outer omega_outer] dt:
+  what the films take out of the bodies (pressure force times relative velocity plus the torques
+  times their surface speeds; the pressure couple -e f_t/2 is part of both torques).
+
+The I_p Omega Omega' parts of W_drive and dE_spin cancel identically; the balance is a check of
+the lateral, ring and film power terms and of the integration. The power terms are evaluated from
+the stored raw state with the numpy film twin (`bearings.film.film_forces_reference`), independent
+of the compiled right-hand side, and integrated by Simpson's rule on the samples.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..bearings.film import film_forces_reference
+from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load, rotor_mass_properties
+from .system import BT_FRB_FULL, BT_FRB_SEMI, BT_LINEAR, BT_PLAIN
+
+
+def _integrate(t, p):
+    from scipy.integrate import simpson
+    return float(simpson(p, x=t))
+
+
+def energy_balance(result, film_options=None) -> dict:
+    """Energy terms [J] of a `RunUpResult` run with `store_state=True` (full FE model, no housing
+    excitation, no linear bearings). Returns the terms above, `residual_j` = left - right side,
+    `exchanged_j` = the sum of the magnitudes of all terms, `net_exchanged_j` the same without
+    the parts that cancel identically (rotor spin energy, journal shear work
+    `journal_shear_work_j`)."""
+    from ..bearings.film import FilmOptions
+    opts = film_options or FilmOptions()
+    arc, rmode = int(opts.couette_arc), int(opts.torque_radius)
+    ds = result.dataset
+    s = result.system
+    model = s.model
+    if "state" not in ds:
+        raise ValueError("energy_balance needs a run with store_state=True")
+    if s.T.shape[0] != s.T.shape[1] or not np.allclose(s.T, np.eye(s.T.shape[0])):
+        raise ValueError("energy_balance: only for the full FE model (no modal reduction)")
+    if ds.attrs.get("housing_excitation", "none") != "none":
+        raise ValueError("energy_balance: housing excitation is not supported")
+    Y = ds.state.values
+    t = ds.time_s.values
+    omega = 2 * np.pi * ds.speed_hz.values
+    phi = ds.rotor_angle_rad.values
+    domega = np.gradient(omega, t)  # piecewise constant for piecewise-linear profiles
+    rot = assemble_rotor(model)
+    M, K, G = rot.M, rot.K, rot.G
+    fg = gravity_load(model, M)
+    g = np.asarray(model.gravity.vector_m_s2, float)
+    ng = s.ng
+    q = Y[:, s.sl_q]
+    v = Y[:, s.sl_v]
+    e_lat = 0.5 * np.einsum("ti,ij,tj->t", v, M, v) + 0.5 * np.einsum("ti,ij,tj->t", q, K, q)
+    e_grav = -q @ fg
+    e_ring_spin = np.zeros(t.size)
+    p_unb = np.zeros(t.size)
+    for u in s.unbalance_info:
+        row = DOFS_PER_NODE * (u["node"] - 1)
+        me, ang = u["magnitude_kg_m"], phi + u["phase_rad"]
+        fx = me * (omega ** 2 * np.cos(ang) + domega * np.sin(ang))
+        fy = me * (omega ** 2 * np.sin(ang) - domega * np.cos(ang))
+        p_unb += fx * v[:, row] + fy * v[:, row + 1]
+    p_gyro = omega * np.einsum("ti,ij,tj->t", v, G, v)
+    p_film = np.zeros(t.size)      # power the films deliver to the bodies (<= 0)
+    p_journal = np.zeros(t.size)   # shear torque on the journals times Omega
+    for b, br in enumerate(model.bearings):
+        bt = s.bearing_types[b]
+        row = DOFS_PER_NODE * (br.node - 1)
+        xj, yj, vxj, vyj = q[:, row], q[:, row + 1], v[:, row], v[:, row + 1]
+        if bt == BT_LINEAR:
+            raise ValueError("energy_balance: linear bearings are not supported")
+        if bt == BT_PLAIN:
+            f = br.film
+            fx, fy, ti, to = film_forces_reference(xj, yj, vxj, vyj, omega, 0.0,
+                                                   br.journal_radius_m, f.length_m,
+                                                   f.clearance_m, f.viscosity_pa_s, arc, rmode)
+            p_film += fx * vxj + fy * vyj + ti * omega
+            p_journal += ti * omega
+            continue
+        assert bt in (BT_FRB_FULL, BT_FRB_SEMI)
+        k = s.ring_index(b)
+        cx, cy = s.ring_pos_cols(k)
+        vx, vy = s.ring_vel_cols(k)
+        xr, yr, vxr, vyr = Y[:, cx], Y[:, cy], Y[:, vx], Y[:, vy]
+        wr = (Y[:, s.spin_col(s.spin_bearings.index(b))] if bt == BT_FRB_FULL
+              else np.zeros(t.size))
+        fi = film_forces_reference(xj - xr, yj - yr, vxj - vxr, vyj - vyr, omega, wr,
+                                   br.journal_radius_m, br.inner.length_m, br.inner.clearance_m,
+                                   br.inner.viscosity_pa_s, arc, rmode)
+        fo = film_forces_reference(xr, yr, vxr, vyr, wr, 0.0, br.ring_outer_radius_m,
+                                   br.outer.length_m, br.outer.clearance_m,
+                                   br.outer.viscosity_pa_s, arc, rmode)
+        p_film += (fi[0] * (vxj - vxr) + fi[1] * (vyj - vyr) + fi[2] * omega + fi[3] * wr
+                   + fo[0] * vxr + fo[1] * vyr + fo[2] * wr)
+        p_journal += fi[2] * omega
+        mr = br.ring_mass_kg
+        e_lat = e_lat + 0.5 * mr * (vxr ** 2 + vyr ** 2)
+        e_grav = e_grav - mr * (g[0] * xr + g[1] * yr)
+        if bt == BT_FRB_FULL:
+            e_ring_spin = e_ring_spin + 0.5 * br.ring_polar_inertia_kg_m2 * wr ** 2
+    ip = rotor_mass_properties(model)["polar_inertia_kg_m2"]
+    d_spin = 0.5 * ip * (omega[-1] ** 2 - omega[0] ** 2)
+    w_unb = _integrate(t, p_unb)
+    w_drive = d_spin - _integrate(t, p_journal)
+    d_film = -_integrate(t, p_film)
+    out = {
+        "drive_work_j": w_drive, "unbalance_work_j": w_unb,
+        "lateral_kinetic_strain_j": float(e_lat[-1] - e_lat[0]),
+        "gravity_potential_j": float(e_grav[-1] - e_grav[0]),
+        "ring_spin_j": float(e_ring_spin[-1] - e_ring_spin[0]),
+        "rotor_spin_j": d_spin, "film_dissipation_j": d_film,
+        "gyroscopic_work_j": _integrate(t, p_gyro),
+    }
+    left = w_drive + w_unb
+    right = (out["lateral_kinetic_strain_j"] + out["gravity_potential_j"] + out["ring_spin_j"]
+             + d_spin + d_film)
+    out["residual_j"] = left - right
+    # the I_p Omega Omega' part of the drive and the journal shear torques enter both sides
+    # identically; `net_exchanged_j` leaves them out (the scale of the non-trivial terms)
+    w_shear = -_integrate(t, p_journal)
+    out["journal_shear_work_j"] = w_shear
+    out["exchanged_j"] = (abs(w_drive) + abs(w_unb) + abs(d_film) + abs(d_spin)
+                          + abs(out["ring_spin_j"]) + abs(out["lateral_kinetic_strain_j"])
+                          + abs(out["gravity_potential_j"]))
+    out["net_exchanged_j"] = (abs(w_unb) + abs(d_film - w_shear) + abs(out["ring_spin_j"])
+                              + abs(out["lateral_kinetic_strain_j"])
+                              + abs(out["gravity_potential_j"]))
+    return out
