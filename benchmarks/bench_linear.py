@@ -7,13 +7,14 @@ Rotor: the seed rotor on linear bearings k = 1 MN/m, c = 100 N s/m (benchmarks/s
     .venv-ross/bin/python benchmarks/bench_linear.py --quick    # fewer repeats
     .venv-ross/bin/python benchmarks/bench_linear.py --markdown # table for docs/benchmarks.md
 
-Timed in this process, interleaved (each round: ROSS once, turbodyn 3 times, so both see the
-same background load on a shared machine), after one untimed warm-up run of each; medians of
-wall time and of process CPU time:
+Timed in this process, interleaved (each round: ROSS once, then turbodyn 3 times with its
+default threads and 3 times with TURBODYN_NUM_THREADS=1, so all see the same background load on
+a shared machine), after one untimed warm-up run of each; medians of wall time and of process
+CPU time:
   campbell   401 speeds 0..200,000 rpm, 6 modes: ROSS `Rotor.run_campbell(speeds)` (default
-             frequencies=6) vs turbodyn `campbell(model, speeds, n_modes=6)` (defaults:
-             harmonics (1,), refine=True: critical speeds refined by Brent's method, instability
-             onset search).
+             frequencies=6; its lru_cache'd `run_modal` cleared before each run) vs turbodyn
+             `campbell(model, speeds, n_modes=6)` (defaults: harmonics (1,), refine=True:
+             critical speeds refined by Brent's method, instability onset search).
   unbalance  1000 speeds 0..200,000 rpm, 5 um offset on both disks: ROSS
              `run_unbalance_response([0, 3], [m_c e, m_t e], [0, 0], speeds)` vs turbodyn
              `unbalance_response(model, speeds)`. ROSS caches `_run_freq_response` (lru_cache on
@@ -116,8 +117,19 @@ def bench_campbell(repeats_ross: int) -> dict:
 
     model = peer_models.turbodyn_seed()
     rotor = peer_models.ross_seed()
-    t = timeit_pair(lambda: campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES),
-                    lambda: rotor.run_campbell(CAMPBELL_SPEEDS, frequencies=N_MODES), repeats_ross)
+    hits = []
+
+    def ross_run():
+        # run_modal is lru_cache'd per rotor (maxsize 128): a sweep of 401 speeds in order
+        # never hits it, but clear it anyway and record the hits to show it
+        rotor.run_modal.cache_clear()
+        out = rotor.run_campbell(CAMPBELL_SPEEDS, frequencies=N_MODES)
+        hits.append(rotor.run_modal.cache_info().hits)
+        return out
+
+    t = timeit_pair(lambda: campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES), ross_run,
+                    repeats_ross)
+    t["ross_run_modal_cache_hits"] = hits
     # sanity: both track the same lowest frequencies at 0 rpm
     ds = campbell(model, CAMPBELL_SPEEDS, n_modes=N_MODES)
     cr = rotor.run_campbell(CAMPBELL_SPEEDS[:2], frequencies=N_MODES)

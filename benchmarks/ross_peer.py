@@ -12,7 +12,9 @@ What is compared, for each case of `peer_models.CASES` and each speed:
 2. the damped natural frequencies wd [rad/s] and logarithmic decrements of every lateral mode:
    ROSS `run_modal(speed, sparse=False)` (axial and torsional modes filtered out by their
    eigenvectors) against turbodyn's `analysis.modal.modes` (when present) and against a plain
-   state-space eigen-solution of `linear_system` (always).
+   state-space eigen-solution of `linear_system` (always);
+3. the steady unbalance response: ROSS `run_unbalance_response` against turbodyn
+   `analysis.unbalance.unbalance_response`, complex x and y amplitudes at every node.
 
 ROSS has 6 DOF per node (x, y, z, alpha, beta, theta); the axial (z) and torsional (theta) DOFs
 are uncoupled from the lateral ones in both libraries' linear shaft elements, so a mode is

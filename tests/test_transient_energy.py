@@ -1,7 +1,6 @@
 """(c) Energy balance of a run-up (turbodyn.transient.energy; derivation in docs/runup.md)."""
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from turbodyn.model.io import load_model

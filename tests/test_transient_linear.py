@@ -102,12 +102,12 @@ def _growing_oscillation_fit(t, x):
 
 
 def test_whirl_onset_matches_linear_unstable_mode():
-    """(d)(ii) Plain-bearing rotor at 1.1 x its linear stability threshold, no unbalance:
-    from the static equilibrium plus 0.2 um at both journals the oscillation grows with the
-    unstable eigenvalue of the linearised system (analysis.modal.modes): frequency
-    Im(lambda)/2pi within 0.2 %, growth rate Re(lambda) within 2 % (measured: 2e-4 and
-    < 0.7 %) (fitted from 0.05 s, when the
-    stable modes, Re <= -148 1/s, have died out, to 0.3 s: amplitude still < 1 um, C = 34 um)."""
+    """(d)(ii) Plain-bearing rotor at 1.1 x its linear stability threshold (40.1 Hz), no
+    unbalance: from the static equilibrium plus 0.2 um at both journals the oscillation grows
+    with the unstable eigenvalue of the linearised system (analysis.modal.modes): frequency
+    Im(lambda)/2pi within 0.2 %, growth rate Re(lambda) within 2 % (measured: 2e-4 and < 0.7 %).
+    Fitted from 0.05 s, when the stable modes (Re <= -148 1/s) have died out, to 0.3 s, while
+    the amplitude is still < 1 um (C = 34 um)."""
     from turbodyn.analysis.campbell import campbell
     from turbodyn.analysis.modal import modes
     m = load_model("plain_bearing_rotor")

@@ -185,3 +185,29 @@ def test_bad_input_messages(seed):
         run_up(seed, PROFILE, duration_s=1e-3, eccentricity_limit=1.5)
     with pytest.raises(AnalysisInputError, match="starts at 0 Hz"):
         run_up(seed, LinearProfile(0.0, 100.0, 1.0), duration_s=1e-3)
+    with pytest.raises(AnalysisInputError, match="method: expected 'rodas4p' or 'ros34pw2'"):
+        run_up(seed, PROFILE, duration_s=1e-3, method="rk45")
+
+
+@pytest.mark.parametrize("reuse", [(1, 2.0, 1.0), (10, 1.0, 1.5)], ids=["fresh", "reuse"])
+def test_ros34pw2_run_up_agrees_and_is_chunk_independent(seed, reuse):
+    """method='ros34pw2': the seed's 3 ms agree with the Rodas4P reference; chunking (which
+    carries the Jacobian, f and the LU across chunk calls) does not change the result; the
+    event stops on the Hermite dense output."""
+    ref = _final_rel(run_up(seed, PROFILE, duration_s=3e-3, rtol=1e-9, atol=1e-12,
+                            sample_rate_hz=10e3).dataset)
+    kw = dict(duration_s=3e-3, rtol=1e-6, atol=1e-12, sample_rate_hz=10e3, method="ros34pw2",
+              jac_reuse=reuse)
+    a = run_up(seed, PROFILE, chunk_s=1e-3, chunk_wall_s=None, **kw)
+    b = run_up(seed, PROFILE, chunk_s=3e-3, chunk_wall_s=None, **kw)
+    assert a.dataset.attrs["method"] == "ros34pw2" and a.status == "completed"
+    assert np.abs(_final_rel(a.dataset) - ref).max() < 1e-4 * np.abs(ref).max()
+    assert a.stats == b.stats
+    np.testing.assert_allclose(a.dataset.x_m.values, b.dataset.x_m.values, rtol=0, atol=1e-18)
+    ev = run_up(seed, PROFILE, duration_s=0.01, eccentricity_limit=0.5, sample_rate_hz=2e4,
+                method="ros34pw2", jac_reuse=reuse)
+    assert ev.status == "event"
+    b_ = ev.dataset.attrs["event_bearing"]
+    film = ev.dataset.attrs["event_film"]
+    e_last = ev.dataset[f"{film}_eccentricity_ratio"].sel(bearing=b_).values[-1]
+    assert e_last == pytest.approx(0.5, abs=1e-6)

@@ -507,7 +507,7 @@ class Integration:
     def __init__(self, rhs, jac, y0, t0, t_final, *, pf, pi, event=None, tstops=None,
                  rtol=1e-6, atol=1e-9, sample_dt, h0=None, h_min=1e-14, h_max=None,
                  max_steps=10_000_000, chunk_s=None, autonomous=False, n_second_order=0,
-                 jac_dt=False, chunk_wall_s=None, method="rodas4p", jac_reuse=(10, 1.0, 1.5)):
+                 jac_dt=False, chunk_wall_s=None, method="rodas4p", jac_reuse=(1, 2.0, 1.0)):
         if method not in ("rodas4p", "ros34pw2"):
             raise ValueError(f"method must be 'rodas4p' or 'ros34pw2' (got {method!r})")
         self.method = method

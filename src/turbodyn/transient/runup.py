@@ -229,7 +229,7 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
            store_state: bool = False, h_max_s: float | None = None,
            spool_dir=None, chunk_wall_s: float | None = 0.2,
            keep_in_memory: bool = True, method: str = "rodas4p",
-           jac_reuse=(10, 1.0, 1.5)) -> RunUpResult:
+           jac_reuse=(1, 2.0, 1.0)) -> RunUpResult:
     """Integrate the nonlinear rotor-bearing equations along a speed profile.
 
     Parameters
@@ -270,6 +270,13 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         wall time (fewer Python round trips; the results do not depend on it). None: fixed.
     store_state : bool
         Add the raw state vector ('state', dims time x state) to the dataset.
+    method : 'rodas4p' | 'ros34pw2'
+        Rodas4P (order 4, default) or the W-method ROS34PW2 (order 3, 4 stages: ~20 % faster on
+        the seed at rtol 2e-3; docs/runup.md).
+    jac_reuse : (max_age, keep_lo, keep_hi)
+        ROS34PW2 only: keep the Jacobian up to max_age steps and freeze the step (keeping the
+        LU) while the proposed step factor lies in [keep_lo, keep_hi]. Default (1, 2, 1): none
+        (with film bearings reuse costs more steps than it saves).
 
     Returns
     -------
@@ -288,6 +295,8 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         raise AnalysisInputError(f"sample_rate_hz: must be > 0 Hz (got {sample_rate_hz})")
     if not (0 < rtol < 1) or not (atol > 0):
         raise AnalysisInputError(f"rtol must lie in (0, 1) and atol be > 0 (got {rtol}, {atol})")
+    if method not in ("rodas4p", "ros34pw2"):
+        raise AnalysisInputError(f"method: expected 'rodas4p' or 'ros34pw2' (got {method!r})")
     if eccentricity_limit is not None and not (0 < eccentricity_limit < 1):
         raise AnalysisInputError(
             f"eccentricity_limit: must lie in (0, 1) or be None (got {eccentricity_limit})")
