@@ -86,7 +86,14 @@ def run(args: argparse.Namespace) -> int:
     w(f"seed study: {len(study.cases)} cases in {study.runtime_s:.0f} s -> {study.out_dir}\n")
     for r in study.cases:
         w(f"  {r.case.label:<28} Table {r.case.table.table}: best-matching speed "
-          f"{r.match.best_speed_rpm:,.0f} rpm (median difference {100 * r.match.best_score:.1f} %)"
-          f"  -> {r.out_dir}\n")
+          f"{r.match.best_speed_rpm:,.0f} rpm (median difference {100 * r.match.best_score:.1f} %"
+          f" over 8 rows{_whole_table_note(r)})  -> {r.out_dir}\n")
     w(f"summary: {study.summary_path}\n")
     return 0
+
+
+def _whole_table_note(r) -> str:
+    """'; no speed reproduces the whole table' when the film and rotor rows need different speeds."""
+    from ..report.summary import GOOD_MATCH, _joint
+    _, worst = _joint(r.match)
+    return "; no single speed reproduces the whole table, see summary" if worst > GOOD_MATCH else ""
