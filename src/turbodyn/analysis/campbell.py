@@ -417,17 +417,46 @@ def _critical_speeds(speeds, lam, vec, sense, harmonics, solver):
 
 
 def _refine_critical(solver, a, b, h, pair_a, pair_b, guess):
-    """Brent's method on Im(lambda_branch(s)) - h s, the branch followed by Newton continuation
-    from the nearer grid speed."""
+    """Root of g(s) = Im(lambda_branch(s)) - h s in [a, b], the branch followed by Newton
+    continuation from the nearer grid speed.
 
+    Illinois (modified regula falsi) iteration: bracketing like bisection, superlinear like the
+    secant method. The end values g(a), g(b) come from the grid eigenvalues, so the first
+    evaluation is at the interpolated guess; 2-4 evaluations reach 1e-10 relative in practice.
+    """
     def g(s):
         lam0, v0 = pair_a if s - a <= b - s else pair_b
         lam, _ = solver.follow(s, lam0, v0)
         return lam.imag - h * s
 
+    ga, gb = pair_a[0].imag - h * a, pair_b[0].imag - h * b
+    tol = 1e-10 * max(b, 1.0)
     try:
-        return float(brentq(g, a, b, xtol=1e-10 * max(b, 1.0), rtol=1e-12, maxiter=60))
-    except (_LostBranch, ValueError, np.linalg.LinAlgError):
+        x, gx = float(guess), g(float(guess))
+        side = 0
+        for _ in range(60):
+            if gx == 0.0:
+                return x
+            if (gx > 0) == (ga > 0):
+                a, ga = x, gx
+                if side == -1:
+                    gb *= 0.5
+                side = -1
+            else:
+                b, gb = x, gx
+                if side == 1:
+                    ga *= 0.5
+                side = 1
+            if b - a <= tol:
+                break
+            x = (a * gb - b * ga) / (gb - ga)
+            if not a < x < b:
+                x = 0.5 * (a + b)
+            gx = g(x)
+            if abs(gx) <= 1e-12 * max(abs(h * x), 1.0):
+                return x
+        return 0.5 * (a + b) if b - a <= tol else x
+    except (_LostBranch, np.linalg.LinAlgError, ZeroDivisionError):
         log.debug("critical speed refinement in [%g, %g] rad/s kept the interpolation", a, b)
         return float(guess)
 
