@@ -27,6 +27,7 @@ plot_waterfall(waterfall_ds)                 classic 3-D waterfall
 plot_runup(runup_ds)                         ring speed ratio, film eccentricities vs speed
 plot_journal_orbits(runup_ds)                film orbits at several speeds of a run-up
 plot_equilibrium(equilibrium_ds | sweep)     eccentricities, ring speed, power loss vs speed
+plot_critical_map(critical_map_ds)           undamped critical speeds vs bearing stiffness
 """
 from __future__ import annotations
 
@@ -38,6 +39,7 @@ from ._style import styled as styled
 from .bode import plot_bode as plot_bode
 from .bode import plot_response_amplitude as plot_response_amplitude
 from .campbell import plot_campbell as plot_campbell
+from .critical_map import plot_critical_map as plot_critical_map
 from .equilibrium import equilibrium_dataset as equilibrium_dataset
 from .equilibrium import plot_equilibrium as plot_equilibrium
 from .modes import plot_mode_shapes as plot_mode_shapes
