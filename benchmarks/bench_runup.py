@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import resource
 import statistics
 import subprocess
 import sys
@@ -175,7 +174,6 @@ def _baseline(model, res, a):
     """naive baseline: LSODA + numpy RHS on a short interval, extrapolated"""
     from scipy.integrate import solve_ivp
     from turbodyn.transient.runup import equilibrium_state
-    from turbodyn.transient.system import build_system
     sysm = res.system
     y0 = equilibrium_state(sysm, 2 * np.pi * 1000.0)
     ng, npos = sysm.ng, sysm.n_positions

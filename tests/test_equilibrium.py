@@ -11,7 +11,7 @@ from turbodyn.bearings.equilibrium import equilibrium_sweep, static_equilibrium
 from turbodyn.bearings.film import CouetteArc, FilmOptions, bearing_films, film_forces_reference
 from turbodyn.errors import AnalysisInputError, EquilibriumError
 from turbodyn.fe.assemble import assemble_rotor, gravity_load
-from turbodyn.model.components import (Disk, Film, FloatingRingBearing, Gravity, Material, Model,
+from turbodyn.model.components import (Film, Gravity, Material, Model,
                                        PlainJournalBearing, PointMass, ShaftSection)
 
 RPM = np.pi / 30.0
@@ -19,23 +19,10 @@ G0 = 9.80665
 
 
 def _seed() -> Model:
-    """The seed turbocharger: the built-in model if the loader is there, else built here from
-    the values of src/turbodyn/data/seed_turbocharger.toml."""
-    try:
-        from turbodyn.model.io import load_model
-        return load_model("seed")
-    except Exception:  # noqa: BLE001 - loader missing or not finished yet
-        pass
-    steel = Material("steel", 7860.0, 200e9, 200e9 / 2.6)
-    sections = tuple(ShaftSection(l * 1e-3, 11e-3, 0.0, steel, 1) for l in (33.0, 39.0, 33.0))
-    disks = (Disk("compressor", 1, 0.118, 44e-6, 32.7e-6), Disk("turbine", 4, 0.326, 81e-6, 77e-6))
-
-    def frb(name, node):
-        b = FloatingRingBearing(name, node, 5.5e-3, 8e-3, Film(34e-6, 6.5e-3, 6.4e-3),
-                                Film(74e-6, 9e-3, 6.4e-3), 7.2e-3, 0.0)
-        return replace(b, ring_polar_inertia_kg_m2=b.geometric_ring_polar_inertia_kg_m2)
-
-    return Model("seed", sections, disks, (), (frb("FRB1", 2), frb("FRB2", 3)))
+    """The built-in seed turbocharger (checked against the dissertation tables in
+    tests/test_seed_model.py)."""
+    from turbodyn.model.io import load_model
+    return load_model("seed")
 
 
 def _film_arrays(b, state):

@@ -66,7 +66,6 @@ def energy_balance(result, film_options=None) -> dict:
     M, K, G = rot.M, rot.K, rot.G
     fg = gravity_load(model, M)
     g = np.asarray(model.gravity.vector_m_s2, float)
-    ng = s.ng
     q = Y[:, s.sl_q]
     v = Y[:, s.sl_v]
     e_lat = 0.5 * np.einsum("ti,ij,tj->t", v, M, v) + 0.5 * np.einsum("ti,ij,tj->t", q, K, q)

@@ -7,6 +7,7 @@ knot (the angular acceleration jumps there). The rotor angle phi(t) = integral o
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,14 +17,16 @@ from ..errors import AnalysisInputError
 TWO_PI = 2.0 * math.pi
 
 
-class SpeedProfile:
+class SpeedProfile(ABC):
     """Base class: subclasses provide `knots(duration_s) -> (t [s], omega [rad/s])`."""
 
-    def knots(self, duration_s: float) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
-        raise NotImplementedError
+    @abstractmethod
+    def knots(self, duration_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """Knot times [s] and rotor speeds [rad/s] of the piecewise-linear profile."""
 
-    def describe(self) -> str:  # pragma: no cover
-        raise NotImplementedError
+    @abstractmethod
+    def describe(self) -> str:
+        """One line for logs and provenance."""
 
     # numpy evaluation (post-processing, tests)
     def arrays(self, duration_s: float):

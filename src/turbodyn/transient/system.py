@@ -424,7 +424,6 @@ def rotor_jac(t, y, pf, pi, seg, J):
 def max_eccentricity_ratio(y, pf, pi, t):
     """(largest film eccentricity ratio, bearing index, film 0 inner / 1 outer)."""
     ng = pi[P_NG]
-    nring = pi[P_NRING]
     ux, uy, uvx, uvy = housing_at(pf, pi, t)
     worst = -1.0
     wb = -1
