@@ -79,14 +79,21 @@ H31, H32, H33, H34, H35 = (1.638054557396973, -0.7373619806678748, 8.47791821923
 
 
 # --- linear algebra ---------------------------------------------------------------------------
+# The LU kernels index with unsigned integers: with signed (int64) indices numba emits the
+# negative-index wrap-around on every a[i, j], which keeps LLVM from vectorising the short inner
+# loops (22 x 22: 6.1 -> 3.0 us for the factorisation, measured in compiled loops).
+_U0 = np.uint64(0)
+_U1 = np.uint64(1)
+
+
 @njit(cache=True)
 def lu_factor(a, piv):
     """In-place LU with partial pivoting (Doolittle). Returns False if singular."""
-    n = a.shape[0]
+    n = np.uint64(a.shape[0])
     for k in range(n):
         p = k
         m = abs(a[k, k])
-        for i in range(k + 1, n):
+        for i in range(k + _U1, n):
             v = abs(a[i, k])
             if v > m:
                 m = v
@@ -100,22 +107,26 @@ def lu_factor(a, piv):
                 a[k, j] = a[p, j]
                 a[p, j] = tmp
         inv = 1.0 / a[k, k]
-        for i in range(k + 1, n):
-            a[i, k] *= inv
-        for i in range(k + 1, n):
-            lik = a[i, k]
+        for i in range(k + _U1, n):
+            lik = a[i, k] * inv
+            a[i, k] = lik
             if lik != 0.0:
-                for j in range(k + 1, n):
+                for j in range(k + _U1, n):
                     a[i, j] -= lik * a[k, j]
     return True
 
 
-@njit(cache=True)
+# reassociation only (no nnan/ninf: the isfinite checks must stay): lets LLVM vectorise the
+# dot-product reductions of the triangular solves, which are otherwise latency-bound chains
+FM = {"reassoc", "contract"}
+
+
+@njit(cache=True, fastmath=FM)
 def lu_solve(a, piv, b):
     """Solve in place with the factors of lu_factor."""
-    n = a.shape[0]
+    n = np.uint64(a.shape[0])
     for k in range(n):
-        p = piv[k]
+        p = np.uint64(piv[k])
         if p != k:
             tmp = b[k]
             b[k] = b[p]
@@ -125,9 +136,10 @@ def lu_solve(a, piv, b):
         for j in range(i):
             s -= a[i, j] * b[j]
         b[i] = s
-    for i in range(n - 1, -1, -1):
+    for ii in range(n):
+        i = n - _U1 - ii
         s = b[i]
-        for j in range(i + 1, n):
+        for j in range(i + _U1, n):
             s -= a[i, j] * b[j]
         b[i] = s / a[i, i]
 
@@ -140,48 +152,50 @@ def w_factor(J, c, n2, Wr, piv):
         Wr = c I - J[r, r] - J[r, P(cols of V)] / c      (r = the rows/cols of V and rest)
 
     which is (n - n2)^3 instead of n^3 work. Returns False if singular."""
-    n = J.shape[1]
-    m = n - n2
+    n = np.uint64(J.shape[1])
+    q = np.uint64(n2)
+    m = n - q
     ic = 1.0 / c
     for a in range(m):
-        i = n2 + a
+        i = q + a
         for b in range(m):
-            Wr[a, b] = -J[i, n2 + b]
-        for b in range(n2):
+            Wr[a, b] = -J[i, q + b]
+        for b in range(q):
             Wr[a, b] -= J[i, b] * ic
         Wr[a, a] += c
     return lu_factor(Wr, piv)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FM)
 def w_solve(J, c, n2, Wr, piv, r, scratch):
     """Solve W x = r in place (r becomes x) with the factors of w_factor."""
-    n = J.shape[1]
-    m = n - n2
+    n = np.uint64(J.shape[1])
+    q = np.uint64(n2)
+    m = n - q
     ic = 1.0 / c
     for a in range(m):
-        i = n2 + a
+        i = q + a
         s = 0.0
-        for p in range(n2):
+        for p in range(q):
             s += J[i, p] * r[p]
         scratch[a] = r[i] + s * ic
     lu_solve(Wr, piv, scratch)
     for a in range(m):
-        r[n2 + a] = scratch[a]
-    for p in range(n2):
-        r[p] = (r[p] + r[n2 + p]) * ic
+        r[q + a] = scratch[a]
+    for p in range(q):
+        r[p] = (r[p] + r[q + p]) * ic
 
 
 # --- pieces of the loop -----------------------------------------------------------------------
 @njit(cache=True)
 def _error_norm(err, y0, y1, rtol, atol):
-    n = err.shape[0]
+    n = np.uint64(err.shape[0])
     s = 0.0
     for i in range(n):
         sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]))
         r = err[i] / sc
         s += r * r
-    e = math.sqrt(s / n)
+    e = math.sqrt(s / err.shape[0])
     if not math.isfinite(e):
         return np.inf
     return e
@@ -207,7 +221,7 @@ def _pi_controller(err, err_prev, rejected_before):
 @njit(cache=True)
 def _dense(theta, y0, y1, k1, k2, out):
     t1 = 1.0 - theta
-    for i in range(y0.shape[0]):
+    for i in range(np.uint64(y0.shape[0])):
         out[i] = t1 * y0[i] + theta * (y1[i] + t1 * (k1[i] + theta * k2[i]))
 
 
@@ -235,7 +249,7 @@ def _all_finite(v):
 def _rodas4_step(rhs, jac_mat, pf, pi, seg, t, y0, h, autonomous, W, piv, f0, ft, tmp, ys,
                  u1, u2, u3, u4, u5, u6, y1, stats, n2, scratch):
     """One Rodas4P step from (t, y0) with a given Jacobian. Returns False on breakdown."""
-    n = y0.shape[0]
+    n = np.uint64(y0.shape[0])  # unsigned: vectorised stage loops (see lu_factor)
     fac = 1.0 / (GAMMA * h)
     stats[N_LU] += 1
     if not w_factor(jac_mat, fac, n2, W, piv):
@@ -243,7 +257,7 @@ def _rodas4_step(rhs, jac_mat, pf, pi, seg, t, y0, h, autonomous, W, piv, f0, ft
     if autonomous:
         for i in range(n):
             ft[i] = 0.0
-    elif jac_mat.shape[0] > n:  # the Jacobian function also gave df/dt (row n)
+    elif jac_mat.shape[0] > y0.shape[0]:  # the Jacobian function also gave df/dt (row n)
         for i in range(n):
             ft[i] = jac_mat[n, i]
     else:
@@ -663,7 +677,7 @@ def _dense_hermite(theta, h, y0, y1, f0, f1, out):
     h10 = t3 - 2.0 * t2 + theta
     h01 = -2.0 * t3 + 3.0 * t2
     h11 = t3 - t2
-    for i in range(y0.shape[0]):
+    for i in range(np.uint64(y0.shape[0])):
         out[i] = h00 * y0[i] + h01 * y1[i] + h * (h10 * f0[i] + h11 * f1[i])
 
 
@@ -680,7 +694,7 @@ WG1, WG2, WG3, WG4 = W_GI
 def _w_step(rhs, J, pf, pi, seg, t, y0, h, W, piv, f0, ft, tmp, ys, u1, u2, u3, u4, y1, err,
             stats, n2, scratch, refactor):
     """One ROS34PW2 step; refactor=False reuses the LU of W (same h, same J)."""
-    n = y0.shape[0]
+    n = np.uint64(y0.shape[0])  # unsigned: vectorised stage loops (see lu_factor)
     fac = 1.0 / (W_GAMMA * h)
     if refactor:
         stats[N_LU] += 1

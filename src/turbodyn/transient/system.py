@@ -142,15 +142,16 @@ def _linear_coefficients(pf, pi, b, omega, kc):
 @njit(cache=True)
 def _journal(pf, pi, b, y, ng):
     """Journal (x, y, vx, vy) of bearing b from the rotor coordinates."""
-    o = pi[O_TB] + 2 * ng * b
-    v0 = ng + 2 * pi[P_NRING]
+    o = np.uint64(pi[O_TB] + 2 * ng * b)
+    v0 = np.uint64(ng + 2 * pi[P_NRING])
+    ung = np.uint64(ng)
     x = 0.0
     yy = 0.0
     vx = 0.0
     vy = 0.0
-    for j in range(ng):
+    for j in range(ung):
         tx = pf[o + j]
-        ty = pf[o + ng + j]
+        ty = pf[o + ung + j]
         x += tx * y[j]
         yy += ty * y[j]
         vx += tx * y[v0 + j]
@@ -158,7 +159,7 @@ def _journal(pf, pi, b, y, ng):
     return x, yy, vx, vy
 
 
-@njit(RHS_SIG, cache=True)
+@njit(RHS_SIG, cache=True, fastmath={"reassoc", "contract"})
 def rotor_rhs(t, y, pf, pi, seg, out):
     ng = pi[P_NG]
     nb = pi[P_NB]
@@ -172,12 +173,22 @@ def rotor_rhs(t, y, pf, pi, seg, out):
     ogr = pi[O_AGRAV]
     v0 = ng + 2 * nring  # first velocity state
     # rotor: q' = v ; v' = -AK q - Omega AG v + a_grav + ...
-    for i in range(ng):
-        out[i] = y[v0 + i]
-        s = pf[ogr + i]
-        for j in range(ng):
-            s -= pf[oak + i * ng + j] * y[j] + om * pf[oag + i * ng + j] * y[v0 + j]
-        out[v0 + i] = s
+    # (unsigned indices: no negative-index wrap-around, so LLVM vectorises the 2 matvecs)
+    ung = np.uint64(ng)
+    uv0 = np.uint64(v0)
+    uak = np.uint64(oak)
+    uag = np.uint64(oag)
+    ugr = np.uint64(ogr)
+    for i in range(ung):
+        out[i] = y[uv0 + i]
+        sk = 0.0
+        sg = 0.0
+        rk = uak + i * ung
+        rg = uag + i * ung
+        for j in range(ung):
+            sk += pf[rk + j] * y[j]
+            sg += pf[rg + j] * y[uv0 + j]
+        out[uv0 + i] = pf[ugr + i] - sk - om * sg
     # unbalances
     ou = pi[O_UNB]
     for u in range(pi[P_NUNB]):
@@ -188,8 +199,9 @@ def rotor_rhs(t, y, pf, pi, seg, out):
         sa = math.sin(ang)
         fx = me * (om * om * ca + omd * sa)
         fy = me * (om * om * sa - omd * ca)
-        for i in range(ng):
-            out[v0 + i] += pf[base + 2 + 2 * i] * fx + pf[base + 3 + 2 * i] * fy
+        ub = np.uint64(base + 2)
+        for i in range(ung):
+            out[uv0 + i] += pf[ub + 2 * i] * fx + pf[ub + 1 + 2 * i] * fy
     gx = pf[pi[O_GRAV]]
     gy = pf[pi[O_GRAV] + 1]
     r0 = ng
@@ -232,9 +244,9 @@ def rotor_rhs(t, y, pf, pi, seg, out):
             out[rv0 + 2 * ri + 1] = (-fy + goy) / mr + gy
             if si >= 0:
                 out[s0 + si] = (to_i + ti_o) / pf[ob + 9]
-        om_ = pi[O_MTB] + 2 * ng * b
-        for i in range(ng):
-            out[v0 + i] += pf[om_ + 2 * i] * fx + pf[om_ + 2 * i + 1] * fy
+        om_ = np.uint64(pi[O_MTB] + 2 * ng * b)
+        for i in range(ung):
+            out[uv0 + i] += pf[om_ + 2 * i] * fx + pf[om_ + 2 * i + 1] * fy
 
 
 @njit(cache=True)
@@ -266,24 +278,33 @@ def rotor_jac(t, y, pf, pi, seg, J):
     uax, uay = housing_acc(pf, pi, t)
     # J has n + 1 rows when the integrator asks for the time derivative df/dt (row n)
     want_dt = J.shape[0] > n
-    for i in range(J.shape[0]):
-        for j in range(n):
+    # unsigned indices in the dense loops (no negative-index wrap-around: vectorised)
+    un = np.uint64(n)
+    for i in range(np.uint64(J.shape[0])):
+        for j in range(un):
             J[i, j] = 0.0
     oak = pi[O_AK]
     oag = pi[O_AG]
     v0 = ng + 2 * nring
-    for i in range(ng):
-        J[i, v0 + i] = 1.0
-        for j in range(ng):
-            J[v0 + i, j] = -pf[oak + i * ng + j]
-            J[v0 + i, v0 + j] = -om * pf[oag + i * ng + j]
+    ung = np.uint64(ng)
+    uv0 = np.uint64(v0)
+    uak = np.uint64(oak)
+    uag = np.uint64(oag)
+    for i in range(ung):
+        J[i, uv0 + i] = 1.0
+        rk = uak + i * ung
+        rg = uag + i * ung
+        for j in range(ung):
+            J[uv0 + i, j] = -pf[rk + j]
+            J[uv0 + i, uv0 + j] = -om * pf[rg + j]
     if want_dt:
         # gyroscopic term -Omega AG v and the unbalance forces (phi' = Omega, Omega'' = 0 on a piece)
-        for i in range(ng):
+        for i in range(ung):
             sg = 0.0
-            for j in range(ng):
-                sg -= pf[oag + i * ng + j] * y[v0 + j]
-            J[n, v0 + i] = omd * sg
+            rg = uag + i * ung
+            for j in range(ung):
+                sg -= pf[rg + j] * y[uv0 + j]
+            J[un, uv0 + i] = omd * sg
         ou = pi[O_UNB]
         for u in range(pi[P_NUNB]):
             base = ou + u * (2 + 2 * ng)
@@ -410,11 +431,13 @@ def rotor_jac(t, y, pf, pi, seg, J):
             aq1 = dfj[1, 0] * tx + dfj[1, 1] * ty
             av0 = dfj[0, 2] * tx + dfj[0, 3] * ty
             av1 = dfj[1, 2] * tx + dfj[1, 3] * ty
-            for i in range(ng):
-                mx = pf[omt + 2 * i]
-                my = pf[omt + 2 * i + 1]
-                J[v0 + i, j] += mx * aq0 + my * aq1
-                J[v0 + i, v0 + j] += mx * av0 + my * av1
+            uj = np.uint64(j)
+            uomt = np.uint64(omt)
+            for i in range(ung):
+                mx = pf[uomt + 2 * i]
+                my = pf[uomt + 2 * i + 1]
+                J[uv0 + i, uj] += mx * aq0 + my * aq1
+                J[uv0 + i, uv0 + uj] += mx * av0 + my * av1
         if want_dt:
             for i in range(ng):
                 J[n, v0 + i] += pf[omt + 2 * i] * dfx_t + pf[omt + 2 * i + 1] * dfy_t
