@@ -147,7 +147,9 @@ def test_analytic_jacobian_matches_converging_central_differences():
     for x, y, vx, vy, wi, wo, arc, rm in STATES[:40]:
         p = np.array([x, y, vx, vy, wi, wo])
         vals, jac = film_jacobian(*p, film, FilmOptions(CouetteArc(arc), TorqueRadius(rm)))
-        np.testing.assert_allclose(vals, K.film_forces(*p, R, L, C, MU, arc, rm), rtol=1e-14)
+        # the Jacobian kernel computes the values along its own algebraic path: they agree with
+        # film_forces to rounding (2e-14 seen with a freshly compiled cache), not bit for bit
+        np.testing.assert_allclose(vals, K.film_forces(*p, R, L, C, MU, arc, rm), rtol=1e-12)
         errs = []
         for rel in (1e-4, 1e-5):
             fd = np.empty((4, 6))
