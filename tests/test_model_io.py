@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from turbodyn.errors import ModelError
-from turbodyn.model import io, schema
+from turbodyn.model import io, overrides, schema
 from turbodyn.model.components import (Disk, Film, FloatingRingBearing, Gravity, LinearBearing,
                                        Material, Model, Oil, PlainJournalBearing, PointMass,
                                        ShaftSection, Unbalance)
@@ -731,10 +731,10 @@ def test_override_and_file_problems_reported_together():
 
 
 def test_parse_override_values():
-    assert schema.parse_override("a.b=4.9e-3")[1:] == (["a", "b"], 4.9e-3)
-    assert schema.parse_override("a[2].b = 40")[1:] == (["a", 2, "b"], 40)
-    assert schema.parse_override("a=true")[2] is True
-    assert schema.parse_override("a=semi_floating")[2] == "semi_floating"
-    assert schema.parse_override('a="x y"')[2] == "x y"
-    assert schema.parse_override("a=[1, 2.5]")[2] == [1, 2.5]
-    assert schema.parse_override('"b c".d=x=y')[1:] == (["b c", "d"], "x=y")
+    assert overrides.parse_override("a.b=4.9e-3")[1:] == (["a", "b"], 4.9e-3)
+    assert overrides.parse_override("a[2].b = 40")[1:] == (["a", 2, "b"], 40)
+    assert overrides.parse_override("a=true")[2] is True
+    assert overrides.parse_override("a=semi_floating")[2] == "semi_floating"
+    assert overrides.parse_override('a="x y"')[2] == "x y"
+    assert overrides.parse_override("a=[1, 2.5]")[2] == [1, 2.5]
+    assert overrides.parse_override('"b c".d=x=y')[1:] == (["b c", "d"], "x=y")

@@ -28,7 +28,8 @@ import numpy as np
 
 from ..errors import ModelError, Problem
 from .components import (FloatingRingBearing, LinearBearing, Material, Model, PlainJournalBearing)
-from .schema import UNITS, apply_overrides, model_from_dict as _model_from_dict, quote_key
+from .overrides import apply_overrides
+from .schema import UNITS, model_from_dict as _model_from_dict, quote_key
 
 __all__ = ["load_model", "loads_model", "model_from_dict", "dump_model", "save_model",
            "builtin_models", "read_builtin_text"]
@@ -96,7 +97,7 @@ def load_model(source: str | os.PathLike, overrides: Iterable[str] = ()) -> Mode
     overrides
         ``PATH=VALUE`` strings (the CLI's ``--set``), applied to the file's data before
         validation, e.g. ``bearings.FRB1.inner.viscosity_pa_s=4.9e-3``; see
-        `turbodyn.model.schema.apply_overrides`.
+        `turbodyn.model.overrides.apply_overrides`.
 
     Returns
     -------
