@@ -138,6 +138,18 @@ def test_linear_eigenvalues_match_jacobian_of_nonlinear_equations(kind, rpm):
 
 
 def test_coefficients_converge_to_central_differences():
+    """Analytic K, C against central differences of the numpy film twin, at steps chosen well
+    above round-off so that the check does not depend on the CPU or BLAS.
+
+    A central difference at step h has error c h^2 + O(h^4) + round-off ~ eps |F| / h. With
+    h = 4e-3 and 2e-3 of the film eccentricity the truncation error (1e-9..1e-5 relative, see
+    the numbers below) is at least 1e4 times the round-off (eps / 2e-3 ~ 1e-13 relative), so:
+    (1) halving h divides the error by 4 (second order: 3.5..4.5 asserted), and (2) the
+    Richardson extrapolant (4 D(h/2) - D(h)) / 3, whose remainder is O(h^4), agrees with the
+    analytic matrices to within 5 % of the error of D(h/2) (the O(h^4) part is ~(h/e)^2 ~ 1e-5
+    of it; the 5 % allow for the round-off part at the smallest eccentricity, FRB1's inner film
+    with e = 0.002 C).
+    """
     m = _seed()
     w = 90e3 * RPM
     eq = static_equilibrium(m, w)
@@ -152,8 +164,8 @@ def test_coefficients_converge_to_central_differences():
             wi, wo = fs.omega_inner_rad_s, fs.omega_outer_rad_s
             k_an = getattr(co[b.name], key).stiffness_n_m
             c_an = getattr(co[b.name], key).damping_n_s_m
-            errs = []
-            for rel in (1e-4, 1e-5):
+            est = []
+            for rel in (4e-3, 2e-3):
                 h = rel * np.hypot(x, y)  # curvature scale: the eccentricity itself
                 hv = h * w
                 kfd = np.empty((2, 2))
@@ -167,10 +179,15 @@ def test_coefficients_converge_to_central_differences():
                     fp = film_forces_reference(x, y, hv * d[0], hv * d[1], wi, wo, *geo)
                     fm = film_forces_reference(x, y, -hv * d[0], -hv * d[1], wi, wo, *geo)
                     cfd[:, j] = -(np.array(fp[:2]) - np.array(fm[:2])) / (2 * hv)
-                errs.append(max(np.abs(kfd - k_an).max() / np.abs(k_an).max(),
-                                np.abs(cfd - c_an).max() / np.abs(c_an).max()))
-            assert errs[1] < 1e-8
-            assert errs[1] < 0.05 * errs[0] or errs[1] < 1e-11
+                est.append((kfd, cfd))
+            for fd2, fd1, an in ((est[1][0], est[0][0], k_an), (est[1][1], est[0][1], c_an)):
+                scale = np.abs(an).max()
+                e1 = np.abs(fd1 - an).max() / scale
+                e2 = np.abs(fd2 - an).max() / scale
+                assert e2 < 1e-4, (b.name, key, e2)
+                assert 3.5 < e1 / e2 < 4.5, (b.name, key, e1, e2)
+                rich = (4.0 * fd2 - fd1) / 3.0
+                assert np.abs(rich - an).max() / scale < 0.05 * e2, (b.name, key, e2)
 
 
 def test_sweep_matches_single_speed_coefficients():
