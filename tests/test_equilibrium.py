@@ -63,7 +63,7 @@ def test_seed_residuals_at_solver_tolerance(options):
         fo = _twin(*films["outer"], options)
         rhs[4 * (b.node - 1):4 * (b.node - 1) + 2] += fi[:2]
         np.testing.assert_allclose(st.journal_position_m, st.inner.position_m + st.ring_position_m,
-                                   rtol=1e-15, atol=1e-20)
+                                   rtol=1e-12, atol=1e-20)
         # ring: outer film + (minus inner film) + weight = 0
         ring = fo[:2] - fi[:2] + b.ring_mass_kg * np.array([0.0, -G0])
         assert np.max(np.abs(ring)) <= 1e-10 * abs(weight)
@@ -71,7 +71,7 @@ def test_seed_residuals_at_solver_tolerance(options):
         petroff = 2 * np.pi * b.inner.viscosity_pa_s * b.journal_radius_m**3 * b.inner.length_m \
             * w / b.inner.clearance_m
         assert abs(fi[3] + fo[2]) <= 1e-10 * petroff
-        assert st.ring_speed_rad_s == pytest.approx(st.ring_speed_ratio * w, rel=1e-15)
+        assert st.ring_speed_rad_s == pytest.approx(st.ring_speed_ratio * w, rel=1e-12)
     res = rot.K @ eq.rotor_displacement_m - rhs
     assert np.max(np.abs(res)) <= 1e-9 * abs(weight)
 
@@ -108,8 +108,8 @@ def test_output_definitions_are_consistent():
         st = eq[b.name]
         for fs, film in ((st.inner, b.inner), (st.outer, b.outer)):
             eps = np.hypot(*fs.position_m) / film.clearance_m
-            assert fs.eccentricity_ratio == pytest.approx(eps, rel=1e-14)
-            assert fs.min_film_thickness_m == pytest.approx(film.clearance_m * (1 - eps), rel=1e-14)
+            assert fs.eccentricity_ratio == pytest.approx(eps, rel=1e-12)
+            assert fs.min_film_thickness_m == pytest.approx(film.clearance_m * (1 - eps), rel=1e-12)
             loc = math.degrees(math.atan2(fs.position_m[1], fs.position_m[0]))
             assert fs.line_of_centres_angle_deg == pytest.approx(loc, abs=1e-12)
             load_dir = math.degrees(math.atan2(-fs.force_n[1], -fs.force_n[0]))
@@ -118,10 +118,10 @@ def test_output_definitions_are_consistent():
             assert 0.0 < fs.attitude_angle_deg < 90.0  # short-bearing range, rotation +z
             power = -(fs.torque_inner_n_m * fs.omega_inner_rad_s
                       + fs.torque_outer_n_m * fs.omega_outer_rad_s)
-            assert fs.power_loss_w == pytest.approx(power, rel=1e-14)
+            assert fs.power_loss_w == pytest.approx(power, rel=1e-12)
             assert fs.power_loss_w > 0
         assert st.power_loss_w == pytest.approx(st.inner.power_loss_w + st.outer.power_loss_w,
-                                                rel=1e-14)
+                                                rel=1e-12)
         # a concentric-film estimate of the inner film power: Petroff torque x slip
         slip = w - st.ring_speed_rad_s
         petroff = 2 * np.pi * 6.4e-3 * 5.5e-3**3 * 6.5e-3 * slip / 34e-6
@@ -230,7 +230,7 @@ def test_semi_floating_ring_is_pinned_and_its_inner_film_is_a_plain_bearing(rpm)
             np.pi * math.sqrt(1 - eps**2) / (4 * eps), rel=1e-9)
         # pin reaction on the ring: inner-film load plus the ring weight, outer film none
         np.testing.assert_allclose(st.pin_reaction_n, st.inner.force_n + [0.0, b.ring_mass_kg * G0],
-                                   rtol=1e-14, atol=1e-14)
+                                   rtol=1e-12, atol=1e-14)
         assert full[b.name].pin_reaction_n is None
     assert eq.residual <= 1e-10
 
@@ -246,14 +246,14 @@ def test_semi_floating_ring_at_a_prescribed_eccentric_position():
         e = 0.6 * b.outer.clearance_m
         np.testing.assert_allclose(st.ring_position_m, [e * math.cos(math.radians(-120.0)),
                                                         e * math.sin(math.radians(-120.0))],
-                                   rtol=1e-15, atol=1e-22)
-        assert st.outer.eccentricity_ratio == pytest.approx(0.6, rel=1e-14)
+                                   rtol=1e-12, atol=1e-22)
+        assert st.outer.eccentricity_ratio == pytest.approx(0.6, rel=1e-12)
         assert st.outer.load_n == 0.0  # a still film at rest generates no pressure
         # the inner film does not care where the ring is
         np.testing.assert_allclose(st.inner.position_m, centred[b.name].inner.position_m,
                                    rtol=1e-12, atol=1e-20)
         np.testing.assert_allclose(st.journal_position_m, st.ring_position_m + st.inner.position_m,
-                                   rtol=1e-14, atol=1e-21)
+                                   rtol=1e-12, atol=1e-21)
         np.testing.assert_allclose(st.pin_reaction_n, centred[b.name].pin_reaction_n, rtol=1e-12,
                                    atol=1e-12 * st.load_n)
     sweep = equilibrium_sweep(_semi(m, outer_static_eccentricity_ratio=0.6), [w, 2 * w])

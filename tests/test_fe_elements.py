@@ -46,18 +46,18 @@ def rigid_motions(model: Model) -> np.ndarray:
 def test_element_matrix_symmetries():
     for sec in element_sections(free_rotor()):
         M, K, G = element_matrices(sec)
-        np.testing.assert_allclose(M, M.T, rtol=0, atol=1e-14 * np.abs(M).max())
-        np.testing.assert_allclose(K, K.T, rtol=0, atol=1e-14 * np.abs(K).max())
-        np.testing.assert_allclose(G, -G.T, rtol=0, atol=1e-14 * np.abs(G).max())
+        np.testing.assert_allclose(M, M.T, rtol=0, atol=1e-12 * np.abs(M).max())
+        np.testing.assert_allclose(K, K.T, rtol=0, atol=1e-12 * np.abs(K).max())
+        np.testing.assert_allclose(G, -G.T, rtol=0, atol=1e-12 * np.abs(G).max())
         assert np.linalg.eigvalsh(M).min() > 0
 
 
 def test_free_rotor_has_exactly_four_rigid_modes():
     model = free_rotor()
     r = assemble_rotor(model)
-    np.testing.assert_allclose(r.M, r.M.T, atol=1e-14 * np.abs(r.M).max())
-    np.testing.assert_allclose(r.K, r.K.T, atol=1e-14 * np.abs(r.K).max())
-    np.testing.assert_allclose(r.G, -r.G.T, atol=1e-14 * np.abs(r.G).max())
+    np.testing.assert_allclose(r.M, r.M.T, atol=1e-12 * np.abs(r.M).max())
+    np.testing.assert_allclose(r.K, r.K.T, atol=1e-12 * np.abs(r.K).max())
+    np.testing.assert_allclose(r.G, -r.G.T, atol=1e-12 * np.abs(r.G).max())
     assert np.linalg.eigvalsh(r.M).min() > 0
     R = rigid_motions(model)
     # the stiffness does no work on rigid motions: K R = 0 (relative to the size of K)

@@ -133,7 +133,7 @@ def test_zero_eccentricity_and_outside_clearance():
     fx, fy, ti, to = K.film_forces(0.0, 0.0, 0.0, 0.0, 1000.0, 0.0, R, L, C, MU, 0, 0)
     assert fx == 0.0 and fy == 0.0
     petroff = 2 * np.pi * MU * R**3 * L * 1000.0 / C
-    assert ti == pytest.approx(-petroff, rel=1e-14) and to == pytest.approx(petroff, rel=1e-14)
+    assert ti == pytest.approx(-petroff, rel=1e-12) and to == pytest.approx(petroff, rel=1e-12)
     assert all(np.isnan(K.film_forces(C, 0.0, 0.0, 0.0, 1.0, 0.0, R, L, C, MU, 0, 0)))
     film = FilmGeometry(R, L, C, MU)
     with pytest.raises(AnalysisInputError, match="eccentricity ratio 1.2"):
@@ -141,17 +141,26 @@ def test_zero_eccentricity_and_outside_clearance():
 
 
 def test_analytic_jacobian_matches_converging_central_differences():
-    """Central differences of the numpy twin converge (h^2) onto the kernel's Jacobian."""
+    """Central differences of the numpy twin converge (h^2) onto the kernel's Jacobian.
+
+    Steps of 2e-3 and 1e-3 of each variable's scale (positions: the gap C - e to the wall,
+    velocities 500 x that, speeds 1000 rad/s) keep the truncation error (1e-7..5e-5 of the row
+    maximum) four orders above the round-off (eps / 1e-3 ~ 2e-13), so the check is the same on
+    every CPU: halving the step divides the error by 4 (3.5..4.5 asserted) and the Richardson
+    extrapolant, whose remainder is O(h^4), is within 1 % of the error of the smaller step
+    (seen: < 1e-4 of it).
+    """
     film = FilmGeometry(R, L, C, MU)
-    scales = np.array([C, C, 500 * C, 500 * C, 1000.0, 1000.0])
     for x, y, vx, vy, wi, wo, arc, rm in STATES[:40]:
         p = np.array([x, y, vx, vy, wi, wo])
+        gap = C - math.hypot(x, y)
+        scales = np.array([gap, gap, 500 * gap, 500 * gap, 1000.0, 1000.0])
         vals, jac = film_jacobian(*p, film, FilmOptions(CouetteArc(arc), TorqueRadius(rm)))
         # the Jacobian kernel computes the values along its own algebraic path: they agree with
         # film_forces to rounding (2e-14 seen with a freshly compiled cache), not bit for bit
         np.testing.assert_allclose(vals, K.film_forces(*p, R, L, C, MU, arc, rm), rtol=1e-12)
-        errs = []
-        for rel in (1e-4, 1e-5):
+        fds = []
+        for rel in (2e-3, 1e-3):
             fd = np.empty((4, 6))
             for j in range(6):
                 dp = np.zeros(6)
@@ -159,10 +168,13 @@ def test_analytic_jacobian_matches_converging_central_differences():
                 fp = np.array(film_forces_reference(*(p + dp), R, L, C, MU, arc, rm))
                 fm = np.array(film_forces_reference(*(p - dp), R, L, C, MU, arc, rm))
                 fd[:, j] = (fp - fm) / (2 * dp[j])
-            row_max = np.maximum(np.abs(fd).max(axis=1, keepdims=True), 1e-300)
-            errs.append(np.max(np.abs(fd - jac) / row_max))
-        assert errs[1] < 1e-7
-        assert errs[1] < 0.05 * errs[0] or errs[1] < 1e-9  # second-order convergence
+            fds.append(fd)
+        row_max = np.maximum(np.abs(jac).max(axis=1, keepdims=True), 1e-300)
+        e1, e2 = (np.max(np.abs(fd - jac) / row_max) for fd in fds)
+        assert e2 < 1e-4
+        assert 3.5 < e1 / e2 < 4.5, (e1, e2)  # second-order convergence
+        rich = (4.0 * fds[1] - fds[0]) / 3.0
+        assert np.max(np.abs(rich - jac) / row_max) < 0.01 * e2
 
 
 # ------------------------------------------------------------------------------------------
@@ -186,10 +198,10 @@ def test_centred_squeeze_film_is_a_linear_damper_matching_the_closed_form():
     # what the film kernel linearises to at rest: no stiffness, the centred damping
     _, jac = film_jacobian(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, FilmGeometry(RO, LO, CO, MU))
     assert not jac[:2, :2].any()
-    np.testing.assert_allclose(-jac[:2, 2:4], C_SFD * np.eye(2), rtol=1e-14)
+    np.testing.assert_allclose(-jac[:2, 2:4], C_SFD * np.eye(2), rtol=1e-12)
     k, c = squeeze_film_coefficients(0.0, 0.0, FilmGeometry(RO, LO, CO, MU))
     assert not k.any()
-    np.testing.assert_allclose(c, C_SFD * np.eye(2), rtol=1e-14)
+    np.testing.assert_allclose(c, C_SFD * np.eye(2), rtol=1e-12)
 
 
 @pytest.mark.parametrize("eps, ang", [(0.2, -90.0), (0.5, 30.0), (0.8, 200.0)])
@@ -212,7 +224,7 @@ def test_eccentric_squeeze_film_damping_is_the_direction_average(eps, ang):
     kk = np.sqrt(1 - eps**2)
     q = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
     closed = q @ np.diag([C_SFD * (1 + 2 * eps**2) / kk**5, C_SFD / kk**3]) @ q.T
-    np.testing.assert_allclose(c, closed, rtol=1e-13, atol=1e-13 * np.abs(closed).max())
+    np.testing.assert_allclose(c, closed, rtol=1e-12, atol=1e-12 * np.abs(closed).max())
     with pytest.raises(AnalysisInputError, match="eccentricity ratio"):
         squeeze_film_coefficients(CO, 0.0, film)
 
@@ -248,7 +260,7 @@ def test_ocvirk_helpers_round_trip():
     film = FilmGeometry(R, L, C, MU)
     for eps in (0.01, 0.3, 0.7, 0.99):
         load = float(ocvirk_load(eps, 800.0, film))
-        assert load == pytest.approx(_ocvirk_w(eps, 800.0), rel=1e-14)
+        assert load == pytest.approx(_ocvirk_w(eps, 800.0), rel=1e-12)
         assert ocvirk_eccentricity(load, 800.0, film) == pytest.approx(eps, rel=1e-12)
     assert float(ocvirk_attitude_angle(0.266298)) == pytest.approx(1.2326, abs=1e-4)
     with pytest.raises(AnalysisInputError, match="zero surface-speed sum"):

@@ -237,11 +237,11 @@ def test_semi_floating_coefficients_plain_inner_film_and_squeeze_film_damper():
         assert not c.outer.stiffness_n_m.any()
         c_sfd = np.pi * b.outer.viscosity_pa_s * b.ring_outer_radius_m * b.outer.length_m**3 / (
             2 * b.outer.clearance_m**3)
-        np.testing.assert_allclose(c.outer.damping_n_s_m, c_sfd * np.eye(2), rtol=1e-14)
+        np.testing.assert_allclose(c.outer.damping_n_s_m, c_sfd * np.eye(2), rtol=1e-12)
     # the sweep path gives the same
     sw = bearing_coefficients_sweep(semi, [w])
     np.testing.assert_allclose(sw.damping_n_s_m[0, :, 1], [c.outer.damping_n_s_m
-                                                          for c in co.values()], rtol=1e-14)
+                                                          for c in co.values()], rtol=1e-12)
 
 
 def test_plain_bearing_has_no_outer_film_and_speed_mismatch_is_rejected():

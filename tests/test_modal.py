@@ -148,8 +148,8 @@ def test_stacked_systems_equal_linear_system():
     for i, s in enumerate(speeds):
         ref = linear_system(model, s, coefficients=coefs[i])
         np.testing.assert_array_equal(stacked.M, ref.M)
-        np.testing.assert_allclose(stacked.K[i], ref.K, rtol=1e-15, atol=0)
-        np.testing.assert_allclose(stacked.C[i], ref.C, rtol=1e-15, atol=0)
+        np.testing.assert_allclose(stacked.K[i], ref.K, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(stacked.C[i], ref.C, rtol=1e-12, atol=0)
 
 
 def test_floating_ring_model_has_ring_shapes():

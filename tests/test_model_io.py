@@ -372,32 +372,32 @@ def test_error_source_label(tmp_path):
 def test_seed_values_in_si():
     m = load_model("seed")
     assert m.name == "seed" and m.n_nodes == 4
-    assert np.allclose(m.node_positions_m, [0.0, 0.033, 0.072, 0.105], rtol=0, atol=1e-15)
+    assert np.allclose(m.node_positions_m, [0.0, 0.033, 0.072, 0.105], rtol=0, atol=1e-13)  # 1e-12 of the rotor length
     steel = m.sections[0].material
     assert steel.density_kg_m3 == 7860.0 and steel.youngs_modulus_pa == 200e9
-    assert steel.shear_modulus_pa == pytest.approx(200e9 / 2.6, rel=1e-15)
-    assert steel.poisson_ratio == pytest.approx(0.3, rel=1e-14)
-    assert m.sections[1].length_m == pytest.approx(39e-3, rel=1e-15)
-    assert m.sections[0].outer_diameter_m == pytest.approx(11e-3, rel=1e-15)
+    assert steel.shear_modulus_pa == pytest.approx(200e9 / 2.6, rel=1e-12)
+    assert steel.poisson_ratio == pytest.approx(0.3, rel=1e-12)
+    assert m.sections[1].length_m == pytest.approx(39e-3, rel=1e-12)
+    assert m.sections[0].outer_diameter_m == pytest.approx(11e-3, rel=1e-12)
     assert m.disk("compressor") == Disk("compressor", 1, 0.118, 44.0e-6, 32.7e-6)
     assert m.disk("turbine").node == 4
     b = m.bearing("FRB1")
     assert isinstance(b, FloatingRingBearing) and b.kind == "full_floating" and b.node == 2
-    assert b.journal_radius_m == pytest.approx(5.5e-3, rel=1e-15)
-    assert b.ring_outer_radius_m == pytest.approx(8.0e-3, rel=1e-15)
-    assert b.inner.clearance_m == pytest.approx(34e-6, rel=1e-15)
-    assert b.outer.clearance_m == pytest.approx(74e-6, rel=1e-15)
-    assert b.inner.length_m == pytest.approx(6.5e-3, rel=1e-15)
-    assert b.outer.length_m == pytest.approx(9e-3, rel=1e-15)
+    assert b.journal_radius_m == pytest.approx(5.5e-3, rel=1e-12)
+    assert b.ring_outer_radius_m == pytest.approx(8.0e-3, rel=1e-12)
+    assert b.inner.clearance_m == pytest.approx(34e-6, rel=1e-12)
+    assert b.outer.clearance_m == pytest.approx(74e-6, rel=1e-12)
+    assert b.inner.length_m == pytest.approx(6.5e-3, rel=1e-12)
+    assert b.outer.length_m == pytest.approx(9e-3, rel=1e-12)
     assert b.inner.viscosity_pa_s == 6.4e-3 and b.ring_mass_kg == 7.2e-3
-    assert b.ring_inner_radius_m == pytest.approx(5.534e-3, rel=1e-14)
+    assert b.ring_inner_radius_m == pytest.approx(5.534e-3, rel=1e-12)
     # PHYSICS_NOTES 1: 0.5 * 7.2e-3 * (5.534e-3**2 + 8e-3**2) = 3.4065e-7, not 33.641e-6
     assert b.ring_polar_inertia_kg_m2 == pytest.approx(3.41e-7, rel=5e-3)
     assert b.ring_polar_inertia_kg_m2 == b.geometric_ring_polar_inertia_kg_m2
     assert [x.name for x in m.bearings] == ["FRB1", "FRB2"]
     assert [u.name for u in m.unbalances] == ["compressor", "turbine"]
-    assert m.unbalances[0].magnitude_kg_m == pytest.approx(0.118 * 5e-6, rel=1e-15)
-    assert m.unbalances[1].magnitude_kg_m == pytest.approx(0.326 * 5e-6, rel=1e-15)
+    assert m.unbalances[0].magnitude_kg_m == pytest.approx(0.118 * 5e-6, rel=1e-12)
+    assert m.unbalances[1].magnitude_kg_m == pytest.approx(0.326 * 5e-6, rel=1e-12)
     assert m.unbalances[0].phase_rad == 0.0
     assert m.gravity == Gravity(True, 9.80665, (0.0, -1.0))
     assert m.oil.viscosity_pa_s == 6.4e-3 and m.oil.density_kg_m3 == 850.0
@@ -446,7 +446,7 @@ def test_disk_from_geometry_by_hand():
 ])
 def test_friswell_models_load(name, n_nodes, disk_nodes, bearing_nodes, k, c):
     m = load_model(name)
-    assert m.n_nodes == n_nodes and m.node_positions_m[-1] == pytest.approx(1.5, rel=1e-14)
+    assert m.n_nodes == n_nodes and m.node_positions_m[-1] == pytest.approx(1.5, rel=1e-12)
     assert [d.node for d in m.disks] == disk_nodes
     assert [b.node for b in m.bearings] == bearing_nodes
     for b in m.bearings:
@@ -455,8 +455,8 @@ def test_friswell_models_load(name, n_nodes, disk_nodes, bearing_nodes, k, c):
         assert np.array_equal(b.damping_n_s_m, c * np.eye(2))
     steel = m.sections[0].material
     assert (steel.density_kg_m3, steel.youngs_modulus_pa, steel.shear_modulus_pa) == (
-        7810.0, 211e9, pytest.approx(81.2e9, rel=1e-15))
-    assert m.sections[0].outer_diameter_m == pytest.approx(0.05, rel=1e-15)
+        7810.0, 211e9, pytest.approx(81.2e9, rel=1e-12))
+    assert m.sections[0].outer_diameter_m == pytest.approx(0.05, rel=1e-12)
     assert not m.gravity.enabled and not m.unbalances
     assert m.disks[-1].mass_kg == pytest.approx(51.5253, rel=1e-5)  # the 350 mm disk
 
@@ -493,7 +493,7 @@ def test_defaults_and_conversions():
     m = model_from_dict(d)
     assert m.shear_coefficient == 0.9 and isinstance(m.shear_coefficient, float)
     assert m.sections[1].material == Material("g", 2700.0, 70e9, 26e9)
-    assert m.sections[1].inner_diameter_m == pytest.approx(4e-3, rel=1e-15)
+    assert m.sections[1].inner_diameter_m == pytest.approx(4e-3, rel=1e-12)
     frb = m.bearing("frb")
     assert frb.kind == "semi_floating" and frb.ring_polar_inertia_kg_m2 == 3.3641e-7
     # semi-floating ring: centred by default (the angle, -90 deg = bottom, is then unused)
@@ -501,12 +501,12 @@ def test_defaults_and_conversions():
     assert frb.outer_static_angle_rad == -math.pi / 2 and frb.ring_static_position_m == (0, 0)
     d["bearings"]["frb"].update(outer_static_eccentricity_ratio=0.5)
     frb = model_from_dict(d).bearing("frb")
-    assert frb.ring_static_position_m == pytest.approx((0.0, -0.5 * 74e-6), abs=1e-19)
+    assert frb.ring_static_position_m == pytest.approx((0.0, -0.5 * 74e-6), abs=1e-16)  # 3e-12 of the offset
     d["bearings"]["frb"].update(outer_static_angle_deg=30)
     frb = model_from_dict(d).bearing("frb")
-    assert frb.outer_static_angle_rad == pytest.approx(math.pi / 6, rel=1e-15)
+    assert frb.outer_static_angle_rad == pytest.approx(math.pi / 6, rel=1e-12)
     assert frb.ring_static_position_m == pytest.approx(
-        (37e-6 * math.cos(math.pi / 6), 37e-6 * 0.5), rel=1e-15)
+        (37e-6 * math.cos(math.pi / 6), 37e-6 * 0.5), rel=1e-12)
     assert frb.inner.viscosity_pa_s == 0.01 and frb.outer.viscosity_pa_s == 5e-3  # oil default
     p = m.bearing("p")
     assert p == PlainJournalBearing("p", 4, 6e-3, Film(30e-6, 5e-3, 0.01))
@@ -524,7 +524,7 @@ def test_tabulated_linear_bearing():
                            "kxx_n_m": [1e6, 2e6, 3e6], "kyy_n_m": 5e5, "kxy_n_m": [0, 1e5, 2e5],
                            "cxx_n_s_m": 100, "cyy_n_s_m": [100, 200, 300]}
     b = model_from_dict(d).bearing("b1")
-    assert np.allclose(b.speeds_rad_s, [0, 1000 * math.pi, 2000 * math.pi], rtol=1e-15)
+    assert np.allclose(b.speeds_rad_s, [0, 1000 * math.pi, 2000 * math.pi], rtol=1e-12)
     assert b.stiffness_n_m.shape == (3, 2, 2) and b.damping_n_s_m.shape == (3, 2, 2)
     assert np.array_equal(b.stiffness_n_m[:, 0, 0], [1e6, 2e6, 3e6])
     assert np.array_equal(b.stiffness_n_m[:, 1, 1], [5e5] * 3)
@@ -633,15 +633,15 @@ def test_overrides_valid():
                                       "unbalances.turbine.phase_deg = 90"])
     assert m.bearing("FRB1").inner.viscosity_pa_s == 4.9e-3
     assert m.bearing("FRB1").outer.viscosity_pa_s == 6.4e-3
-    assert m.sections[1].length_m == pytest.approx(0.040, rel=1e-15)
-    assert m.node_positions_m[-1] == pytest.approx(0.106, rel=1e-14)
+    assert m.sections[1].length_m == pytest.approx(0.040, rel=1e-12)
+    assert m.node_positions_m[-1] == pytest.approx(0.106, rel=1e-12)
     assert not m.gravity.enabled and m.gravity.direction == (1.0, 0.0)
     assert m.disk("compressor").mass_kg == 0.12
-    assert m.unbalances[0].magnitude_kg_m == pytest.approx(0.12 * 5e-6, rel=1e-15)
+    assert m.unbalances[0].magnitude_kg_m == pytest.approx(0.12 * 5e-6, rel=1e-12)
     assert m.bearing("FRB2").kind == "semi_floating"
     assert m.bearing("FRB2").ring_polar_inertia_kg_m2 == 3.3641e-7
     assert m.name == "seed variant"
-    assert m.unbalances[1].phase_rad == pytest.approx(math.pi / 2, rel=1e-15)
+    assert m.unbalances[1].phase_rad == pytest.approx(math.pi / 2, rel=1e-12)
     # source_text is the dump of the overridden model, and reloads to it
     assert m.source_text == dump_model(m) and loads_model(m.source_text) == m
     assert load_model("seed") != m

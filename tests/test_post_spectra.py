@@ -24,7 +24,7 @@ def test_on_bin_sine_reads_its_amplitude(window):
 
 
 def test_coherent_gain():
-    assert coherent_gain("hann", 1024) == pytest.approx(0.5, abs=1e-15)
+    assert coherent_gain("hann", 1024) == pytest.approx(0.5, abs=1e-12)  # a 1024-term sum: its rounding depends on the SIMD path
     assert coherent_gain("rect", 7) == 1.0
 
 

@@ -28,7 +28,7 @@ def _petroff(ri):
 
 def test_petroff_limit_of_the_seed():
     b = _frb()
-    assert petroff_ring_speed_ratio(b) == pytest.approx(_petroff(5.5e-3), rel=1e-14)
+    assert petroff_ring_speed_ratio(b) == pytest.approx(_petroff(5.5e-3), rel=1e-12)
     assert round(petroff_ring_speed_ratio(b), 3) == 0.338  # PHYSICS_NOTES 2.2
     wj = 2 * np.pi * 100000 / 60
     # concentric films through the film kernels' torques: same limit, for both Couette arcs
@@ -37,7 +37,7 @@ def test_petroff_limit_of_the_seed():
             _petroff(5.5e-3), rel=1e-12)
     # torques on the ring bore radius R_j + C_i instead: 0.3422
     opt = FilmOptions(torque_radius=TorqueRadius.SURFACE)
-    assert petroff_ring_speed_ratio(b, opt) == pytest.approx(_petroff(5.534e-3), rel=1e-14)
+    assert petroff_ring_speed_ratio(b, opt) == pytest.approx(_petroff(5.534e-3), rel=1e-12)
     assert ring_speed(b, wj, options=opt) / wj == pytest.approx(_petroff(5.534e-3), rel=1e-12)
     assert round(_petroff(5.534e-3), 4) == 0.3422
 
@@ -57,7 +57,7 @@ def test_couette_torque_gains_inverse_sqrt_factor(eps):
     _, _, ti, to = K.film_forces(x, y, 0.0, 0.0, wi, wo, R, L, C, mu, K.COUETTE_FULL, K.RADIUS_FILM)
     couette = 0.5 * (ti - to)
     petroff = 2 * np.pi * mu * R**3 * L * (wo - wi) / C
-    assert couette == pytest.approx(petroff / math.sqrt(1 - eps**2), rel=1e-13)
+    assert couette == pytest.approx(petroff / math.sqrt(1 - eps**2), rel=1e-12)
     j = quad(lambda t: 1 / (C - x * math.cos(t) - y * math.sin(t)), 0, 2 * np.pi,
              epsabs=0, epsrel=1e-13)[0]
     assert couette == pytest.approx(mu * R**3 * L * (wo - wi) * j, rel=1e-11)

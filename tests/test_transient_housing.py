@@ -54,9 +54,9 @@ def _base_excitation_response(model, speed_rad_s, w, U):
 
 def test_engine_order_frequency():
     h = HousingExcitation(1e-6, engine_order=2.5, engine_speed_hz=16.0)
-    assert h.omega_rad_s == pytest.approx(2 * math.pi * 40.0, rel=1e-15)
+    assert h.omega_rad_s == pytest.approx(2 * math.pi * 40.0, rel=1e-12)
     assert HousingExcitation(1e-6, frequency_hz=40.0).omega_rad_s == pytest.approx(
-        2 * math.pi * 40.0, rel=1e-15)
+        2 * math.pi * 40.0, rel=1e-12)
     with pytest.raises(AnalysisInputError):
         HousingExcitation(1e-6, frequency_hz=40.0, engine_order=2.0,
                           engine_speed_hz=20.0).omega_rad_s

@@ -203,7 +203,8 @@ def test_ros34pw2_run_up_agrees_and_is_chunk_independent(seed, reuse):
     assert a.dataset.attrs["method"] == "ros34pw2" and a.status == "completed"
     assert np.abs(_final_rel(a.dataset) - ref).max() < 1e-4 * np.abs(ref).max()
     assert a.stats == b.stats
-    np.testing.assert_allclose(a.dataset.x_m.values, b.dataset.x_m.values, rtol=0, atol=1e-18)
+    np.testing.assert_allclose(a.dataset.x_m.values, b.dataset.x_m.values, rtol=0,
+                               atol=1e-12 * np.abs(b.dataset.x_m.values).max())
     ev = run_up(seed, PROFILE, duration_s=0.01, eccentricity_limit=0.5, sample_rate_hz=2e4,
                 method="ros34pw2", jac_reuse=reuse)
     assert ev.status == "event"

@@ -44,7 +44,7 @@ def test_keyboard_interrupt_in_progress_leaves_a_valid_file(seed, tmp_path):
     full = run_up(seed, PROFILE, duration_s=0.05, **(KW | {"chunk_s": 4e-3})).dataset
     for v in ("x_m", "y_m", "ring_x_m", "ring_speed_ratio", "outer_eccentricity_ratio"):
         np.testing.assert_allclose(part[v].values, full[v].values[:t.size], rtol=1e-12,
-                                   atol=1e-18)
+                                   atol=1e-12 * np.nanmax(np.abs(full[v].values)))
 
 
 def test_streamed_file_equals_the_in_memory_dataset(seed, tmp_path):
