@@ -8,6 +8,7 @@ Convention (docs/DEVELOPING.md, "Code blocks in the docs"):
   environments, pip, pytest) must be a line that `.ci/run` runs verbatim, so CI executes it;
 - ```console blocks are commands that take minutes (benchmarks): not run by the suite, their
   scripts are in benchmarks/ and their numbers in docs/benchmarks.md;
+- ```python ross blocks need ROSS: tests/test_ross_peer.py runs them in the ROSS environment;
 - blocks without a language (schemas, formulas, example output) are text.
 The README's two quick-start commands are the two lines CI runs (test below); the seed study
 (README command 1) is the one slow block (marker `slow`, run by .ci/run as a further step).
@@ -25,15 +26,24 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
 CI = (ROOT / ".ci" / "run").read_text()
-FENCE = re.compile(r"^```(\w*)[^\n]*\n(.*?)^```[ \t]*$", re.M | re.S)
+FENCE = re.compile(r"^```(\w*)([^\n]*)\n(.*?)^```[ \t]*$", re.M | re.S)
 LANGS = {"python", "bash", "console", ""}
 SLOW_COMMANDS = ("turbodyn study",)
 
 
-def _blocks(path: Path):
+def _blocks(path: Path, tag: str = ""):
+    """(language, code, line) of the fenced blocks; blocks whose info string carries a tag
+    after the language (```python ross) belong to that tag's environment only."""
     text = path.read_text()
     for m in FENCE.finditer(text):
-        yield m.group(1), m.group(2), text.count("\n", 0, m.start()) + 1
+        if m.group(2).strip() == tag:
+            yield m.group(1), m.group(3), text.count("\n", 0, m.start()) + 1
+
+
+def ross_python_blocks():
+    """The ```python ross blocks: run by the ROSS step of .ci/run (tests/test_ross_peer.py)."""
+    return [(path.relative_to(ROOT).as_posix(), line, code) for path in DOCS
+            for lang, code, line in _blocks(path, "ross") if lang == "python"]
 
 
 def _shell_lines(code: str):
@@ -62,7 +72,7 @@ def _turbodyn_argv(words):
 
 
 def _cases():
-    py, sh = [], []
+    py, sh, seen = [], [], set()
     for path in DOCS:
         rel = path.relative_to(ROOT).as_posix()
         code_py = [(line, code) for lang, code, line in _blocks(path) if lang == "python"]
@@ -73,6 +83,10 @@ def _cases():
                 continue
             for text, words in _shell_lines(code):
                 argv = _turbodyn_argv(words)
+                key = tuple(argv) if argv is not None else text
+                if key in seen:  # the same command twice in the docs runs once
+                    continue
+                seen.add(key)
                 marks = [pytest.mark.slow] if any(s in text for s in SLOW_COMMANDS) else []
                 sh.append(pytest.param(rel, line, text, argv, marks=marks,
                                        id=f"{rel}:{line}:{text[:60]}"))

@@ -125,3 +125,103 @@ def test_unbalance_response_agrees_with_ross(case):
     pytest.importorskip("turbodyn.analysis.unbalance")
     d = ross_peer.unbalance_diffs(case)
     assert d["max_rel"] < RTOL, d
+
+
+# ------------------------------------------------------------------------------------------
+# turbodyn.interop.ross.to_ross: film bearings (floating rings, plain) exported to ROSS
+# ------------------------------------------------------------------------------------------
+EXPORT_RPM = (30e3, 100e3, 160e3)
+
+
+def _semi_seed():
+    from turbodyn.model.io import load_model
+
+    return load_model("seed", overrides=["bearings.FRB1.kind=semi_floating",
+                                         "bearings.FRB2.kind=semi_floating"])
+
+
+def _export_models():
+    from turbodyn.model.io import load_model
+
+    return {"seed": (load_model("seed"), EXPORT_RPM),
+            "seed_semi_floating": (_semi_seed(), EXPORT_RPM),
+            "plain_bearing_rotor": (load_model("plain_bearing_rotor"), (1500.0, 2000.0, 2400.0))}
+
+
+def _oscillating(m):
+    """Modes that oscillate: drops the rigid-body pairs of a semi-floating rotor (zero
+    stiffness to ground through the squeeze films), whose wd is eigen-solver noise."""
+    keep = m.wd > 1.0  # rad/s; the lowest real mode of these rotors is above 15 rad/s
+    return ross_peer.Modes(m.wd[keep], m.log_dec[keep])
+
+
+@pytest.fixture(scope="module")
+def exported():
+    from turbodyn.interop.ross import to_ross
+
+    return {name: (m, rpm, to_ross(m, np.asarray(rpm) * RPM))
+            for name, (m, rpm) in _export_models().items()}
+
+
+@pytest.mark.parametrize("name", ["seed", "seed_semi_floating", "plain_bearing_rotor"])
+def test_exported_rotor_has_turbodyns_damped_frequencies(exported, name):
+    """Same DOFs in both models (rings as 2-DOF masses, ring spin frozen at its equilibrium
+    speed): the lateral damped natural frequencies and log decrements agree to 1e-6."""
+    model, rpm, rotor = exported[name]
+    for s in rpm:
+        ours = _oscillating(ross_peer.statespace_modes(model, s * RPM))
+        theirs = _oscillating(ross_peer.ross_modes(rotor, s * RPM))
+        n = min(10, ours.wd.size)
+        assert theirs.wd.size >= n
+        np.testing.assert_allclose(theirs.wd[:n], ours.wd[:n], rtol=RTOL)
+        assert np.max(ross_peer.logdec_diff(theirs.log_dec[:n], ours.log_dec[:n])) < RTOL
+        td = _oscillating(ross_peer.turbodyn_modes(model, s * RPM))  # the analysis API
+        np.testing.assert_allclose(td.wd[:n], ours.wd[:n], rtol=RTOL)
+
+
+def test_exported_coefficients_are_the_films_at_the_table_speeds(exported):
+    from turbodyn.bearings.linearize import bearing_coefficients
+    from turbodyn.interop.ross import ring_nodes
+
+    model, rpm, rotor = exported["seed"]
+    by_tag = {b.tag: b for b in rotor.bearing_elements}
+    rings = ring_nodes(model)
+    assert sorted(rings.values()) == [model.n_nodes, model.n_nodes + 1]
+    assert {p.n: p.m for p in rotor.point_mass_elements} == {
+        rings[b.name]: b.ring_mass_kg for b in model.floating_ring_bearings}
+    for s in rpm:
+        co = bearing_coefficients(model, s * RPM)
+        for b in model.floating_ring_bearings:
+            inner, outer = by_tag[f"{b.name}_inner"], by_tag[f"{b.name}_outer"]
+            assert (inner.n, inner.n_link, outer.n) == (b.node - 1, rings[b.name], rings[b.name])
+            for el, film in ((inner, co[b.name].inner), (outer, co[b.name].outer)):
+                for i in range(2):
+                    for j in range(2):
+                        k = float(el.K(s * RPM)[i, j])
+                        d = float(el.C(s * RPM)[i, j])
+                        scale_k = np.abs(film.stiffness_n_m).max()
+                        scale_c = np.abs(film.damping_n_s_m).max()
+                        assert abs(k - film.stiffness_n_m[i, j]) <= 1e-9 * scale_k
+                        assert abs(d - film.damping_n_s_m[i, j]) <= 1e-9 * scale_c
+
+
+def test_export_refuses_film_bearings_without_speeds():
+    from turbodyn.errors import AnalysisInputError
+    from turbodyn.interop.ross import to_ross
+    from turbodyn.model.io import load_model
+
+    with pytest.raises(AnalysisInputError, match="speeds_rad_s: the model has film bearings"):
+        to_ross(load_model("seed"))
+    with pytest.raises(AnalysisInputError, match=r"speeds_rad_s: must be finite speeds > 0"):
+        to_ross(load_model("seed"), [0.0, 100.0])
+
+
+def test_docs_ross_examples_run():
+    """The ```python ross blocks of the docs (the ROSS environment runs them here)."""
+    sys.path.insert(0, os.path.join(ROOT, "tests"))
+    from test_docs import ross_python_blocks
+
+    blocks = ross_python_blocks()
+    assert blocks, "docs/ross_comparison.md has an export example"
+    for rel, line, code in blocks:
+        exec(compile(code, f"{rel}:{line}", "exec"), {"__name__": "docs_ross"})

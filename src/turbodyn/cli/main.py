@@ -28,7 +28,7 @@ from .. import __version__
 from ..errors import ModelError, TurbodynError
 
 COMMANDS = ("check", "modes", "campbell", "unbalance", "static", "critical_map",
-            "equilibrium", "study", "runup")
+            "equilibrium", "coefficients", "study", "runup")
 
 log = logging.getLogger("turbodyn")
 

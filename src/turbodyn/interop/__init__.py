@@ -1,0 +1,1 @@
+"""Bridges to other tools (optional dependencies, imported only when called)."""
