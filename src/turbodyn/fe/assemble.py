@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.components import Model
-from .timoshenko import Section, cowper_shear_coefficient, disk_matrices, element_matrices
+from .timoshenko import (Section, cowper_shear_coefficient, disk_gyroscopic_acceleration,
+                         disk_matrices, element_gyroscopic_acceleration, element_matrices)
 
 DOFS_PER_NODE = 4
 X, Y, ALPHA, BETA = 0, 1, 2, 3
@@ -70,13 +71,15 @@ def element_sections(model: Model) -> list[Section]:
 class RotorMatrices:
     """Speed-independent rotor matrices (shaft + disks + point masses), no bearings.
 
-    M q'' + (C + Omega G) q' + K q = f on the 4N rotor DOFs.
+    M q'' + (C + Omega G) q' + (K + Omega' Ga) q = f on the 4N rotor DOFs; Ga is the
+    angular-acceleration matrix (`timoshenko.element_gyroscopic_acceleration`), G = Ga - Ga^T.
     """
 
     M: np.ndarray
     K: np.ndarray
     G: np.ndarray
     n_nodes: int
+    Ga: np.ndarray | None = None
 
 
 def assemble_rotor(model: Model) -> RotorMatrices:
@@ -85,22 +88,25 @@ def assemble_rotor(model: Model) -> RotorMatrices:
     M = np.zeros((ndof, ndof))
     K = np.zeros((ndof, ndof))
     G = np.zeros((ndof, ndof))
+    Ga = np.zeros((ndof, ndof))
     for e, sec in enumerate(element_sections(model)):
         me, ke, ge = element_matrices(sec)
         idx = slice(DOFS_PER_NODE * e, DOFS_PER_NODE * (e + 2))
         M[idx, idx] += me
         K[idx, idx] += ke
         G[idx, idx] += ge
+        Ga[idx, idx] += element_gyroscopic_acceleration(sec)
     for d in model.disks:
         md, gd = disk_matrices(d.mass_kg, d.polar_inertia_kg_m2, d.transverse_inertia_kg_m2)
         idx = slice(DOFS_PER_NODE * (d.node - 1), DOFS_PER_NODE * d.node)
         M[idx, idx] += md
         G[idx, idx] += gd
+        Ga[idx, idx] += disk_gyroscopic_acceleration(d.polar_inertia_kg_m2)
     for p in model.point_masses:
         i = DOFS_PER_NODE * (p.node - 1)
         M[i + X, i + X] += p.mass_kg
         M[i + Y, i + Y] += p.mass_kg
-    return RotorMatrices(M, K, G, n)
+    return RotorMatrices(M, K, G, n, Ga)
 
 
 def rotor_mass_properties(model: Model) -> dict[str, float]:

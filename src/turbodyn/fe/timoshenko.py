@@ -5,6 +5,12 @@ shear parameter phi = 12 E I / (kappa G A L^2), consistent translational and rot
 gyroscopic matrix from the spin angular momentum of the section. Each bending plane uses the
 standard (w, dw/dz) beam matrices; the y-z plane maps onto them with psi = dy/dz = -alpha.
 
+Angular acceleration (docs/runup.md, "The Omega' term"): with the spin angle phi prescribed
+after the rotations beta (about the fixed y axis), then alpha (about the displaced x axis), the
+spin part of the kinetic energy is Ip phi' (phi' - alpha beta') / 2 per disk (the distributed
+rho Ip for the shaft), and the rotor equation gains Omega' Ga q with Ga the (x, beta)-rows x
+(y, alpha)-columns block of G: Ga[beta, alpha] = -Ip for a disk, G = Ga - Ga^T.
+
 Local DOF order of one element: (x1, y1, alpha1, beta1, x2, y2, alpha2, beta2).
 """
 from __future__ import annotations
@@ -134,6 +140,29 @@ def element_matrices(sec: Section) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     G[np.ix_(_YZ, _XZ)] = -_S @ r_pol  # alpha-rows: + rho Ip Omega beta'
     G[np.ix_(_XZ, _YZ)] = r_pol @ _S   # beta-rows:  - rho Ip Omega alpha'
     return M, K, G
+
+
+def element_gyroscopic_acceleration(sec: Section) -> np.ndarray:
+    """Ga 8x8: the angular-acceleration ("Omega'") matrix, M q'' + Omega G q' + (K + Omega' Ga) q.
+
+    The spin kinetic energy of the section, -rho Ip phi' alpha beta' per length (spin angle
+    prescribed after beta, then alpha), is Omega q'^T P q with P = -int rho Ip N_beta^T N_alpha dz;
+    Lagrange gives Omega (P - P^T) q' + Omega' P q, so G = P - P^T and Ga = P: the same
+    distributed rho Ip integral of the rotary-inertia shape functions as G, only its block of
+    (x, beta)-rows and (y, alpha)-columns. Ga - Ga^T = G.
+    """
+    m_r = plane_mass(sec)[1]
+    Ga = np.zeros((8, 8))
+    Ga[np.ix_(_XZ, _YZ)] = 2.0 * m_r @ _S  # beta-rows: - rho Ip Omega' alpha (with alpha = -psi)
+    return Ga
+
+
+def disk_gyroscopic_acceleration(polar_kg_m2: float) -> np.ndarray:
+    """Ga 4x4 of a rigid disk on (x, y, alpha, beta): Ga[beta, alpha] = -Ip (beta-row:
+    Id beta'' - Ip Omega alpha' - Ip Omega' alpha = d/dt(Id beta' - Ip Omega alpha))."""
+    Ga = np.zeros((4, 4))
+    Ga[3, 2] = -polar_kg_m2
+    return Ga
 
 
 def disk_matrices(mass_kg: float, polar_kg_m2: float, transverse_kg_m2: float

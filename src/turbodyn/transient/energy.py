@@ -2,26 +2,34 @@
 
 For the equations of `turbodyn.transient.system` (all FE DOFs, T = I) the balance over [t0, t1]
 
-    W_drive + W_unbalance = dE_lateral + dE_gravity + dE_ring + dE_ring_spin + dE_spin + D_film
+    W_drive + W_unbalance = dE_lateral + dE_gravity + dE_ring_spin + dE_spin + dE_coupling + D_film
 
 holds exactly, with
 
 * E_lateral = 1/2 q'^T M q' + 1/2 q^T K q (rotor) + 1/2 m_r |R'|^2 (rings);
 * E_gravity = -q^T f_g - m_r g . R (f_g the consistent gravity load);
 * E_ring_spin = 1/2 I_r Omega_r^2, E_spin = 1/2 I_p Omega^2 (rotor spin, I_p = total polar inertia);
+* E_coupling = Omega q'^T Ga q: the part of the rotor's kinetic energy bilinear in the spin and
+  the tilting (-Ip Omega alpha beta' per disk; Ga the angular-acceleration matrix,
+  docs/runup.md "The Omega' term"); zero when the run left the term out;
 * W_unbalance = int q'^T f_u dt: the unbalance is modelled as a force only (eq. 2.2), so it is an
   external power input on the lateral motion (no unbalance-mass kinetic energy, no reaction
   torque on the spin);
-* W_drive = int (I_p Omega Omega' - sum_b T_journal,b Omega) dt: the torque that prescribes the
-  spin supplies the spin energy and makes up for the shear torques of the films on the journal.
-  The gyroscopic term does no work on the lateral motion (q'^T G q' = 0, G skew; reported as
-  `gyroscopic_work_j`, zero to round-off), so no gyroscopic drive power appears;
+* W_drive = int Omega tau dt with the torque that prescribes the spin,
+  tau = d/dt(I_p Omega + q'^T Ga q) - sum_b T_journal,b (Lagrange multiplier of phi(t)):
+  W_drive = dE_spin + dE_coupling + W_acc - int sum_b T_journal,b Omega dt, where
+  W_acc = -int Omega' q'^T Ga q dt (`angular_acceleration_work_j`) is the work of the
+  Omega' Ga q term on the lateral motion (integration by parts of int Omega d/dt(q'^T Ga q)).
+  The Omega G q' term does no work on the lateral motion (q'^T G q' = 0, G skew; reported as
+  `gyroscopic_work_j`, zero to round-off);
 * D_film = -int sum_films [F . (v_inner - v_outer) + T_inner omega_inner + T_outer omega_outer] dt:
   what the films take out of the bodies (pressure force times relative velocity plus the torques
   times their surface speeds; the pressure couple -e f_t/2 is part of both torques).
 
-The I_p Omega Omega' parts of W_drive and dE_spin cancel identically; the balance is a check of
-the lateral, ring and film power terms and of the integration. The power terms are evaluated from
+The I_p Omega Omega' parts of W_drive and dE_spin, and dE_coupling on both sides, cancel
+identically; the balance is a check of the lateral, ring, film and angular-acceleration power
+terms and of the integration (W_acc enters the lateral energy through the integrated motion
+only: a run without the term, balanced with it, leaves W_acc as the residual). The power terms are evaluated from
 the stored raw state with the numpy film twin (`bearings.film.film_forces_reference`), independent
 of the compiled right-hand side, and integrated by Simpson's rule on the samples.
 """
@@ -39,12 +47,15 @@ def _integrate(t, p):
     return float(simpson(p, x=t))
 
 
-def energy_balance(result, film_options=None) -> dict:
+def energy_balance(result, film_options=None, angular_acceleration_term: bool | None = None
+                   ) -> dict:
     """Energy terms [J] of a `RunUpResult` run with `store_state=True` (full FE model, no housing
     excitation, no linear bearings). Returns the terms above, `residual_j` = left - right side,
     `exchanged_j` = the sum of the magnitudes of all terms, `net_exchanged_j` the same without
-    the parts that cancel identically (rotor spin energy, journal shear work
-    `journal_shear_work_j`)."""
+    the parts that cancel identically (rotor spin energy, coupling energy, journal shear work
+    `journal_shear_work_j`). `angular_acceleration_term`: None balances the equations the run
+    integrated (`result.system.angular_acceleration_term`); True/False forces the Omega' Ga q
+    term in or out of the balance (a check that the balance sees it)."""
     from ..bearings.film import FilmOptions
     opts = film_options or FilmOptions()
     arc, rmode = int(opts.couette_arc), int(opts.torque_radius)
@@ -64,6 +75,9 @@ def energy_balance(result, film_options=None) -> dict:
     domega = np.gradient(omega, t)  # piecewise constant for piecewise-linear profiles
     rot = assemble_rotor(model)
     M, K, G = rot.M, rot.K, rot.G
+    if angular_acceleration_term is None:
+        angular_acceleration_term = s.angular_acceleration_term
+    Ga = rot.Ga if angular_acceleration_term else np.zeros_like(G)
     fg = gravity_load(model, M)
     g = np.asarray(model.gravity.vector_m_s2, float)
     q = Y[:, s.sl_q]
@@ -79,6 +93,8 @@ def energy_balance(result, film_options=None) -> dict:
         fy = me * (omega ** 2 * np.sin(ang) - domega * np.cos(ang))
         p_unb += fx * v[:, row] + fy * v[:, row + 1]
     p_gyro = omega * np.einsum("ti,ij,tj->t", v, G, v)
+    c_acc = np.einsum("ti,ij,tj->t", v, Ga, q)  # q'^T Ga q
+    e_coupling = omega * c_acc
     p_film = np.zeros(t.size)      # power the films deliver to the bodies (<= 0)
     p_journal = np.zeros(t.size)   # shear torque on the journals times Omega
     for b, br in enumerate(model.bearings):
@@ -119,7 +135,9 @@ def energy_balance(result, film_options=None) -> dict:
     ip = rotor_mass_properties(model)["polar_inertia_kg_m2"]
     d_spin = 0.5 * ip * (omega[-1] ** 2 - omega[0] ** 2)
     w_unb = _integrate(t, p_unb)
-    w_drive = d_spin - _integrate(t, p_journal)
+    d_coupling = float(e_coupling[-1] - e_coupling[0])
+    w_acc = -_integrate(t, domega * c_acc)
+    w_drive = d_spin + d_coupling + w_acc - _integrate(t, p_journal)
     d_film = -_integrate(t, p_film)
     out = {
         "drive_work_j": w_drive, "unbalance_work_j": w_unb,
@@ -128,19 +146,21 @@ def energy_balance(result, film_options=None) -> dict:
         "ring_spin_j": float(e_ring_spin[-1] - e_ring_spin[0]),
         "rotor_spin_j": d_spin, "film_dissipation_j": d_film,
         "gyroscopic_work_j": _integrate(t, p_gyro),
+        "coupling_energy_j": d_coupling, "angular_acceleration_work_j": w_acc,
     }
     left = w_drive + w_unb
     right = (out["lateral_kinetic_strain_j"] + out["gravity_potential_j"] + out["ring_spin_j"]
-             + d_spin + d_film)
+             + d_spin + d_coupling + d_film)
     out["residual_j"] = left - right
     # the I_p Omega Omega' part of the drive and the journal shear torques enter both sides
     # identically; `net_exchanged_j` leaves them out (the scale of the non-trivial terms)
     w_shear = -_integrate(t, p_journal)
     out["journal_shear_work_j"] = w_shear
     out["exchanged_j"] = (abs(w_drive) + abs(w_unb) + abs(d_film) + abs(d_spin)
-                          + abs(out["ring_spin_j"]) + abs(out["lateral_kinetic_strain_j"])
+                          + abs(d_coupling) + abs(out["ring_spin_j"])
+                          + abs(out["lateral_kinetic_strain_j"])
                           + abs(out["gravity_potential_j"]))
     out["net_exchanged_j"] = (abs(w_unb) + abs(d_film - w_shear) + abs(out["ring_spin_j"])
                               + abs(out["lateral_kinetic_strain_j"])
-                              + abs(out["gravity_potential_j"]))
+                              + abs(out["gravity_potential_j"]) + abs(w_acc))
     return out

@@ -229,7 +229,7 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
            store_state: bool = False, h_max_s: float | None = None,
            spool_dir=None, chunk_wall_s: float | None = 0.2,
            keep_in_memory: bool = True, method: str = "rodas4p",
-           jac_reuse=(1, 2.0, 1.0)) -> RunUpResult:
+           jac_reuse=(1, 2.0, 1.0), angular_acceleration_term: bool = True) -> RunUpResult:
     """Integrate the nonlinear rotor-bearing equations along a speed profile.
 
     Parameters
@@ -277,6 +277,9 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         ROS34PW2 only: keep the Jacobian up to max_age steps and freeze the step (keeping the
         LU) while the proposed step factor lies in [keep_lo, keep_hi]. Default (1, 2, 1): none
         (with film bearings reuse costs more steps than it saves).
+    angular_acceleration_term : bool
+        Include the Omega' Ga q term of the rotor equation (default; docs/runup.md, "The
+        Omega' term"). False gives the equations without it, for comparison only.
 
     Returns
     -------
@@ -304,7 +307,8 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
     system = build_system(model, modal_cutoff_hz=modal_reduction,
                           unbalance_offset_m=unbalance_offset_m, housing=housing_excitation,
                           n_knots=tk.size, film_options=film_options,
-                          eccentricity_limit=eccentricity_limit if eccentricity_limit else 0.99)
+                          eccentricity_limit=eccentricity_limit if eccentricity_limit else 0.99,
+                          angular_acceleration_term=angular_acceleration_term)
     system.set_profile(tk, wk, pk)
     omega0 = float(wk[0])
     if initial_state is None:
@@ -423,6 +427,7 @@ def _base_attrs(model, system, prof, sample_rate_hz, rtol, atol, modal_reduction
                 eccentricity_limit, housing_excitation, method="rodas4p") -> dict:
     return {"analysis": "runup", "sample_rate_hz": float(sample_rate_hz), "rtol": float(rtol),
             "atol": float(atol), "method": method,
+            "angular_acceleration_term": "on" if system.angular_acceleration_term else "off",
             "modal_reduction": ("none" if modal_reduction is None else
                                 f"{modal_reduction:g} Hz, {system.ng} modes"),
             "profile": prof.describe(), "duration_s": duration_s,

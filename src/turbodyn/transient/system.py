@@ -9,9 +9,9 @@ uses to condense its linear systems), then the ring spin speeds.
 
 q are the rotor generalized coordinates: all 4N FE DOFs (T = I), or mass-normalised free-free
 modal coordinates (rotor DOFs = T q, T the kept modes). With Mg = T^T M T, Kg = T^T K T,
-Gg = T^T G T:
+Gg = T^T G T, Gag = T^T Ga T:
 
-    Mg q'' + Omega(t) Gg q' + Kg q = T^T (f_gravity + f_unbalance(t) + sum_b f_b)
+    Mg q'' + Omega(t) Gg q' + (Kg + Omega'(t) Gag) q = T^T (f_gravity + f_unbalance(t) + sum_b f_b)
     m_r R''        = -F_inner + F_outer + m_r g
     I_r Omega_r'   = torque_outer(inner film, on the ring) + torque_inner(outer film, on the ring)
 
@@ -23,7 +23,9 @@ A linear bearing is F = -K(Omega)(x - u_h) - C(Omega)(x' - u_h').
 
 The rotor speed Omega(t) is a prescribed piecewise-linear profile (knots t_k, Omega_k, with the
 rotor angle phi_k at the knots); `seg` selects the piece (the integrator guarantees no step
-straddles a knot). Unbalance (dissertation eq. 2.2), per unbalance m e at phase delta:
+straddles a knot). Ga is the angular-acceleration matrix of `fe.timoshenko`
+(docs/runup.md, "The Omega' term"); `angular_acceleration_term=False` packs zeros in its place
+(the equations without it, for comparisons). Unbalance (dissertation eq. 2.2), per unbalance m e at phase delta:
 Fx = m e (phi'^2 cos(phi+delta) + phi'' sin(phi+delta)), Fy = m e (phi'^2 sin(phi+delta) -
 phi'' cos(phi+delta)). Housing (engine) excitation: u_h = (ax cos(w t + px), ay cos(w t + py)),
 the same for every bearing housing.
@@ -43,7 +45,7 @@ from .rosenbrock import EVENT_SIG, JAC_SIG, RHS_SIG
 
 # --- layout of the int parameter array pi -------------------------------------------------
 P_NG, P_NB, P_NRING, P_NSPIN, P_NUNB, P_NKNOT, P_HOUSING, P_ARC, P_RMODE, P_NSTATE = range(10)
-O_AK, O_AG, O_AGRAV, O_TB, O_MTB, O_BPAR, O_UNB, O_KNOT, O_HOUS, O_GRAV, O_EVT = range(10, 21)
+O_AK, O_AG, O_AGRAV, O_TB, O_MTB, O_BPAR, O_UNB, O_KNOT, O_HOUS, O_GRAV, O_EVT, O_AGA = range(10, 22)
 P_BEARINGS = 32  # then 5 ints per bearing: type, ring index, spin index, table offset, table n
 BI = 5
 NBPAR = 18  # floats per bearing: inner film R L C mu, outer film R L C mu, m_r, I_r, K(4), C(4)
@@ -172,21 +174,24 @@ def rotor_rhs(t, y, pf, pi, seg, out):
     oag = pi[O_AG]
     ogr = pi[O_AGRAV]
     v0 = ng + 2 * nring  # first velocity state
-    # rotor: q' = v ; v' = -AK q - Omega AG v + a_grav + ...
-    # (unsigned indices: no negative-index wrap-around, so LLVM vectorises the 2 matvecs)
+    # rotor: q' = v ; v' = -(AK + Omega' AGA) q - Omega AG v + a_grav + ...
+    # (unsigned indices: no negative-index wrap-around, so LLVM vectorises the matvecs; the
+    # Omega' AGA q term is folded into the stiffness product's loop)
     ung = np.uint64(ng)
     uv0 = np.uint64(v0)
     uak = np.uint64(oak)
     uag = np.uint64(oag)
+    uaa = np.uint64(pi[O_AGA])
     ugr = np.uint64(ogr)
     for i in range(ung):
         out[i] = y[uv0 + i]
         sk = 0.0
         sg = 0.0
         rk = uak + i * ung
+        ra = uaa + i * ung
         rg = uag + i * ung
         for j in range(ung):
-            sk += pf[rk + j] * y[j]
+            sk += (pf[rk + j] + omd * pf[ra + j]) * y[j]
             sg += pf[rg + j] * y[uv0 + j]
         out[uv0 + i] = pf[ugr + i] - sk - om * sg
     # unbalances
@@ -290,15 +295,18 @@ def rotor_jac(t, y, pf, pi, seg, J):
     uv0 = np.uint64(v0)
     uak = np.uint64(oak)
     uag = np.uint64(oag)
+    uaa = np.uint64(pi[O_AGA])
     for i in range(ung):
         J[i, uv0 + i] = 1.0
         rk = uak + i * ung
+        ra = uaa + i * ung
         rg = uag + i * ung
         for j in range(ung):
-            J[uv0 + i, j] = -pf[rk + j]
+            J[uv0 + i, j] = -pf[rk + j] - omd * pf[ra + j]
             J[uv0 + i, uv0 + j] = -om * pf[rg + j]
     if want_dt:
-        # gyroscopic term -Omega AG v and the unbalance forces (phi' = Omega, Omega'' = 0 on a piece)
+        # gyroscopic term -Omega AG v and the unbalance forces (phi' = Omega, Omega'' = 0 on a
+        # piece; so the angular-acceleration term -Omega' AGA q has no time derivative either)
         for i in range(ung):
             sg = 0.0
             rg = uag + i * ung
@@ -536,6 +544,7 @@ class RotorSystem:
     modal_cutoff_hz: float | None = None
     modal_frequencies_hz: np.ndarray | None = None
     unbalance_info: list = field(default_factory=list)
+    angular_acceleration_term: bool = True  # the Omega' Ga q term is in the equations
 
     # slices of the state
     @property
@@ -613,8 +622,12 @@ def resolve_unbalances(model: Model, unbalance_offset_m: float | None):
 def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
                  unbalance_offset_m: float | None = None,
                  housing: HousingExcitation | None = None, n_knots: int = 2,
-                 film_options=None, eccentricity_limit: float = 0.95) -> RotorSystem:
-    """Pack `model` into the arrays of the compiled right-hand side."""
+                 film_options=None, eccentricity_limit: float = 0.95,
+                 angular_acceleration_term: bool = True) -> RotorSystem:
+    """Pack `model` into the arrays of the compiled right-hand side.
+
+    `angular_acceleration_term=False` leaves out the Omega' Ga q term (zeros in its block;
+    for comparisons with the equations without it)."""
     from ..bearings.film import FilmOptions
     film_options = film_options or FilmOptions()
     if not model.bearings:
@@ -639,6 +652,7 @@ def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
     Minv = np.linalg.inv(Mg)
     AK = Minv @ Kg
     AG = Minv @ Gg
+    AGA = Minv @ (T.T @ rot.Ga @ T) if angular_acceleration_term else np.zeros_like(AK)
     agrav = Minv @ (T.T @ gravity_load(model, rot.M))
     g = model.gravity.vector_m_s2
 
@@ -703,7 +717,7 @@ def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
     blocks = [("AK", AK.ravel()), ("AG", AG.ravel()), ("AGRAV", agrav), ("TB", TB.ravel()),
               ("MTB", MTB.ravel()), ("BPAR", BP.ravel()), ("UNB", UNB.ravel()),
               ("KNOT", np.zeros(3 * n_knots)), ("HOUS", hous), ("GRAV", np.asarray(g, float)),
-              ("EVT", np.array([eccentricity_limit]))]
+              ("EVT", np.array([eccentricity_limit])), ("AGA", AGA.ravel())]
     offs = {}
     parts = []
     pos = 0
@@ -722,10 +736,10 @@ def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
     pi[:10] = (ng, nb, len(ring_b), len(spin_b), len(unb), n_knots, int(housing is not None),
                int(film_options.couette_arc), int(film_options.torque_radius), n_state)
     for k, name in enumerate(("AK", "AG", "AGRAV", "TB", "MTB", "BPAR", "UNB", "KNOT", "HOUS",
-                              "GRAV", "EVT")):
+                              "GRAV", "EVT", "AGA")):
         pi[10 + k] = offs[name]
     pi[P_BEARINGS:] = bints.ravel()
     return RotorSystem(model, pf, pi, T, n_state, ng, tuple(ring_b), tuple(spin_b),
                        tuple(btypes), modal_cutoff_hz, modal_f,
                        [dict(node=n, magnitude_kg_m=me, phase_rad=ph, name=lab)
-                        for n, me, ph, lab in unb])
+                        for n, me, ph, lab in unb], bool(angular_acceleration_term))
