@@ -18,7 +18,8 @@ def seed():
 def test_energy_balance_closes_and_shrinks_with_tolerance(seed, profile):
     """Seed, 2 ms from the static equilibrium with 5 um unbalance (a transient: every term
     non-zero): drive + unbalance work = change of lateral kinetic + strain + gravity + ring spin
-    + rotor spin energy + film dissipation. The residual is < 1e-5 of the non-trivial exchanged
+    + rotor spin + spin-tilt coupling energy + film dissipation; the drive work includes the
+    work of the Omega' Ga q term on the ramp. The residual is < 1e-5 of the non-trivial exchanged
     energy and falls with the tolerance (measured: 6e-7 -> 3e-10 at constant speed,
     9e-8 -> 2e-9 on the ramp, rtol 1e-3 -> 1e-6)."""
     res = {}
@@ -36,6 +37,16 @@ def test_energy_balance_closes_and_shrinks_with_tolerance(seed, profile):
         assert e["film_dissipation_j"] > 0
         assert e["film_dissipation_j"] - e["journal_shear_work_j"] > 0  # ring and squeeze parts
         assert abs(e["gyroscopic_work_j"]) < 1e-12 * e["exchanged_j"]
+        if isinstance(profile, LinearProfile):
+            # the Omega' Ga q term: its work is resolved by the balance (a run balanced without
+            # it leaves that work as the residual); measured 5.4e-8 J against residuals of
+            # 3.6e-10 (rtol 1e-3) and 2.3e-12 J (rtol 1e-5)
+            w_acc = e["angular_acceleration_work_j"]
+            assert abs(w_acc) > (1e2 if rtol == 1e-3 else 1e3) * res[rtol], (rtol, e)
+            e_without = energy_balance(r, angular_acceleration_term=False)
+            assert e_without["residual_j"] == pytest.approx(-w_acc, rel=0.05)
+        else:
+            assert abs(e["angular_acceleration_work_j"]) < 1e-12 * e["exchanged_j"]  # Omega' = 0
     assert res[1e-5] < 0.2 * res[1e-3], res
 
 

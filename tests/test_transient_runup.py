@@ -44,10 +44,21 @@ def test_tolerance_convergence(seed):
     assert ds.speed_hz.values[-1] == pytest.approx(1000 + 4000 * 3e-3)
 
 
-def _independent_rhs(model):
-    """numpy right-hand side written from the model, with the numpy film twin."""
+def _acceleration_matrix(G):
+    """Ga from G alone: its block of (x, beta)-rows and (y, alpha)-columns (the spin angle
+    prescribed after beta, then alpha; docs/runup.md), built here independently of fe."""
+    n = G.shape[0]
+    rows = np.isin(np.arange(n) % 4, (0, 3))
+    cols = np.isin(np.arange(n) % 4, (1, 2))
+    return np.where(rows[:, None] & cols[None, :], G, 0.0)
+
+
+def _independent_rhs(model, angular_acceleration_term=True):
+    """numpy right-hand side written from the model, with the numpy film twin:
+    M q'' + Omega G q' + (K + Omega' Ga) q = f."""
     rot = assemble_rotor(model)
     M, K, G = rot.M, rot.K, rot.G
+    Ga = _acceleration_matrix(G) if angular_acceleration_term else np.zeros_like(G)
     Minv = np.linalg.inv(M)
     fg = gravity_load(model, M)
     g = model.gravity.vector_m_s2
@@ -85,7 +96,7 @@ def _independent_rhs(model):
             F[j + 1] += fi[1]
             dR[k] = (np.array([-fi[0] + fo[0], -fi[1] + fo[1]])) / b.ring_mass_kg + g
             dw[k] = (fi[3] + fo[2]) / b.ring_polar_inertia_kg_m2
-        a = Minv @ (F - K @ q - W * G @ v)
+        a = Minv @ (F - K @ q - Wd * Ga @ q - W * G @ v)
         return np.concatenate([v, a, Rv.ravel(), dR.ravel(), dw])
 
     return f
@@ -100,8 +111,7 @@ def test_independent_scipy_radau_agrees(seed):
     y0 = res.dataset.state.values[0]
     ng, npos = sysm.ng, sysm.n_positions
     # translate the start state into the layout of the independent RHS
-    z0 = np.concatenate([y0[:ng], y0[npos:npos + ng], y0[ng:npos], y0[npos + ng:2 * npos],
-                         y0[2 * npos:]])
+    z0 = _to_twin_layout(sysm, y0)
     f = _independent_rhs(seed)
     sol = solve_ivp(f, (0, T), z0, method="Radau", rtol=1e-8, atol=1e-13, first_step=1e-8)
     assert sol.success
@@ -117,6 +127,39 @@ def test_independent_scipy_radau_agrees(seed):
     wr = zT[-2:]
     W = 2 * np.pi * (1000 + 4000 * T)
     assert np.allclose(wr / W, ds.ring_speed_ratio.values[-1], rtol=1e-6)
+
+
+def _to_twin_layout(sysm, y):
+    ng, npos = sysm.ng, sysm.n_positions
+    return np.concatenate([y[:ng], y[npos:npos + ng], y[ng:npos], y[npos + ng:2 * npos],
+                           y[2 * npos:]])
+
+
+def test_compiled_rhs_equals_the_numpy_twin_with_the_acceleration_term(seed):
+    """rotor_rhs against the independent numpy RHS at a tilted, whirling state on the ramp:
+    equal to 1e-10 of each block's scale (measured 8e-16: rounding), while the Omega' Ga q term
+    moves the rotor accelerations by 7e-7 of their scale (> 1e3 x the difference asserted)."""
+    s = build_system(seed, n_knots=3)
+    tk, wk, pk = PROFILE.arrays(0.5)
+    s.set_profile(tk, wk, pk)
+    y = equilibrium_state(s, wk[0])
+    y[2:s.ng:4] += 2e-4
+    y[3:s.ng:4] -= 1e-4
+    y[s.sl_v] = np.linspace(-1e-3, 1e-3, s.ng)
+    t = 0.01
+    out = np.empty(s.n_state)
+    rotor_rhs(t, y, s.pf, s.pi, 0, out)
+    twin = _independent_rhs(seed)(t, _to_twin_layout(s, y))
+    twin_off = _independent_rhs(seed, angular_acceleration_term=False)(t, _to_twin_layout(s, y))
+    got = _to_twin_layout(s, out)
+    ng = s.ng
+    for sl in (slice(0, ng), slice(ng, 2 * ng), slice(2 * ng, None)):
+        sc = np.abs(twin[sl]).max()
+        assert np.abs(got[sl] - twin[sl]).max() < 1e-10 * sc
+    acc = slice(ng, 2 * ng)
+    diff = np.abs(got[acc] - twin[acc]).max()
+    term = np.abs(twin[acc] - twin_off[acc]).max()
+    assert term > 1e3 * diff, (term, diff)
 
 
 def test_jacobian_matches_finite_differences(seed):
