@@ -1,6 +1,7 @@
 """Test-suite configuration.
 
-The ROSS peer comparison (tests/test_ross_peer.py, marker `ross`) needs the optional, heavy
+The ROSS peer comparisons (tests/test_ross_peer.py, tests/test_ross_acceleration.py, marker
+`ross`) need the optional, heavy
 `ross` extra (about 1.3 GB). Where ROSS is not installed the module is not collected at all,
 rather than collected and skipped; run it with `.venv-ross/bin/python -m pytest -m ross`
 (docs/ross_comparison.md).
@@ -9,4 +10,4 @@ import importlib.util
 
 collect_ignore = []
 if importlib.util.find_spec("ross") is None:
-    collect_ignore.append("test_ross_peer.py")
+    collect_ignore += ["test_ross_peer.py", "test_ross_acceleration.py"]
