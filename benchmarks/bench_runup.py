@@ -11,7 +11,10 @@ the static equilibrium. Reports
 * peak resident memory of a 10 s simulated run-up (separate process, ru_maxrss).
 
     .venv/bin/python benchmarks/bench_runup.py [--repeats 3] [--rtol 1e-5] [--json out.json]
-        [--method rodas4p|ros34pw2] [--jac-reuse AGE,LO,HI]
+        [--method rodas4p|ros34pw2] [--jac-reuse AGE,LO,HI] [--angular-acceleration-term off]
+
+`--angular-acceleration-term off` runs (and references) the equations without the Omega' Ga q
+term (docs/runup.md, "The Omega' term"), for comparison.
 """
 from __future__ import annotations
 
@@ -39,12 +42,13 @@ def _rel(a, b):
     return abs(a - b) / abs(b) if b else None
 
 
-def numpy_rhs(model):
+def numpy_rhs(model, angular_acceleration_term=True):
     """The equations written out in numpy (independent of turbodyn.transient)."""
     from turbodyn.bearings.film import film_forces_reference
     from turbodyn.fe.assemble import assemble_rotor, gravity_load
     rot = assemble_rotor(model)
     M, K, G = rot.M, rot.K, rot.G
+    Ga = rot.Ga if angular_acceleration_term else np.zeros_like(G)
     Minv = np.linalg.inv(M)
     fg = gravity_load(model, M)
     g = model.gravity.vector_m_s2
@@ -79,7 +83,7 @@ def numpy_rhs(model):
             F[j + 1] += fi[1]
             dR[k] = np.array([-fi[0] + fo[0], -fi[1] + fo[1]]) / b.ring_mass_kg + g
             dw[k] = (fi[3] + fo[2]) / b.ring_polar_inertia_kg_m2
-        a = Minv @ (F - K @ q - W * G @ v)
+        a = Minv @ (F - K @ q - Wd * Ga @ q - W * G @ v)
         return np.concatenate([v, a, Rv.ravel(), dR.ravel(), dw])
 
     return f
@@ -113,6 +117,7 @@ def main(argv=None):
     ap.add_argument("--method", default="rodas4p", choices=["rodas4p", "ros34pw2"])
     ap.add_argument("--jac-reuse", default="1,2,1",
                     help="ros34pw2: max Jacobian age, keep-step band lo,hi (1,2,1: no reuse)")
+    ap.add_argument("--angular-acceleration-term", default="on", choices=["on", "off"])
     a = ap.parse_args(argv)
 
     from turbodyn.model.io import load_model
@@ -120,7 +125,8 @@ def main(argv=None):
     model = load_model("seed")
     prof = LinearProfile(1000.0, 3000.0, 0.5)
     kw = dict(duration_s=0.5, unbalance_offset_m=5e-6, sample_rate_hz=a.sample_rate_hz,
-              eccentricity_limit=None)  # the seed passes 0.95 (outer film, ~2600 Hz)
+              eccentricity_limit=None,  # the seed passes 0.95 (outer film, ~2600 Hz)
+              angular_acceleration_term=a.angular_acceleration_term == "on")
     run_up(model, prof, **(kw | {"duration_s": 1e-3}))  # warm (load compiled code)
     reuse = tuple(float(x) for x in a.jac_reuse.split(","))
     mkw = {"method": a.method, "jac_reuse": reuse}
@@ -147,7 +153,8 @@ def main(argv=None):
         baseline = _baseline(model, res, a)
     walls_sorted = sorted(walls)
     out = {"case": "seed, 1000->3000 Hz in 0.5 s, e = 5 um both disks in phase, 6.4 mPa s",
-           "method": a.method, "jac_reuse": reuse, "rtol": a.rtol, "atol_m": a.atol, "sample_rate_hz": a.sample_rate_hz,
+           "method": a.method, "jac_reuse": reuse, "rtol": a.rtol,
+           "angular_acceleration_term": a.angular_acceleration_term, "atol_m": a.atol, "sample_rate_hz": a.sample_rate_hz,
            "wall_s": walls, "wall_per_simulated_s_median": statistics.median(walls) / 0.5,
            "us_per_step_median": statistics.median(walls) / res.stats["n_accepted"] * 1e6,
            "us_per_step_best": walls_sorted[0] / res.stats["n_accepted"] * 1e6,
@@ -179,7 +186,7 @@ def _baseline(model, res, a):
     ng, npos = sysm.ng, sysm.n_positions
     z0 = np.concatenate([y0[:ng], y0[npos:npos + ng], y0[ng:npos], y0[npos + ng:2 * npos],
                          y0[2 * npos:]])
-    f = numpy_rhs(model)
+    f = numpy_rhs(model, a.angular_acceleration_term == "on")
     t0 = time.perf_counter()
     sol = solve_ivp(f, (0, a.baseline_s), z0, method="LSODA", rtol=a.rtol, atol=1e-12)
     wb = time.perf_counter() - t0
