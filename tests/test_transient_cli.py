@@ -32,6 +32,7 @@ def test_cli_writes_dataset_summary_and_figures(tmp_path, capsys):
     ds = xr.open_dataset(out / "runup.nc", engine="scipy")
     assert ds.attrs["status"] == "completed" and ds.sizes["time"] == 201
     assert "model_toml" in ds.attrs and ds.attrs["model_toml"]
+    assert ds.attrs["angular_acceleration_term"] == "on"
     for v in ("x_m", "y_m", "ring_x_m", "journal_rel_x_m", "ring_speed_ratio",
               "inner_eccentricity_ratio", "outer_eccentricity_ratio"):
         assert v in ds
@@ -44,3 +45,13 @@ def test_cli_bad_duration_is_an_input_error(tmp_path, capsys):
                "--out", str(tmp_path)])
     assert rc == 2
     assert "--duration-s" in capsys.readouterr().err
+
+
+def test_cli_can_leave_the_angular_acceleration_term_out(tmp_path):
+    out = tmp_path / "ru"
+    rc = main(["runup", "seed", "--from-hz", "1000", "--to-hz", "1100", "--duration-s", "0.001",
+               "--out", str(out), "--no-figures", "--no-angular-acceleration-term"])
+    assert rc == 0
+    ds = xr.open_dataset(out / "runup.nc", engine="scipy")
+    assert ds.attrs["angular_acceleration_term"] == "off"
+    ds.close()

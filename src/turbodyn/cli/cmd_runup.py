@@ -45,6 +45,9 @@ def register(subparsers) -> None:
     p.add_argument("--final-window-ms", type=float, default=10.0,
                    help="window at the end for the orbit radius [ms] (default 10)")
     p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    p.add_argument("--no-angular-acceleration-term", action="store_true",
+                   help="leave the Omega' Ga q term out of the rotor equation (comparisons only; "
+                        "docs/runup.md)")
     p.add_argument("--json", action="store_true", help="write the summary to stdout as JSON")
     p.set_defaults(func=run)
 
@@ -228,7 +231,8 @@ def run(args) -> int:
                  rtol=args.rtol, atol=args.atol, unbalance_offset_m=e,
                  modal_reduction=args.modal_reduction_hz,
                  eccentricity_limit=args.eccentricity_limit, progress=ProgressBar(),
-                 out_path=out_dir / "runup.nc")
+                 out_path=out_dir / "runup.nc",
+                 angular_acceleration_term=not args.no_angular_acceleration_term)
     sys.stderr.write("\n")
     ds = res.dataset
     summary = summarize(ds, args.final_window_ms * 1e-3)
