@@ -29,10 +29,10 @@ rs = pytest.importorskip("ross")
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "benchmarks"))
 
-import peer_models  # noqa: E402
-import ross_peer  # noqa: E402
+import peer_models
+import ross_peer
 
-from turbodyn.fe.assemble import assemble_rotor, element_sections  # noqa: E402
+from turbodyn.fe.assemble import assemble_rotor, element_sections
 
 
 def _ross_seed(shear: bool):

@@ -14,8 +14,13 @@ import numpy as np
 import pytest
 
 from turbodyn.fe.assemble import assemble_rotor
-from turbodyn.fe.timoshenko import (Section, disk_gyroscopic_acceleration, disk_matrices,
-                                    element_gyroscopic_acceleration, element_matrices)
+from turbodyn.fe.timoshenko import (
+    Section,
+    disk_gyroscopic_acceleration,
+    disk_matrices,
+    element_gyroscopic_acceleration,
+    element_matrices,
+)
 from turbodyn.model.components import Gravity, LinearBearing
 from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up

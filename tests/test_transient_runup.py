@@ -109,7 +109,7 @@ def test_independent_scipy_radau_agrees(seed):
                  store_state=True)
     sysm = res.system
     y0 = res.dataset.state.values[0]
-    ng, npos = sysm.ng, sysm.n_positions
+    ng = sysm.ng
     # translate the start state into the layout of the independent RHS
     z0 = _to_twin_layout(sysm, y0)
     f = _independent_rhs(seed)

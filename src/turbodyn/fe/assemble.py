@@ -11,8 +11,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.components import Model
-from .timoshenko import (Section, cowper_shear_coefficient, disk_gyroscopic_acceleration,
-                         disk_matrices, element_gyroscopic_acceleration, element_matrices)
+from .timoshenko import (
+    Section,
+    cowper_shear_coefficient,
+    disk_gyroscopic_acceleration,
+    disk_matrices,
+    element_gyroscopic_acceleration,
+    element_matrices,
+)
 
 DOFS_PER_NODE = 4
 X, Y, ALPHA, BETA = 0, 1, 2, 3
