@@ -91,16 +91,35 @@ def _free_rotor(model):
         gravity=Gravity(enabled=False), unbalances=())
 
 
+def _spin_momentum_y(model, q):
+    """sum over disks and shaft of -Ip alpha (Omega times it is the y component of the spin
+    angular momentum of the tilted rotor: the body axis tilted by alpha about x points along
+    (0, -alpha, 1)), from the kinematics: for a Timoshenko element
+    int alpha dz = (y1 - y2 + phi L (alpha1 + alpha2) / 2) / (1 + phi) (integral of its
+    rotation shape functions)."""
+    from turbodyn.fe.assemble import element_sections
+    out = np.zeros(q.shape[0])
+    for d in model.disks:
+        out -= d.polar_inertia_kg_m2 * q[:, 4 * (d.node - 1) + 2]
+    for e, sec in enumerate(element_sections(model)):
+        L, f = sec.length_m, sec.shear_parameter
+        y1, a1, y2, a2 = (q[:, 4 * e + k] for k in (1, 2, 5, 6))
+        int_alpha = (y1 - y2 + 0.5 * f * L * (a1 + a2)) / (1 + f)
+        out -= sec.density_kg_m3 * 2 * sec.second_moment_m4 * int_alpha
+    return out
+
+
 def test_free_rotor_spin_ramp_conserves_the_cyclic_momentum(seed):
     """A free-free rotor spun up from 1000 to 3000 Hz in 10 ms (Omega' = 1.26e6 rad/s^2),
     started tilted and whirling with flexible content. With the spin angle prescribed after
-    beta (rotation about the fixed y axis), beta is cyclic: its momentum
-    H_y = r_beta^T (M q' + Omega Ga q) (the inertial y component of the angular momentum;
-    r_beta the rigid rotation about y) is conserved exactly. Without the term it drifts by
+    beta (rotation about the fixed y axis), beta is cyclic: its momentum, the inertial y
+    component of the angular momentum H_y = r_beta^T M q' - Omega int rho Ip alpha dz (r_beta
+    the rigid rotation about y; the spin part from the kinematics, `_spin_momentum_y`, equal
+    to Omega r_beta^T Ga q), is conserved exactly. Without the term it drifts by
     int Omega' r_beta^T Ga q dt (measured 2.1 x its initial value); the momentum of the other
     convention (alpha first) is not conserved by these equations (2.2 x).
-    Measured with the term: 3e-12 relative at rtol 1e-5 (the method keeps linear first
-    integrals); asserted at 1e-3 x rtol."""
+    Measured with the term: 2-3e-12 relative from rtol 1e-5 to 1e-9 (H_y is linear in the
+    state, which the method keeps to round-off); asserted at 1e-3 x rtol."""
     free = _free_rotor(seed)
     rot = assemble_rotor(free)
     n = 4 * free.n_nodes
@@ -126,7 +145,10 @@ def test_free_rotor_spin_ramp_conserves_the_cyclic_momentum(seed):
         Y = r.dataset.state.values
         q, v = Y[:, :n], Y[:, n:]
         w = 2 * np.pi * r.dataset.speed_hz.values
-        h_y = v @ rot.M @ r_beta + w * (q @ rot.Ga.T @ r_beta)
+        spin_y = _spin_momentum_y(free, q)
+        np.testing.assert_allclose(q @ rot.Ga.T @ r_beta, spin_y, rtol=1e-10,
+                                   atol=1e-10 * np.abs(spin_y).max())
+        h_y = v @ rot.M @ r_beta + w * spin_y
         h_x_other = v @ rot.M @ r_alpha + w * (q @ -rot.Ga @ r_alpha)  # alpha-first convention
         drift[on] = (np.ptp(h_y) / abs(h_y[0]), np.ptp(h_x_other) / abs(h_x_other[0]))
     assert drift[True][0] < 1e-3 * rtol, drift
