@@ -45,7 +45,8 @@ def _ross_seed(shear: bool):
              for n, node, m, ip, it in peer_models.SEED_DISKS]
     k = peer_models._iso(peer_models.SEED_K_N_M)
     c = peer_models._iso(peer_models.SEED_C_N_S_M)
-    bearings = [peer_models._ross_bearing(rs, node, k, c) for node in peer_models.SEED_BEARING_NODES]
+    bearings = [peer_models._ross_bearing(rs, node, k, c)
+                for node in peer_models.SEED_BEARING_NODES]
     return rs.Rotor(shafts, disks, bearings)
 
 

@@ -25,9 +25,9 @@ The rotor speed Omega(t) is a prescribed piecewise-linear profile (knots t_k, Om
 rotor angle phi_k at the knots); `seg` selects the piece (the integrator guarantees no step
 straddles a knot). Ga is the angular-acceleration matrix of `fe.timoshenko`
 (docs/runup.md, "The Omega' term"); `angular_acceleration_term=False` packs zeros in its place
-(the equations without it, for comparisons). Unbalance (dissertation eq. 2.2), per unbalance m e at phase delta:
-Fx = m e (phi'^2 cos(phi+delta) + phi'' sin(phi+delta)), Fy = m e (phi'^2 sin(phi+delta) -
-phi'' cos(phi+delta)). Housing (engine) excitation: u_h = (ax cos(w t + px), ay cos(w t + py)),
+(the equations without it, for comparisons). Unbalance (dissertation eq. 2.2), per unbalance
+m e at phase delta: Fx = m e (phi'^2 cos(phi+delta) + phi'' sin(phi+delta)),
+Fy = m e (phi'^2 sin(phi+delta) - phi'' cos(phi+delta)). Housing (engine) excitation: u_h = (ax cos(w t + px), ay cos(w t + py)),
 the same for every bearing housing.
 
 All film forces/torques come from `turbodyn.bearings._kernels.film_forces` (and its analytic
@@ -45,7 +45,8 @@ from .rosenbrock import EVENT_SIG, JAC_SIG, RHS_SIG
 
 # --- layout of the int parameter array pi -------------------------------------------------
 P_NG, P_NB, P_NRING, P_NSPIN, P_NUNB, P_NKNOT, P_HOUSING, P_ARC, P_RMODE, P_NSTATE = range(10)
-O_AK, O_AG, O_AGRAV, O_TB, O_MTB, O_BPAR, O_UNB, O_KNOT, O_HOUS, O_GRAV, O_EVT, O_AGA = range(10, 22)
+(O_AK, O_AG, O_AGRAV, O_TB, O_MTB, O_BPAR, O_UNB, O_KNOT, O_HOUS, O_GRAV, O_EVT,
+ O_AGA) = range(10, 22)
 P_BEARINGS = 32  # then 5 ints per bearing: type, ring index, spin index, table offset, table n
 BI = 5
 NBPAR = 18  # floats per bearing: inner film R L C mu, outer film R L C mu, m_r, I_r, K(4), C(4)
