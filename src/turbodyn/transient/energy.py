@@ -29,9 +29,10 @@ holds exactly, with
 The I_p Omega Omega' parts of W_drive and dE_spin, and dE_coupling on both sides, cancel
 identically; the balance is a check of the lateral, ring, film and angular-acceleration power
 terms and of the integration (W_acc enters the lateral energy through the integrated motion
-only: a run without the term, balanced with it, leaves W_acc as the residual). The power terms are evaluated from
-the stored raw state with the numpy film twin (`bearings.film.film_forces_reference`), independent
-of the compiled right-hand side, and integrated by Simpson's rule on the samples.
+only: a run without the term, balanced with it, leaves W_acc as the residual). The power terms
+are evaluated from the stored raw state with the numpy film twin
+(`bearings.film.film_forces_reference`), independent of the compiled right-hand side, and
+integrated by Simpson's rule on the samples.
 """
 from __future__ import annotations
 
