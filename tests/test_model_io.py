@@ -133,21 +133,23 @@ CASES = [
                                 "(got 3)"),
     (edit("shaft.sections", []), "shaft.sections: must have at least one section (got [])"),
     (edit("model.shear_coefficient", "cooper"),
-     'model.shear_coefficient: must be "cowper" or a number > 0 (got "cooper")'),
+     'model.shear_coefficient: must be "cowper" or a number > 0 and <= 1 (a shear coefficient '
+     'kappa, not the form factor 1/kappa) (got "cooper")'),
     (edit("model.shear_coefficient", 0), 'model.shear_coefficient: must be "cowper" or a number '
-                                         '> 0 (got 0)'),
+                                         '> 0 and <= 1 (a shear coefficient kappa, not the '
+                                         'form factor 1/kappa) (got 0)'),
     # ranges
-    (edit("shaft.sections[0].length_mm", -1), "shaft.sections[0].length_mm: must be > 0 (got -1)"),
+    (edit("shaft.sections[0].length_mm", -1), "shaft.sections[0].length_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got -1)"),
     (edit("shaft.sections[1].outer_diameter_mm", 0),
-     "shaft.sections[1].outer_diameter_mm: must be > 0 (got 0)"),
+     "shaft.sections[1].outer_diameter_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got 0)"),
     (edit("shaft.sections[1].inner_diameter_mm", -2),
      "shaft.sections[1].inner_diameter_mm: must be >= 0 (got -2)"),
     (edit("shaft.sections[1].inner_diameter_mm", 12.0),
      "shaft.sections[1].inner_diameter_mm: must be smaller than outer_diameter_mm (got 12 >= 10)"),
     (edit("materials.steel.density_kg_m3", 0),
-     "materials.steel.density_kg_m3: must be > 0 (got 0)"),
+     "materials.steel.density_kg_m3: must be > 0 and <= 1e9 kg/m^3 (got 0)"),
     (edit("materials.steel.youngs_modulus_gpa", -200),
-     "materials.steel.youngs_modulus_gpa: must be > 0 (got -200)"),
+     "materials.steel.youngs_modulus_gpa: must be > 0 and <= 1e15 GPa (got -200)"),
     (edit("materials.steel.poisson_ratio", 0.5),
      "materials.steel.poisson_ratio: must be in the open interval (0, 0.5) (got 0.5)"),
     (edit("materials.steel.shear_modulus_gpa", 80),
@@ -155,7 +157,7 @@ CASES = [
     (edit("materials.steel.poisson_ratio", delete=True),
      "materials.steel: must give exactly one of shear_modulus_gpa or poisson_ratio (got neither)"),
     (edit("materials.g", {"density_kg_m3": 1, "youngs_modulus_gpa": 200, "shear_modulus_gpa": -1}),
-     "materials.g.shear_modulus_gpa: must be > 0 (got -1)"),
+     "materials.g.shear_modulus_gpa: must be > 0 and <= 1e15 GPa (got -1)"),
     (edit("materials.g", {"density_kg_m3": 1, "youngs_modulus_gpa": 200, "shear_modulus_gpa": 50}),
      "materials.g.shear_modulus_gpa: must give a Poisson ratio E/(2G) - 1 in the open interval "
      "(0, 0.5) (got 50, Poisson ratio 1)"),
@@ -196,7 +198,7 @@ CASES = [
                        "inner_diameter_mm": 40, "material": "steel"}),
      "disks.d3.inner_diameter_mm: must be smaller than outer_diameter_mm (got 40 >= 40)"),
     (edit("disks.d3", {"node": 2, "width_mm": 0, "outer_diameter_mm": 40, "material": "steel"}),
-     "disks.d3.width_mm: must be > 0 (got 0)"),
+     "disks.d3.width_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got 0)"),
     (edit("point_masses", {"p": {"node": 2, "mass_kg": -0.5}}),
      "point_masses.p.mass_kg: must be >= 0 (got -0.5)"),
     # bearings
@@ -208,7 +210,7 @@ CASES = [
      "bearings.frb.ring_outer_radius_mm: must be larger than the ring inner radius "
      "journal_radius_mm + inner.clearance_um/1000 (got 5.5 <= 5.534)"),
     (edit("bearings.frb.journal_radius_mm", 0, extra=FRB_EXTRA),
-     "bearings.frb.journal_radius_mm: must be > 0 (got 0)"),
+     "bearings.frb.journal_radius_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got 0)"),
     (edit("bearings.frb.ring_mass_kg", -1, extra=FRB_EXTRA),
      "bearings.frb.ring_mass_kg: must be > 0 (got -1)"),
     (edit("bearings.frb.ring_polar_inertia_kg_m2", 0, extra=FRB_EXTRA),
@@ -228,9 +230,9 @@ CASES = [
      'bearings.frb.outer_static_angle_deg: only for kind = "semi_floating" (the position of a '
      "full-floating ring follows from its force balance)"),
     (edit("bearings.frb.inner", {"clearance_um": -34, "length_mm": 6.5}, extra=FRB_EXTRA),
-     "bearings.frb.inner.clearance_um: must be > 0 (got -34)"),
+     "bearings.frb.inner.clearance_um: must be >= 1 um and <= 100000 um (100 mm) (got -34)"),
     (edit("bearings.frb.outer", {"clearance_um": 74, "length_mm": 0}, extra=FRB_EXTRA),
-     "bearings.frb.outer.length_mm: must be > 0 (got 0)"),
+     "bearings.frb.outer.length_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got 0)"),
     (edit("bearings.frb.outer", {"clearance_um": 74, "length_mm": 9, "viscosity_pa_s": 0},
           extra=FRB_EXTRA),
      "bearings.frb.outer.viscosity_pa_s: must be > 0 (got 0)"),
@@ -269,9 +271,9 @@ CASES = [
     (edit("unbalances", {"u": {"disk": "d1"}}),
      "unbalances.u: must give exactly one of offset_um or magnitude_g_mm (got neither)"),
     (edit("unbalances", {"u": {"disk": "d1", "offset_um": -5}}),
-     "unbalances.u.offset_um: must be >= 0 (got -5)"),
+     "unbalances.u.offset_um: must be >= 0 um and <= 1000000 um (1 m) (got -5)"),
     (edit("unbalances", {"u": {"disk": "d1", "magnitude_g_mm": -1}}),
-     "unbalances.u.magnitude_g_mm: must be >= 0 (got -1)"),
+     "unbalances.u.magnitude_g_mm: must be >= 0 g mm and <= 1e9 g mm (1 kg m) (got -1)"),
     (edit("unbalances", {"u": {"disk": "d1", "magnitude_g_mm": 1, "phase_deg": "90"}}),
      'unbalances.u.phase_deg: must be a number (got "90")'),
     # gravity and oil
@@ -284,7 +286,7 @@ CASES = [
     (edit("gravity", {"acceleration_m_s2": -9.81}),
      "gravity.acceleration_m_s2: must be >= 0 (got -9.81)"),
     (edit("oil", {"viscosity_pa_s": 0}), "oil.viscosity_pa_s: must be > 0 (got 0)"),
-    (edit("oil", {"density_kg_m3": -1}), "oil.density_kg_m3: must be > 0 (got -1)"),
+    (edit("oil", {"density_kg_m3": -1}), "oil.density_kg_m3: must be > 0 and <= 1e9 kg/m^3 (got -1)"),
     (edit("oil", {"name": 5}), "oil.name: must be a string (got 5)"),
     # names that are not bare keys are quoted in paths
     (edit("disks", {"my disk": {"node": 7, "mass_kg": 1, "polar_inertia_kg_m2": 0,
@@ -317,7 +319,7 @@ def test_all_problems_at_once_and_str_lists_them():
         model_from_dict(d)
     got = [str(p) for p in info.value.problems]
     expected = [
-        "shaft.sections[0].length_mm: must be > 0 (got -1)",
+        "shaft.sections[0].length_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got -1)",
         "shaft.sections[1].inner_diameter_mm: must be smaller than outer_diameter_mm "
         "(got 11 >= 10)",
         'disks.d1.mas_kg: unknown field (did you mean "mass_kg"?)',
@@ -727,7 +729,8 @@ def test_override_and_file_problems_reported_together():
     assert got == ['--set bearings.FRB9.inner.viscosity_pa_s: bearings has no entry "FRB9" '
                    '(valid keys: FRB1, FRB2)',
                    '--set nonsense: expected PATH=VALUE (got "nonsense")',
-                   "bearings.FRB1.inner.clearance_um: must be > 0 (got -3)"]
+                   "bearings.FRB1.inner.clearance_um: must be >= 1 um and <= 100000 um (100 mm) "
+                   "(got -3)"]
 
 
 def test_parse_override_values():

@@ -5,18 +5,35 @@ field (or bearing, film, speed), the value and the rule that was broken.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 
 @dataclass(frozen=True)
 class Problem:
-    """One validation problem: where, what was given, and which rule it broke."""
+    """One validation problem (or warning): where, what was given, and which rule it broke.
+
+    `message` is the whole text after the path (``"must be > 0 (got -1)"``); `rule` and `value`
+    are its parts where the check knows them (``"must be > 0"``, ``-1``), else None.
+    """
 
     path: str
     message: str
+    rule: str | None = field(default=None, compare=False)
+    value: object = field(default=None, compare=False)
+
+    def as_dict(self) -> dict:
+        """JSON-ready: path, message, rule, value (a value that is not a JSON scalar as text)."""
+        v = self.value
+        if not (v is None or isinstance(v, (bool, int, float, str))):
+            v = str(v)
+        return {"path": self.path, "message": self.message, "rule": self.rule, "value": v}
 
     def __str__(self) -> str:  # e.g. "shaft.sections[2].inner_diameter_mm: must be ... (got 6)"
         return f"{self.path}: {self.message}"
+
+
+MAX_LISTED_PROBLEMS = 50
+"""How many problems the text of a `ModelError` lists (all are kept in ``.problems``)."""
 
 
 class TurbodynError(Exception):
@@ -32,7 +49,10 @@ class ModelError(TurbodynError, ValueError):
         self.problems: list[Problem] = list(problems)
         self.source = source
         head = f"invalid model{f' {source}' if source else ''}: {len(self.problems)} problem(s)"
-        super().__init__(head + "\n" + "\n".join(f"  - {p}" for p in self.problems))
+        lines = [f"  - {p}" for p in self.problems[:MAX_LISTED_PROBLEMS]]
+        if len(self.problems) > MAX_LISTED_PROBLEMS:
+            lines.append(f"  ... and {len(self.problems) - MAX_LISTED_PROBLEMS} more")
+        super().__init__(head + "\n" + "\n".join(lines))
 
 
 class AnalysisInputError(TurbodynError, ValueError):

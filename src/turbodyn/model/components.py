@@ -214,6 +214,8 @@ class Model:
     shear_coefficient: Literal["cowper"] | float = "cowper"  # Cowper (1966) or a number
     description: str = ""
     source_text: str = field(default="", compare=False, repr=False)  # TOML text it came from
+    # plausibility warnings of the loader (turbodyn.errors.Problem): implausible, not impossible
+    warnings: tuple = field(default=(), compare=False, repr=False)
 
     @property
     def n_nodes(self) -> int:

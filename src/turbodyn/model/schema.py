@@ -77,6 +77,43 @@ __all__ = ["POSITION_TOLERANCE_M", "UNITS", "BUILTIN_TYPES", "model_from_dict",
 POSITION_TOLERANCE_M = 1e-6
 """How close [m] a ``position_mm`` must be to a node."""
 
+# ---- limits (README "Model files: limits and plausibility" explains each) --------------------
+MIN_SIZE_MM = 1e-3
+"""Smallest length, diameter, width, radius or wall thickness [mm] (1 um): far below any real
+rotor part, and far enough above 0 that the element formulas (L^2 in the shear parameter, 1/L^3
+in the stiffness) stay finite."""
+MAX_SIZE_MM = 1e5
+"""Largest length, diameter, width or radius [mm] (100 m): far above any rotor; keeps D^4 and
+L^3 finite."""
+MIN_CLEARANCE_UM = 1.0
+"""Smallest film clearance [um]: an oil film thinner than 1 um is no hydrodynamic film."""
+MAX_CLEARANCE_UM = 1e5
+"""Largest film clearance [um] (100 mm); a clearance must also be below its radius."""
+MAX_ELEMENTS = 500
+"""Most finite elements of the whole shaft. Every analysis works with dense matrices of
+4 DOFs per node (the complex eigenproblem has 8 (N + 1) unknowns): 500 elements give a
+4 000-unknown eigenproblem, 0.25 GB per complex matrix and about a minute per speed; far more
+than a turbocharger rotor needs (the seed model has 3)."""
+MAX_MODULUS_GPA = 1e15
+"""Hard limit of Young's and shear moduli [GPa]; values outside `PLAUSIBLE_MODULUS_GPA` warn."""
+MAX_DENSITY_KG_M3 = 1e9
+"""Hard limit of material and oil densities [kg/m^3]."""
+MAX_OFFSET_UM = 1e6
+"""Largest unbalance offset [um] (1 m)."""
+MAX_UNBALANCE_G_MM = 1e9
+"""Largest unbalance magnitude [g mm] (1 kg m)."""
+
+# plausibility: outside these ranges a model loads, with a warning (an error with --strict)
+PLAUSIBLE_MODULUS_GPA = (1.0, 1000.0)
+PLAUSIBLE_DENSITY_KG_M3 = (500.0, 25_000.0)
+PLAUSIBLE_CLEARANCE_RATIO = (1e-4, 2e-2)
+"""Radial clearance / radius C/R of a film (bearings are typically 1e-3..3e-3)."""
+JOURNAL_RADIUS_TOLERANCE = 0.02
+"""A journal radius more than 2 % above the shaft radius at its node warns (a sleeve, or a
+typo); one below the shaft radius is an error (that shaft does not fit the bearing)."""
+MIN_PLAUSIBLE_ROTOR_LENGTH_MM = 10.0
+"""A whole rotor shorter than this warns: most likely lengths in m typed into _mm fields."""
+
 
 @dataclass(frozen=True)
 class Unit:
@@ -156,20 +193,29 @@ def join_path(path: str, key: str | int) -> str:
     return f"{path}.{quote_key(key)}" if path else quote_key(key)
 
 
-def format_value(v: Any) -> str:
-    """A value as the ``got ...`` part of a message: TOML-like, integral floats without '.0'."""
+def format_value(v: Any, _depth: int = 0) -> str:
+    """A value as the ``got ...`` part of a message: TOML-like, integral floats without '.0'.
+
+    Safe for any input: huge integers, long strings and deeply nested arrays are abbreviated.
+    """
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, int):
+        if v.bit_length() > 128:
+            return f"an integer of about {int(v.bit_length() * math.log10(2)) + 1} digits"
         return str(v)
     if isinstance(v, float):
         if math.isfinite(v) and v.is_integer() and abs(v) < 1e15:
             return str(int(v))
         return repr(v)
     if isinstance(v, str):
+        if len(v) > 80:
+            v = v[:77] + "..."
         return quote_key(v) if not _BARE_KEY.match(v) else f'"{v}"'
     if isinstance(v, list):
-        items = [format_value(x) for x in v[:8]]
+        if _depth >= 3:
+            return "[...]"
+        items = [format_value(x, _depth + 1) for x in v[:8]]
         return "[" + ", ".join(items + (["..."] if len(v) > 8 else [])) + "]"
     if isinstance(v, dict):
         return "a table"
@@ -206,6 +252,31 @@ def _half_open(lo: float, hi: float) -> Callable[[float], str | None]:
                       else f"must be >= {format_value(lo)} and < {format_value(hi)}")
 
 
+def _limit(x: float) -> str:
+    """A limit in a rule: 100000 up to 1e7, then 1e9, 1e15."""
+    if abs(x) < 1e7:
+        return format_value(x)
+    return f"{x:.0e}".replace("e+0", "e").replace("e+", "e")
+
+
+def _between(lo: float, hi: float, unit: str = "", note: str = ""
+             ) -> Callable[[float], str | None]:
+    """lo <= x <= hi, the rule stated with the unit and a note: 'must be >= 0.001 mm (1 um) ...'."""
+    u = f" {unit}" if unit else ""
+    lo_note, hi_note = (note.split("|") + [""])[:2] if note else ("", "")
+    rule = f"must be >= {_limit(lo)}{u}{lo_note} and <= {_limit(hi)}{u}{hi_note}"
+    return lambda x: None if lo <= x <= hi else rule
+
+
+_SIZE = _between(MIN_SIZE_MM, MAX_SIZE_MM, "mm", " (1 um)| (100 m)")
+_CLEARANCE = _between(MIN_CLEARANCE_UM, MAX_CLEARANCE_UM, "um", "| (100 mm)")
+_MODULUS = _between(0.0, MAX_MODULUS_GPA, "GPa")
+
+
+def _positive_at_most(hi: float, unit: str) -> Callable[[float], str | None]:
+    return lambda x: None if 0 < x <= hi else f"must be > 0 and <= {_limit(hi)} {unit}"
+
+
 def _open(lo: float, hi: float) -> Callable[[float], str | None]:
     return lambda x: (None if lo < x < hi
                       else f"must be in the open interval ({format_value(lo)}, {format_value(hi)})")
@@ -215,8 +286,13 @@ _MISSING = object()
 
 
 class _Problems(list):
-    def add(self, path: str, message: str) -> None:
-        self.append(Problem(path, message))
+    def add(self, path: str, message: str, rule: str | None = None, value: Any = None) -> None:
+        self.append(Problem(path, message, rule, value))
+
+    def rule(self, path: str, rule: str, value: Any, detail: str = "") -> None:
+        """A broken rule: ``PATH: RULE (got VALUE[, DETAIL])``."""
+        got = format_value(value) + (f", {detail}" if detail else "")
+        self.add(path, f"{rule} (got {got})", rule, value)
 
 
 class _Table:
@@ -264,7 +340,7 @@ class _Table:
             return None
         msg = check(v) if check else None
         if msg:
-            self.problems.add(self.at(key), f"{msg} (got {format_value(v)})")
+            self.problems.rule(self.at(key), msg, v)
             return None
         return v
 
@@ -325,15 +401,18 @@ class _Table:
 def _check_number(problems: _Problems, path: str, v: Any,
                   check: Callable[[float], str | None] | None) -> float | None:
     if not _is_number(v):
-        problems.add(path, f"must be a number (got {format_value(v)})")
+        problems.rule(path, "must be a number", v)
         return None
-    x = float(v)
+    try:
+        x = float(v)
+    except OverflowError:  # an integer beyond the float range
+        x = math.inf
     if not math.isfinite(x):
-        problems.add(path, f"must be a finite number (got {format_value(v)})")
+        problems.rule(path, "must be a finite number", v)
         return None
     msg = check(x) if check else None
     if msg:
-        problems.add(path, f"{msg} (got {format_value(v)})")
+        problems.rule(path, msg, v)
         return None
     return x
 
@@ -421,14 +500,22 @@ def _m_to_mm(x: float) -> float:
 
 
 def _diameters(tbl: _Table) -> tuple[float | None, float | None]:
-    """(outer, inner) diameters [m]: outer > 0, 0 <= inner < outer."""
-    do = tbl.number("outer_diameter_mm", check=_gt(0))
+    """(outer, inner) diameters [m]: outer a size, 0 <= inner, wall (outer - inner)/2 >= 1 um."""
+    do = tbl.number("outer_diameter_mm", check=_SIZE)
     di = tbl.number("inner_diameter_mm", default=0.0, check=_ge(0))
     if do is not None and di is not None and di >= do:
         tbl.problems.add(tbl.at("inner_diameter_mm"),
                          "must be smaller than outer_diameter_mm (got "
                          f"{format_value(tbl.data.get('inner_diameter_mm', 0.0))} >= "
-                         f"{format_value(tbl.raw('outer_diameter_mm'))})")
+                         f"{format_value(tbl.raw('outer_diameter_mm'))})",
+                         "must be smaller than outer_diameter_mm",
+                         tbl.data.get("inner_diameter_mm", 0.0))
+        return None, None
+    if do is not None and di is not None and di > 0 and (do - di) / 2 < MIN_SIZE_MM:
+        tbl.problems.rule(tbl.at("inner_diameter_mm"),
+                          f"must leave a wall (outer_diameter_mm - inner_diameter_mm) / 2 of at "
+                          f"least {format_value(MIN_SIZE_MM)} mm (1 um)", tbl.raw("inner_diameter_mm"),
+                          f"wall {_num((do - di) / 2)} mm")
         return None, None
     return (None if do is None else _MM(do)), (None if di is None else _MM(di))
 
@@ -450,8 +537,8 @@ def _material_ref(tbl: _Table, key: str,
 
 # ---- the tables ------------------------------------------------------------------------------
 def _material(tbl: _Table, name: str) -> Material | None:
-    rho = tbl.number("density_kg_m3", check=_gt(0))
-    e_gpa = tbl.number("youngs_modulus_gpa", check=_gt(0))
+    rho = tbl.number("density_kg_m3", check=_positive_at_most(MAX_DENSITY_KG_M3, "kg/m^3"))
+    e_gpa = tbl.number("youngs_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
     has_g, has_nu = tbl.has("shear_modulus_gpa"), tbl.has("poisson_ratio")
     g = None
     if has_g == has_nu:
@@ -462,7 +549,7 @@ def _material(tbl: _Table, name: str) -> Material | None:
         if nu is not None and e_gpa is not None:
             g = _GPA(e_gpa) / (2.0 * (1.0 + nu))
     else:
-        g_gpa = tbl.number("shear_modulus_gpa", check=_gt(0))
+        g_gpa = tbl.number("shear_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
         if g_gpa is not None and e_gpa is not None:
             g = _GPA(g_gpa)
             nu = _GPA(e_gpa) / (2.0 * g) - 1.0
@@ -478,11 +565,27 @@ def _material(tbl: _Table, name: str) -> Material | None:
     return Material(name, rho, _GPA(e_gpa), g)
 
 
+def _elements_rule(k: int) -> str | None:
+    if k < 1:
+        return "must be >= 1"
+    if k > MAX_ELEMENTS:
+        return (f"must be <= {MAX_ELEMENTS} (the mesh limit: every analysis uses dense matrices "
+                f"of 4 DOFs per node)")
+    return None
+
+
 def _section(tbl: _Table, materials: Mapping[str, Material | None]) -> ShaftSection | None:
-    length = tbl.number("length_mm", check=_gt(0))
+    length = tbl.number("length_mm", check=_SIZE)
     do, di = _diameters(tbl)
     mat = _material_ref(tbl, "material", materials)
-    n = tbl.integer("elements", default=1, check=lambda k: None if k >= 1 else "must be >= 1")
+    n = tbl.integer("elements", default=1, check=_elements_rule)
+    if n is not None and length is not None and length / n < MIN_SIZE_MM:
+        tbl.problems.rule(tbl.at("elements"),
+                          f"must give elements of at least {format_value(MIN_SIZE_MM)} mm (1 um): "
+                          f"at most {max(int(length / MIN_SIZE_MM), 1)} for length_mm = "
+                          f"{format_value(tbl.raw('length_mm'))}", n,
+                          f"elements of {_num(length / n)} mm")
+        n = None
     if None in (length, do, di, mat, n):
         return None
     return ShaftSection(_MM(length), do, di, mat, n)
@@ -510,7 +613,7 @@ def _disk(tbl: _Table, name: str, mesh: tuple, materials: Mapping[str, Material 
         if None in (node, m, ip, it):
             return None
         return Disk(name, node, m, ip, it)
-    w = tbl.number("width_mm", check=_gt(0))
+    w = tbl.number("width_mm", check=_SIZE)
     do, di = _diameters(tbl)
     mat = _material_ref(tbl, "material", materials)
     if None in (node, w, do, di, mat):
@@ -528,8 +631,8 @@ def _film(parent: _Table, key: str, oil_viscosity: float | None) -> Film | None:
     tbl = parent.table(key, FILM_KEYS)
     if tbl is None:
         return None
-    c = tbl.number("clearance_um", check=_gt(0))
-    length = tbl.number("length_mm", check=_gt(0))
+    c = tbl.number("clearance_um", check=_CLEARANCE)
+    length = tbl.number("length_mm", check=_SIZE)
     # default: the oil's viscosity (None if that is invalid: the oil's problem is reported)
     mu = (tbl.number("viscosity_pa_s", check=_gt(0)) if tbl.has("viscosity_pa_s")
           else oil_viscosity)
@@ -603,8 +706,8 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
                            ) -> FloatingRingBearing | None:
     kind = tbl.string("kind", choices=RING_KINDS)
     node = _node_of(tbl, *mesh, allow_position=False)
-    rj = tbl.number("journal_radius_mm", check=_gt(0))
-    ro = tbl.number("ring_outer_radius_mm", check=_gt(0))
+    rj = tbl.number("journal_radius_mm", check=_SIZE)
+    ro = tbl.number("ring_outer_radius_mm", check=_SIZE)
     m = tbl.number("ring_mass_kg", check=_gt(0))
     j = (tbl.number("ring_polar_inertia_kg_m2", check=_gt(0))
          if tbl.has("ring_polar_inertia_kg_m2") else None)
@@ -622,12 +725,25 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
     outer = _film(tbl, "outer", oil_viscosity)
     if rj is not None and ro is not None and inner is not None:
         ri_m = _MM(rj) + inner.clearance_m
+        rule = ("must be larger than the ring inner radius journal_radius_mm + "
+                "inner.clearance_um/1000")
         if not _MM(ro) > ri_m:
             tbl.problems.add(tbl.at("ring_outer_radius_mm"),
-                             "must be larger than the ring inner radius journal_radius_mm + "
-                             "inner.clearance_um/1000 (got "
-                             f"{format_value(tbl.raw('ring_outer_radius_mm'))} <= "
-                             f"{_num(_m_to_mm(ri_m))})")
+                             f"{rule} (got {format_value(tbl.raw('ring_outer_radius_mm'))} <= "
+                             f"{_num(_m_to_mm(ri_m))})", rule, tbl.raw("ring_outer_radius_mm"))
+            ro = None
+        elif _m_to_mm(_MM(ro) - ri_m) < MIN_SIZE_MM:
+            tbl.problems.rule(tbl.at("ring_outer_radius_mm"),
+                              f"{rule} by at least {format_value(MIN_SIZE_MM)} mm (the ring wall)",
+                              tbl.raw("ring_outer_radius_mm"),
+                              f"ring wall {_num(_m_to_mm(_MM(ro) - ri_m))} mm")
+            ro = None
+    for key, film, radius in (("inner", inner, rj), ("outer", outer, ro)):
+        if film is not None and radius is not None and film.clearance_m >= _MM(radius):
+            name = "journal_radius_mm" if key == "inner" else "ring_outer_radius_mm"
+            tbl.problems.rule(join_path(tbl.at(key), "clearance_um"),
+                              f"must be smaller than the film radius {name} = "
+                              f"{format_value(tbl.raw(name))} mm", tbl.data[key]["clearance_um"])
             ro = None
     if None in (kind, node, rj, ro, m, inner, outer) or bad_j or bad_static:
         return None
@@ -641,8 +757,14 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
 def _plain_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: float | None
                    ) -> PlainJournalBearing | None:
     node = _node_of(tbl, *mesh, allow_position=False)
-    rj = tbl.number("journal_radius_mm", check=_gt(0))
+    rj = tbl.number("journal_radius_mm", check=_SIZE)
     film = _film(tbl, "film", oil_viscosity)
+    if film is not None and rj is not None and film.clearance_m >= _MM(rj):
+        tbl.problems.rule(tbl.at("film") + ".clearance_um",
+                          f"must be smaller than the film radius journal_radius_mm = "
+                          f"{format_value(tbl.raw('journal_radius_mm'))} mm",
+                          tbl.data["film"]["clearance_um"])
+        film = None
     if None in (node, rj, film):
         return None
     return PlainJournalBearing(name, node, _MM(rj), film)
@@ -685,10 +807,11 @@ def _unbalance(tbl: _Table, name: str, disk_names: Sequence[str],
         tbl.problems.add(tbl.path, "must give exactly one of offset_um or magnitude_g_mm "
                                    f"(got {'both' if has_e else 'neither'})")
     elif has_u:
-        u = tbl.number("magnitude_g_mm", check=_ge(0))
+        u = tbl.number("magnitude_g_mm", check=_between(0, MAX_UNBALANCE_G_MM, "g mm",
+                                                              "| (1 kg m)"))
         magnitude = None if u is None else _G_MM(u)
     else:
-        e = tbl.number("offset_um", check=_ge(0))
+        e = tbl.number("offset_um", check=_between(0, MAX_OFFSET_UM, "um", "| (1 m)"))
         if e is not None and disk in disks:
             magnitude = disks[disk].mass_kg * _UM(e)
     phase = tbl.number("phase_deg", default=0.0)
@@ -720,7 +843,8 @@ def _oil(tbl: _Table) -> tuple[Oil | None, float | None]:
     d = Oil()
     name = tbl.string("name", default=d.name)
     mu = tbl.number("viscosity_pa_s", default=d.viscosity_pa_s, check=_gt(0))
-    rho = tbl.number("density_kg_m3", default=d.density_kg_m3, check=_gt(0))
+    rho = tbl.number("density_kg_m3", default=d.density_kg_m3,
+                     check=_positive_at_most(MAX_DENSITY_KG_M3, "kg/m^3"))
     if None in (name, mu, rho):
         return None, mu
     return Oil(name, mu, rho), mu
@@ -730,10 +854,11 @@ def _shear_coefficient(tbl: _Table) -> str | float | None:
     v = tbl.data.get("shear_coefficient", "cowper")
     if v == "cowper":
         return "cowper"
-    if _is_number(v) and math.isfinite(v) and v > 0:
+    if _is_number(v) and math.isfinite(v) and 0 < v <= 1:
         return float(v)
-    tbl.problems.add(tbl.at("shear_coefficient"),
-                     f'must be "cowper" or a number > 0 (got {format_value(v)})')
+    tbl.problems.rule(tbl.at("shear_coefficient"),
+                      'must be "cowper" or a number > 0 and <= 1 (a shear coefficient kappa, not '
+                      'the form factor 1/kappa)', v)
     return None
 
 
@@ -790,10 +915,22 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
                                                f"(got {format_value(bad)})")
         elif not raw:
             problems.add(shaft.at("sections"), "must have at least one section (got [])")
+        elif len(raw) > MAX_ELEMENTS:  # checked before reading them: each is >= 1 element
+            problems.add(shaft.at("sections"),
+                         f"must have at most {MAX_ELEMENTS} sections (the mesh limit of "
+                         f"{MAX_ELEMENTS} elements) (got {len(raw)} sections)",
+                         f"must have at most {MAX_ELEMENTS} sections", len(raw))
         else:
             for i, sdata in enumerate(raw):
                 sections.append(_section(_Table(problems, shaft.at("sections") + f"[{i}]", sdata,
                                                 SECTION_KEYS), materials))
+    total = sum(s.elements for s in sections if s is not None)
+    if total > MAX_ELEMENTS:
+        problems.rule(shaft.at("sections"),
+                      f"must have at most {MAX_ELEMENTS} elements in all (the mesh limit: every "
+                      f"analysis uses dense matrices of 4 DOFs per node)", total,
+                      "elements in all")
+        sections.append(None)  # no mesh: node checks below are skipped
     mesh: tuple = (None, None)  # (number of nodes, node positions [m]) once the shaft is valid
     if sections and all(s is not None for s in sections):
         probe = Model("probe", tuple(sections))
@@ -815,10 +952,133 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
     grav_tbl = root.table("gravity", GRAVITY_KEYS, required=False)
     gravity = _gravity(grav_tbl) if grav_tbl is not None else None
 
+    warnings = _Problems()
+    if mesh[0] is not None:
+        raw_bearings = dict(root.named("bearings"))
+        if all(b is not None for b in bearings):
+            _check_supports(problems, bearings)
+        _check_journals(problems, warnings, sections, mesh[1],
+                        [b for b in bearings if b is not None], raw_bearings)
+        _plausibility(warnings, sections, [b for b in bearings if b is not None], raw_bearings,
+                      {n: dict(d) for n, d in root.named("materials")})
     if problems:
         raise ModelError(list(problems), source)
     return Model(name=name, sections=tuple(sections), disks=tuple(disks),
                  point_masses=tuple(point_masses), bearings=tuple(bearings),
                  unbalances=tuple(unbalances), gravity=gravity, oil=oil, shear_coefficient=shear,
-                 description=description)
+                 description=description, warnings=tuple(warnings))
+
+
+# ---- checks across tables (once the shaft is valid) ----------------------------------------
+_FILM_BEARINGS = (FloatingRingBearing, PlainJournalBearing)
+
+
+def _names(bs) -> str:
+    return ", ".join(quote_key(b.name) for b in bs)
+
+
+def _check_supports(problems: _Problems, bearings: list) -> None:
+    """One film bearing per node; film bearings need supports at two or more nodes."""
+    by_node: dict[int, list] = {}
+    for b in bearings:
+        by_node.setdefault(b.node, []).append(b)
+    for node, here in by_node.items():
+        films = [b for b in here if isinstance(b, _FILM_BEARINGS)]
+        for b in films[1:]:
+            problems.rule(join_path(join_path("bearings", b.name), "node"),
+                          f"must differ from the node of bearing {quote_key(films[0].name)} "
+                          f"(one film bearing per journal)", node)
+    if any(isinstance(b, _FILM_BEARINGS) for b in bearings) and len(by_node) == 1:
+        (node,) = by_node
+        problems.add("bearings", f"must support the rotor at two or more distinct nodes (a "
+                                 f"static equilibrium on film bearings needs it; a single support "
+                                 f"cannot resist the moment of the weight) (got bearings "
+                                 f"{_names(bearings)} all at node {node})",
+                     "must support the rotor at two or more distinct nodes", node)
+
+
+def _shaft_radii_mm(sections: list, z: np.ndarray, node: int) -> list[float]:
+    """Outer radii [mm] of the sections on either side of a node (1 or 2 values)."""
+    out, k = [], 0
+    for s in sections:
+        first, last = k + 1, k + 1 + s.elements  # nodes of this section
+        if first <= node <= last:
+            out.append(_m_to_mm(s.outer_diameter_m) / 2)
+        k += s.elements
+    return out
+
+
+def _check_journals(problems: _Problems, warnings: _Problems, sections: list, z: np.ndarray,
+                    bearings: list, raw: Mapping[str, Mapping]) -> None:
+    """Journal radius against the shaft at its node; film lengths against the rotor."""
+    rotor_mm = _m_to_mm(z[-1] - z[0])
+    for b in bearings:
+        if not isinstance(b, _FILM_BEARINGS):
+            continue
+        path = join_path("bearings", b.name)
+        rj = _m_to_mm(b.journal_radius_m)
+        radii = _shaft_radii_mm(sections, z, b.node)
+        shaft = ", ".join(_num(r) for r in radii)
+        given = raw[b.name].get("journal_radius_mm")
+        if rj < min(radii) * (1 - 1e-9) - MIN_SIZE_MM:
+            problems.rule(join_path(path, "journal_radius_mm"),
+                          f"must not be smaller than the shaft radius at node {b.node} "
+                          f"(outer_diameter_mm / 2 = {shaft} mm): that shaft does not fit the "
+                          f"bearing", given)
+        elif all(rj > r * (1 + JOURNAL_RADIUS_TOLERANCE) for r in radii):
+            warnings.rule(join_path(path, "journal_radius_mm"),
+                          f"should equal the shaft radius at node {b.node} (outer_diameter_mm / 2 "
+                          f"= {shaft} mm) within {JOURNAL_RADIUS_TOLERANCE:.0%} (a sleeve? a "
+                          f"typo?)", given)
+        films = (("inner", b.inner), ("outer", b.outer)) if isinstance(
+            b, FloatingRingBearing) else (("film", b.film),)
+        for key, f in films:
+            if _m_to_mm(f.length_m) > rotor_mm:
+                problems.rule(join_path(join_path(path, key), "length_mm"),
+                              f"must not exceed the rotor length {_num(rotor_mm)} mm",
+                              raw[b.name][key].get("length_mm"))
+
+
+def _warn_range(warnings: _Problems, path: str, v: Any, x: float, lo: float, hi: float,
+                what: str, hint: str) -> None:
+    if not lo <= x <= hi:
+        warnings.rule(path, f"implausible {what}: expected {format_value(lo)}..{format_value(hi)}"
+                            f"{hint}", v)
+
+
+def _plausibility(warnings: _Problems, sections: list, bearings: list,
+                  raw_bearings: Mapping[str, Mapping], raw_materials: Mapping[str, Mapping]
+                  ) -> None:
+    """Warnings: values that are possible but most likely a unit mistake or a typo."""
+    used = {s.material.name for s in sections}
+    for name, m in raw_materials.items():
+        if name not in used:
+            continue
+        path = join_path("materials", name)
+        e = m.get("youngs_modulus_gpa")
+        _warn_range(warnings, join_path(path, "youngs_modulus_gpa"), e, float(e),
+                    *PLAUSIBLE_MODULUS_GPA, "Young's modulus",
+                    " GPa (a value in Pa or MPa typed into a _gpa field?)")
+        rho = m.get("density_kg_m3")
+        _warn_range(warnings, join_path(path, "density_kg_m3"), rho, float(rho),
+                    *PLAUSIBLE_DENSITY_KG_M3, "density", " kg/m^3 (a value in g/cm^3?)")
+    length_mm = _m_to_mm(sum(s.length_m for s in sections))
+    if length_mm < MIN_PLAUSIBLE_ROTOR_LENGTH_MM:
+        warnings.rule("shaft.sections", f"implausible rotor length: shorter than "
+                                        f"{format_value(MIN_PLAUSIBLE_ROTOR_LENGTH_MM)} mm (lengths "
+                                        f"in m typed into _mm fields?)", _num(length_mm) + " mm")
+    for b in bearings:
+        if not isinstance(b, _FILM_BEARINGS):
+            continue
+        path = join_path("bearings", b.name)
+        films = ((("inner", b.inner, b.journal_radius_m), ("outer", b.outer, b.ring_outer_radius_m))
+                 if isinstance(b, FloatingRingBearing) else (("film", b.film, b.journal_radius_m),))
+        for key, f, r in films:
+            ratio = f.clearance_m / r
+            lo, hi = PLAUSIBLE_CLEARANCE_RATIO
+            if not lo <= ratio <= hi:
+                warnings.rule(join_path(join_path(path, key), "clearance_um"),
+                              f"implausible clearance ratio C/R = {ratio:.3g}: expected "
+                              f"{lo:g}..{hi:g} (a clearance in mm or m typed into a _um field?)",
+                              raw_bearings[b.name][key].get("clearance_um"))
 
