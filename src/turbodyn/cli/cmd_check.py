@@ -1,7 +1,10 @@
-"""`turbodyn check MODEL [--set PATH=VALUE ...] [--json]`: validate a model and summarise it.
+"""`turbodyn check MODEL [--set PATH=VALUE ...] [--strict] [--json]`: validate a model and
+summarise it.
 
 An invalid model raises `~turbodyn.errors.ModelError`; `turbodyn.cli.main` prints every problem
-(path, rule, value) and exits with status 2.
+(path, rule, value) and exits with status 2. Plausibility warnings go to stderr (one line each),
+are counted in the text summary and listed in the JSON (``warnings``); ``--strict`` makes them
+errors.
 """
 from __future__ import annotations
 
@@ -101,6 +104,7 @@ def summary(model: Model) -> dict[str, Any]:
                     "vector_m_s2": model.gravity.vector_m_s2.tolist()},
         "oil": {"name": model.oil.name, "viscosity_pa_s": model.oil.viscosity_pa_s,
                 "density_kg_m3": model.oil.density_kg_m3},
+        "warnings": [w.as_dict() for w in model.warnings],
     }
 
 
@@ -139,7 +143,8 @@ def _bearing_text(b: dict) -> str:
 
 def format_summary(s: dict[str, Any]) -> str:
     """The summary dict of `summary` as readable text."""
-    pos = ", ".join(_g(z, 6) for z in s["node_positions_mm"])
+    z = s["node_positions_mm"]
+    pos = ", ".join(_g(v, 6) for v in z[:12]) + (f", ... ({len(z)} nodes)" if len(z) > 12 else "")
     lines = [f"model {s['name']}: {s['description']}" if s["description"] else f"model {s['name']}",
              f"mesh: {s['n_nodes']} nodes, {s['n_elements']} elements; node positions [mm]: {pos}",
              f"rotor: total mass {_g(s['total_mass_kg'])} kg, polar inertia "
@@ -168,6 +173,9 @@ def format_summary(s: dict[str, Any]) -> str:
     o = s["oil"]
     lines.append(f"oil: {o['name']}, {_g(o['viscosity_pa_s'] * 1e3)} mPa s, "
                  f"{_g(o['density_kg_m3'])} kg/m^3")
+    n = len(s.get("warnings", ()))
+    lines.append(f"warnings: {n} (listed on stderr; --strict makes them errors)" if n
+                 else "warnings: none")
     return "\n".join(lines)
 
 

@@ -8,7 +8,8 @@ import numpy as np
 
 from ..errors import AnalysisInputError
 from .cmd_modes import json_ready, positive_int, write_outputs
-from .common import add_model_arguments, add_output_arguments, emit_json, load_model_from_args
+from .common import (MAX_SPEEDS, add_model_arguments, add_output_arguments, emit_json,
+                     load_model_from_args)
 
 
 def register(subparsers) -> None:
@@ -36,9 +37,18 @@ def parse_stiffness(text: str, field: str = "--stiffness-n-m") -> np.ndarray:
             start, stop, count = float(start), float(stop), int(count)
             if count < 1 or start <= 0 or stop <= 0:
                 raise ValueError
+            if count > MAX_SPEEDS:
+                raise AnalysisInputError(f"{field}: COUNT must be <= {MAX_SPEEDS} (each "
+                                         f"stiffness is one analysis) (got {count})")
             k = np.geomspace(start, stop, count)
         else:
-            k = np.array([float(s) for s in text.split(",") if s.strip()])
+            items = [s for s in text.split(",") if s.strip()]
+            if len(items) > MAX_SPEEDS:
+                raise AnalysisInputError(f"{field}: at most {MAX_SPEEDS} stiffnesses (each is one "
+                                         f"analysis) (got {len(items)})")
+            k = np.array([float(s) for s in items])
+    except AnalysisInputError:  # (a ValueError too) keep the message
+        raise
     except ValueError:
         raise AnalysisInputError(f"{field}: expected START:STOP:COUNT (> 0, log-spaced) or a "
                                  f"comma-separated list of stiffnesses in N/m (got {text!r})"

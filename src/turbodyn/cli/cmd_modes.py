@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import AnalysisInputError
 from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     parse_speeds_rpm)
+                     make_output_folder, parse_speeds_rpm)
 
 log = logging.getLogger(__name__)
 
@@ -98,8 +98,7 @@ def write_outputs(out_dir: str | Path, stem: str, ds, model, settings: dict,
     """
     from ..results_io import dataset_to_csv, save_dataset
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_output_folder(out_dir)
     written = list(dataset_to_csv(ds, out / f"{stem}.csv", primary))
     written.append(save_dataset(ds, out / f"{stem}.nc", model=model, settings=settings))
     if figures:

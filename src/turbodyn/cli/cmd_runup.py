@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AnalysisInputError
-from .common import add_model_arguments, emit_json, load_model_from_args
+from .common import add_model_arguments, emit_json, finite_option, load_model_from_args
 
 log = logging.getLogger(__name__)
 
@@ -213,15 +213,42 @@ def _figures(ds, out_dir: Path, model=None) -> list[str]:
     return written
 
 
+MAX_SAMPLES = 10_000_000
+"""Most output samples of one run (--duration-s x --sample-rate-hz): every sample stores all
+node, ring and film variables in runup.nc (1e7 samples: several GB; 500 s at 20 kHz)."""
+
+
+def check_options(args) -> None:
+    """Every numeric option, checked before the model is loaded; errors name the option (not
+    the library's parameter), the rule and the value."""
+    finite_option(args.from_hz, "--from-hz", above=0, unit="Hz",
+                  why="the run starts from the static equilibrium of the films, which needs a "
+                      "turning journal")
+    finite_option(args.to_hz, "--to-hz", minimum=0, unit="Hz")
+    finite_option(args.duration_s, "--duration-s", above=0, unit="s")
+    finite_option(args.sample_rate_hz, "--sample-rate-hz", above=0, unit="Hz")
+    finite_option(args.rtol, "--rtol", above=0, below=1)
+    finite_option(args.atol, "--atol", above=0, unit="m")
+    finite_option(args.eccentricity_limit, "--eccentricity-limit", above=0, below=1)
+    if args.modal_reduction_hz is not None:
+        finite_option(args.modal_reduction_hz, "--modal-reduction-hz", above=0, unit="Hz")
+    if args.final_window_ms is not None:
+        finite_option(args.final_window_ms, "--final-window-ms", above=0, unit="ms")
+    if args.unbalance_offset_um is not None:
+        finite_option(args.unbalance_offset_um, "--unbalance-offset-um", minimum=0, unit="um")
+    samples = args.duration_s * args.sample_rate_hz
+    if samples > MAX_SAMPLES:
+        raise AnalysisInputError(
+            f"--duration-s x --sample-rate-hz: at most {MAX_SAMPLES:,} samples (each stores "
+            f"every node, ring and film variable) (got {args.duration_s:g} s x "
+            f"{args.sample_rate_hz:g} Hz = {samples:.3g} samples)")
+
+
 def run(args) -> int:
     from ..transient import LinearProfile, run_up
-    model = load_model_from_args(args)
-    if not args.duration_s > 0:
-        raise AnalysisInputError(f"--duration-s: must be > 0 (got {args.duration_s})")
-    if args.final_window_ms is not None and not args.final_window_ms > 0:
-        raise AnalysisInputError(f"--final-window-ms: must be > 0 (got {args.final_window_ms})")
+    check_options(args)
+    model = load_model_from_args(args)  # also creates the --out folder (or exit 2)
     out_dir = Path(args.out)
-    out_dir.mkdir(parents=True, exist_ok=True)
     e = None if args.unbalance_offset_um is None else args.unbalance_offset_um * 1e-6
     res = run_up(model, LinearProfile(args.from_hz, args.to_hz, args.duration_s),
                  duration_s=args.duration_s, sample_rate_hz=args.sample_rate_hz,

@@ -11,7 +11,8 @@ import argparse
 import sys
 
 from ..errors import AnalysisInputError
-from .common import emit_json, parse_speeds_rpm
+from .common import (add_strict_argument, emit_json, make_output_folder, parse_speeds_rpm,
+                     report_model_warnings)
 
 STUDIES = ("seed",)
 
@@ -41,6 +42,7 @@ def register(subparsers) -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
                    help="override a model field in every case (repeatable); the cases set the "
                         "film viscosities themselves")
+    add_strict_argument(p)
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="worker processes for the cases (default: min(4, CPUs))")
     p.add_argument("--json", action="store_true",
@@ -65,7 +67,10 @@ def run(args: argparse.Namespace) -> int:
                                      f"(got {args.detail_speeds_rpm!r})")
     if args.jobs is not None and args.jobs < 1:
         raise AnalysisInputError(f"--jobs: must be >= 1 (got {args.jobs})")
-    load_model(args.model, overrides=args.overrides)  # validate once, before the workers start
+    # validate once, before the workers start
+    report_model_warnings(load_model(args.model, overrides=args.overrides), args.model,
+                          strict=args.strict)
+    make_output_folder(args.out)
     study = run_seed_study(args.out, speeds, detail, quick=args.quick, source=args.model,
                            extra_overrides=args.overrides, jobs=args.jobs)
     if args.json:

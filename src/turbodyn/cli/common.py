@@ -3,11 +3,18 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 
-from ..errors import AnalysisInputError
+from ..errors import AnalysisInputError, ModelError
+
+MAX_SPEEDS = 10_000
+"""Most speeds (or stiffnesses) of one grid: each is one eigenproblem or one solve; 10 000 take
+hours already."""
 
 
 def add_model_arguments(p: argparse.ArgumentParser) -> None:
@@ -15,6 +22,12 @@ def add_model_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
                    help="override a model field, e.g. bearings.FRB1.inner.viscosity_pa_s=4.9e-3 "
                         "(repeatable; validated like the file)")
+    add_strict_argument(p)
+
+
+def add_strict_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--strict", action="store_true",
+                   help="treat the model's plausibility warnings as errors (exit status 2)")
 
 
 def add_output_arguments(p: argparse.ArgumentParser, out: bool = True) -> None:
@@ -24,8 +37,68 @@ def add_output_arguments(p: argparse.ArgumentParser, out: bool = True) -> None:
 
 
 def load_model_from_args(args: argparse.Namespace):
+    """The model of ``args.model`` with ``args.overrides``; its warnings printed to stderr (errors
+    with ``--strict``); then the ``--out`` folder, if the command has one, is created."""
     from ..model.io import load_model
-    return load_model(args.model, overrides=args.overrides)
+    model = load_model(args.model, overrides=args.overrides)
+    report_model_warnings(model, args.model, strict=getattr(args, "strict", False))
+    if getattr(args, "out", None):
+        make_output_folder(args.out)
+    return model
+
+
+def report_model_warnings(model, label: str, *, strict: bool = False) -> None:
+    """Print the model's warnings to stderr, or, with `strict`, raise them as a ModelError."""
+    if not model.warnings:
+        return
+    if strict:
+        raise ModelError(list(model.warnings), f"{label} (--strict: warnings are errors)")
+    for w in model.warnings:
+        print(f"warning: {label}: {w}", file=sys.stderr)
+
+
+def make_output_folder(path: str | os.PathLike, option: str = "--out") -> Path:
+    """Create the output folder `path` (and its parents) or raise AnalysisInputError (exit 2)
+    naming the option and the path: an existing file, a path below a file, a folder that cannot
+    be created or written."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise AnalysisInputError(f"{option}: must name a folder, but {str(out)!r} is an existing "
+                                 f"file")
+    for parent in out.parents:
+        if parent.exists() or parent.is_symlink():
+            if not parent.is_dir():
+                raise AnalysisInputError(f"{option}: cannot create the folder {str(out)!r}: "
+                                         f"{str(parent)!r} is a file, not a folder")
+            break
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        why = exc.strerror or type(exc).__name__
+        raise AnalysisInputError(f"{option}: cannot create the folder {str(out)!r} ({why})"
+                                 ) from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise AnalysisInputError(f"{option}: cannot write into the folder {str(out)!r} "
+                                 f"(permission denied)")
+    return out
+
+
+def finite_option(value: float, option: str, *, minimum: float | None = None,
+                  above: float | None = None, below: float | None = None, unit: str = "",
+                  why: str = "") -> float:
+    """`value` of a numeric command-line option checked: finite, >= minimum, > above, < below;
+    else AnalysisInputError naming the option, the rule and the value."""
+    u = f" {unit}" if unit else ""
+    rules = (["finite"] + ([f">= {minimum:g}{u}"] if minimum is not None else [])
+             + ([f"> {above:g}{u}"] if above is not None else [])
+             + ([f"< {below:g}{u}"] if below is not None else []))
+    ok = (math.isfinite(value) and (minimum is None or value >= minimum)
+          and (above is None or value > above) and (below is None or value < below))
+    if not ok:
+        rule = rules[0] + (" and " + " and ".join(rules[1:]) if rules[1:] else "")
+        raise AnalysisInputError(f"{option}: must be {rule}{f' ({why})' if why else ''} "
+                                 f"(got {value:g})")
+    return value
 
 
 def parse_speeds_rpm(text: str, field: str = "--speeds-rpm") -> np.ndarray:
@@ -38,9 +111,16 @@ def parse_speeds_rpm(text: str, field: str = "--speeds-rpm") -> np.ndarray:
             start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
             if count < 1:
                 raise AnalysisInputError(f"{field}: COUNT must be >= 1 (got {count})")
+            if count > MAX_SPEEDS:
+                raise AnalysisInputError(f"{field}: COUNT must be <= {MAX_SPEEDS} (each speed is "
+                                         f"one analysis) (got {count})")
             speeds = np.linspace(start, stop, count)
         else:
-            speeds = np.array([float(s) for s in text.split(",") if s.strip()])
+            items = [s for s in text.split(",") if s.strip()]
+            if len(items) > MAX_SPEEDS:
+                raise AnalysisInputError(f"{field}: at most {MAX_SPEEDS} speeds (each speed is one "
+                                         f"analysis) (got {len(items)})")
+            speeds = np.array([float(s) for s in items])
     except AnalysisInputError:  # (a ValueError too) keep the COUNT message
         raise
     except ValueError:

@@ -2,7 +2,13 @@
 
 Each subcommand lives in `cli/cmd_<name>.py` and provides `register(subparsers)`, which adds
 its parser and sets `func=run`; `run(args) -> int` returns the exit status.
-Exit status: 0 ok, 2 invalid input (model or arguments), 3 analysis failed, 130 interrupted.
+Exit status: 0 ok, 2 invalid input (model or arguments), 3 analysis failed, 130 interrupted,
+141 (128 + SIGPIPE, as a Unix tool killed by SIGPIPE) when stdout was closed early
+(``turbodyn modes seed | head``): the command then stops quietly.
+
+Model warnings (implausible values: `turbodyn.model.schema`) are printed to stderr once, by
+`cli.common.report_model_warnings` (``--strict`` makes them errors); the library's own log
+records of them are dropped here so that they are not printed twice.
 
 BLAS threads: the analyses solve many small dense problems (batched 40 x 40 eigenproblems,
 20 x 20 solves), which run faster on one BLAS thread than on several (thread start-up and
@@ -26,11 +32,30 @@ import sys
 
 from .. import __version__
 from ..errors import ModelError, TurbodynError
+from ..model.io import MODEL_WARNING
 
 COMMANDS = ("check", "modes", "campbell", "unbalance", "static", "critical_map",
             "equilibrium", "study", "runup")
 
 log = logging.getLogger("turbodyn")
+
+EXIT_BROKEN_PIPE = 141
+
+
+def _not_a_model_warning(record: logging.LogRecord) -> bool:
+    return not getattr(record, MODEL_WARNING, False)
+
+
+def _quiet_after_broken_pipe() -> int:
+    """stdout was closed by the reader: point it at /dev/null (so that the flush at exit does
+    not fail again) and return the SIGPIPE status."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):  # no real file descriptor (captured stdout)
+        pass
+    return EXIT_BROKEN_PIPE
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -59,17 +84,29 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    model_log = logging.getLogger("turbodyn.model.io")
+    model_log.addFilter(_not_a_model_warning)
     try:
-        return int(args.func(args) or 0)
+        status = int(args.func(args) or 0)
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return status
+    except BrokenPipeError:
+        return _quiet_after_broken_pipe()
     except ModelError as exc:
         print(str(exc), file=sys.stderr)
         return 2
     except TurbodynError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2 if isinstance(exc, ValueError) else 3
+    except MemoryError:
+        print("error: out of memory (the model or the options ask for more than this machine "
+              "has; see the limits in README 'Model files')", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    finally:
+        model_log.removeFilter(_not_a_model_warning)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -135,20 +135,47 @@ def loads_model(text: str, overrides: Iterable[str] = (), *, source: str | None 
     ModelError
         Invalid TOML syntax, bad overrides, or every problem of the model.
     """
+    label = source or "<toml>"
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ModelError([Problem(source or "<toml>", f"invalid TOML: {exc}")], source) from None
+        raise ModelError([Problem(label, f"invalid TOML: {exc}")], source) from None
+    except RecursionError:
+        raise ModelError([Problem(label, _TOO_DEEP)], source) from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise ModelError([Problem(label, f"invalid TOML: {exc}")], source) from None
     overrides = list(overrides)
-    data, problems = apply_overrides(data, overrides)
-    try:
-        model = _model_from_dict(data, source=source)
-    except ModelError as exc:
-        raise ModelError(problems + exc.problems, source) from None
-    if problems:
-        raise ModelError(problems, source)
+    model = _validated(data, overrides, source, label)
     model = _replace_source(model, dump_model(model) if overrides else text)
     log.debug("loaded model %r from %s", model.name, source or "text")
+    _log_warnings(model, label)
+    return model
+
+
+_TOO_DEEP = ("arrays, inline tables or table headers are nested too deeply to read (a model "
+             "file nests at most 4 levels, as in bearings.NAME.inner.clearance_um)")
+
+MODEL_WARNING = "turbodyn_model_warning"
+"""Attribute set on the log records of model warnings (the CLI prints those itself)."""
+
+
+def _log_warnings(model: Model, label: str) -> None:
+    for w in model.warnings:
+        log.warning("%s: %s", label, w, extra={MODEL_WARNING: True})
+
+
+def _validated(data: Any, overrides: list[str], source: str | None, label: str) -> Model:
+    """Overrides applied, then validated; every problem at once; deep nesting is a problem."""
+    try:
+        data, problems = apply_overrides(data, overrides)
+        try:
+            model = _model_from_dict(data, source=source)
+        except ModelError as exc:
+            raise ModelError(problems + exc.problems, source) from None
+    except RecursionError:
+        raise ModelError([Problem(label, _TOO_DEEP)], source) from None
+    if problems:
+        raise ModelError(problems, source)
     return model
 
 
@@ -172,13 +199,8 @@ def model_from_dict(data: dict[str, Any], overrides: Iterable[str] = ()) -> Mode
     ModelError
         Every problem found.
     """
-    data, problems = apply_overrides(data, overrides)
-    try:
-        model = _model_from_dict(data)
-    except ModelError as exc:
-        raise ModelError(problems + exc.problems) from None
-    if problems:
-        raise ModelError(problems)
+    model = _validated(data, list(overrides), None, "model")
+    _log_warnings(model, "model")
     return _replace_source(model, dump_model(model))
 
 

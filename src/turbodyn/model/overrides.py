@@ -194,7 +194,7 @@ def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str] = ()
     Parameters
     ----------
     data
-        The raw dict (not modified).
+        The raw dict (not modified; without overrides it is returned as a shallow copy).
     overrides
         Strings such as ``bearings.FRB1.inner.viscosity_pa_s=4.9e-3`` or
         ``shaft.sections[1].length_mm=40`` (0-based index). The path must exist in the schema;
@@ -206,6 +206,9 @@ def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str] = ()
         The modified copy, and one problem per override that could not be applied, with path
         ``--set PATH``. Values are not checked here: the result is validated like a file.
     """
+    overrides = list(overrides)
+    if not overrides:  # nothing to change: no copy (a deep copy of deep input could recurse)
+        return dict(data) if isinstance(data, Mapping) else data, []
     out = copy.deepcopy(dict(data))
     problems: list[Problem] = []
     for text in overrides:
