@@ -508,6 +508,13 @@ def _film_key(prep: _Prepared, b: int, f: int) -> str:
     return ("inner", "outer")[f]
 
 
+def _remedy(prep: _Prepared, b: int, f: int) -> str:
+    """What to change so that film f of bearing b can carry its load (the TOML fields)."""
+    path = f"bearings.{prep.names[b]}.{'film' if prep.types[b] == 'plain' else _film_key(prep, b, f)}"
+    return (f"; to carry it, raise the speed, {path}.viscosity_pa_s or {path}.length_mm, or "
+            f"lower {path}.clearance_um or the load")
+
+
 def _error_for(prep: _Prepared, raw: _Raw, i: int,
                max_eccentricity: float) -> EquilibriumError | None:
     """The EquilibriumError of speed index i, or None if the solution is acceptable."""
@@ -520,9 +527,10 @@ def _error_for(prep: _Prepared, raw: _Raw, i: int,
         label = _film_label(prep, b, f)
         why = ("its surfaces do not move (surface-speed sum 0), and a short film without "
                "surface motion has no static load capacity")
+        hint = "; give a rotor speed > 0" if w == 0 else ""
         return EquilibriumError(
             f"no hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, {label} "
-            f"must carry a static load but {why}", bearing=name, film=_film_key(prep, b, f),
+            f"must carry a static load but {why}{hint}", bearing=name, film=_film_key(prep, b, f),
             speed_rad_s=w, diagnostics={"status": "no_load_capacity"})
     ecc = raw_eccentricities(prep, raw.U[i])
     worst = np.nanargmax(ecc) if np.isfinite(ecc).any() else None
@@ -541,7 +549,7 @@ def _error_for(prep: _Prepared, raw: _Raw, i: int,
         if e > max_eccentricity:
             msg = (f"no hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, "
                    f"{label} cannot carry its load (the iteration drove its eccentricity ratio "
-                   f"to {e:.6g}, limit {max_eccentricity:g})")
+                   f"to {e:.6g}, limit {max_eccentricity:g}){_remedy(prep, b, f)}")
         else:
             msg = (f"static equilibrium solver did not converge at {rpm:.6g} rpm "
                    f"({diag['status']}, scaled residual {raw.resid[i]:.3g}); most eccentric: "
@@ -558,7 +566,7 @@ def _error_for(prep: _Prepared, raw: _Raw, i: int,
             f"no acceptable hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, "
             f"{label} cannot carry its load of {load:.4g} N: eccentricity ratio {e:.6g} exceeds "
             f"the limit {max_eccentricity:g} (minimum film thickness "
-            f"{(1 - e) * prep.films[b, f, 2]:.3g} m)", bearing=name, film=_film_key(prep, b, f),
+            f"{(1 - e) * prep.films[b, f, 2]:.3g} m){_remedy(prep, b, f)}", bearing=name, film=_film_key(prep, b, f),
             speed_rad_s=w, diagnostics={"status": "eccentricity_limit", "eccentricity_ratio": e,
                                         "load_n": load})
     return None

@@ -33,6 +33,28 @@ class Section:
     shear_modulus_pa: float
     shear_coefficient: float
 
+    def __post_init__(self) -> None:
+        # The formulas below divide by L, A, G and kappa: refuse data that would make them
+        # 0/0 or inf instead of returning NaN matrices (the model schema enforces stricter
+        # limits with user-facing messages; this guards code that builds sections directly).
+        checks = (("length_m", self.length_m > 0),
+                  ("outer_diameter_m", self.outer_diameter_m > 0),
+                  ("inner_diameter_m", 0 <= self.inner_diameter_m < self.outer_diameter_m),
+                  ("density_kg_m3", self.density_kg_m3 >= 0),
+                  ("youngs_modulus_pa", self.youngs_modulus_pa > 0),
+                  ("shear_modulus_pa", self.shear_modulus_pa > 0),
+                  ("shear_coefficient", self.shear_coefficient >= 0))
+        for name, ok in checks:
+            value = getattr(self, name)
+            if not (np.isfinite(value) and ok):
+                raise ValueError(f"Section.{name}: invalid value {value!r} (lengths and moduli "
+                                 f"must be finite and > 0, 0 <= inner < outer diameter)")
+        if not (np.isfinite(self.shear_parameter) and self.area_m2 > 0
+                and np.isfinite(self.second_moment_m4)):
+            raise ValueError(f"Section: degenerate element (L = {self.length_m!r} m, "
+                             f"Do = {self.outer_diameter_m!r} m, Di = {self.inner_diameter_m!r} m): "
+                             f"the shear parameter is not finite")
+
     @property
     def area_m2(self) -> float:
         return np.pi / 4.0 * (self.outer_diameter_m**2 - self.inner_diameter_m**2)
@@ -58,6 +80,9 @@ def cowper_shear_coefficient(poisson_ratio: float, outer_diameter_m: float,
     kappa = 6 (1+nu) (1+m^2)^2 / ((7+6nu)(1+m^2)^2 + (20+12nu) m^2), m = Di/Do;
     for a solid section this is 6 (1+nu) / (7 + 6 nu).
     """
+    if not (outer_diameter_m > 0 and 0 <= inner_diameter_m < outer_diameter_m):
+        raise ValueError(f"cowper_shear_coefficient: needs 0 <= inner < outer diameter "
+                         f"(got {inner_diameter_m!r}, {outer_diameter_m!r} m)")
     nu = poisson_ratio
     m2 = (inner_diameter_m / outer_diameter_m) ** 2
     return 6.0 * (1 + nu) * (1 + m2) ** 2 / ((7 + 6 * nu) * (1 + m2) ** 2 + (20 + 12 * nu) * m2)

@@ -926,10 +926,9 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
                                                 SECTION_KEYS), materials))
     total = sum(s.elements for s in sections if s is not None)
     if total > MAX_ELEMENTS:
-        problems.rule(shaft.at("sections"),
-                      f"must have at most {MAX_ELEMENTS} elements in all (the mesh limit: every "
-                      f"analysis uses dense matrices of 4 DOFs per node)", total,
-                      "elements in all")
+        rule = (f"must have at most {MAX_ELEMENTS} elements in all (the mesh limit: every "
+                f"analysis uses dense matrices of 4 DOFs per node)")
+        problems.add(shaft.at("sections"), f"{rule} (got {total} elements)", rule, total)
         sections.append(None)  # no mesh: node checks below are skipped
     mesh: tuple = (None, None)  # (number of nodes, node positions [m]) once the shaft is valid
     if sections and all(s is not None for s in sections):
@@ -1040,10 +1039,12 @@ def _check_journals(problems: _Problems, warnings: _Problems, sections: list, z:
 
 
 def _warn_range(warnings: _Problems, path: str, v: Any, x: float, lo: float, hi: float,
-                what: str, hint: str) -> None:
+                what: str, unit: str, hints: tuple[str, str]) -> None:
+    """A warning if x is outside [lo, hi]; hints: the likely mistake when too low, too high."""
     if not lo <= x <= hi:
+        hint = hints[0] if x < lo else hints[1]
         warnings.rule(path, f"implausible {what}: expected {format_value(lo)}..{format_value(hi)}"
-                            f"{hint}", v)
+                            f"{unit} ({hint})", v)
 
 
 def _plausibility(warnings: _Problems, sections: list, bearings: list,
@@ -1057,11 +1058,12 @@ def _plausibility(warnings: _Problems, sections: list, bearings: list,
         path = join_path("materials", name)
         e = m.get("youngs_modulus_gpa")
         _warn_range(warnings, join_path(path, "youngs_modulus_gpa"), e, float(e),
-                    *PLAUSIBLE_MODULUS_GPA, "Young's modulus",
-                    " GPa (a value in Pa or MPa typed into a _gpa field?)")
+                    *PLAUSIBLE_MODULUS_GPA, "Young's modulus", " GPa",
+                    ("a value in TPa?", "a value in Pa or MPa typed into a _gpa field?"))
         rho = m.get("density_kg_m3")
         _warn_range(warnings, join_path(path, "density_kg_m3"), rho, float(rho),
-                    *PLAUSIBLE_DENSITY_KG_M3, "density", " kg/m^3 (a value in g/cm^3?)")
+                    *PLAUSIBLE_DENSITY_KG_M3, "density", " kg/m^3",
+                    ("a value in g/cm^3?", "a value in g/m^3 or a typo?"))
     length_mm = _m_to_mm(sum(s.length_m for s in sections))
     if length_mm < MIN_PLAUSIBLE_ROTOR_LENGTH_MM:
         warnings.rule("shaft.sections", f"implausible rotor length: shorter than "
@@ -1077,8 +1079,10 @@ def _plausibility(warnings: _Problems, sections: list, bearings: list,
             ratio = f.clearance_m / r
             lo, hi = PLAUSIBLE_CLEARANCE_RATIO
             if not lo <= ratio <= hi:
+                hint = ("a clearance in mm typed into a _um field?" if ratio < lo
+                        else "a diametral clearance, or the radius in the wrong unit?")
                 warnings.rule(join_path(join_path(path, key), "clearance_um"),
                               f"implausible clearance ratio C/R = {ratio:.3g}: expected "
-                              f"{lo:g}..{hi:g} (a clearance in mm or m typed into a _um field?)",
+                              f"{lo:g}..{hi:g} ({hint})",
                               raw_bearings[b.name][key].get("clearance_um"))
 
