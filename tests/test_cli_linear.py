@@ -135,15 +135,18 @@ ERRORS = [
     (["modes", "friswell_5_9_1", "--speed-rpm", "1,2"],
      "error: --speed-rpm: expected one speed in rpm (got '1,2')"),
     (["modes", "seed", "--speed-rpm", "0"],
-     "error: speed_rad_s: model 'seed' has film bearings, which need a rotor speed > 0 rad/s to "
-     "be linearised (got 0.0)"),
+     "error: --speed-rpm: must be > 0 rpm: the film bearings FRB1, FRB2 of model 'seed' carry "
+     "no static load at standstill (got '0')"),
     (["unbalance", "friswell_5_9_1", "--speeds-rpm", "0:1000:5"],
      "error: unbalances: model 'friswell_5_9_1' has no unbalance and none was given"),
     (["unbalance", "friswell_5_9_1", "--speeds-rpm", "nan"],
      "error: --speeds-rpm: speeds must be finite and >= 0 rpm (got 'nan')"),
     (["static", "seed"],
-     "error: speed_rad_s: model 'seed' has film bearings, which carry no load at standstill; "
-     "give a rotor speed > 0 rad/s (got 0.0)"),
+     "error: --speed-rpm: must be > 0 rpm: the film bearings FRB1, FRB2 of model 'seed' carry "
+     "no static load at standstill (got '0')"),
+    (["campbell", "seed", "--speeds-rpm", "0:1000:5"],
+     "error: --speeds-rpm: must be > 0 rpm: the film bearings FRB1, FRB2 of model 'seed' carry "
+     "no static load at standstill (got '0:1000:5')"),
     (["critical-map", "friswell_5_9_1", "--stiffness-n-m", "0:1e6:3"],
      "error: --stiffness-n-m: expected START:STOP:COUNT (> 0, log-spaced) or a comma-separated "
      "list of stiffnesses in N/m (got '0:1e6:3')"),

@@ -9,7 +9,7 @@ import numpy as np
 from ..errors import AnalysisInputError
 from .cmd_modes import RAD_S_PER_RPM, json_ready, positive_int, write_outputs
 from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     parse_speeds_rpm)
+                     parse_speeds_rpm, require_turning_speed)
 
 
 def register(subparsers) -> None:
@@ -77,6 +77,7 @@ def run(args: argparse.Namespace) -> int:
     n_modes = positive_int(args.modes, "--modes")
     harmonics = parse_harmonics(args.harmonics)
     model = load_model_from_args(args)
+    require_turning_speed(model, rpm, "--speeds-rpm", args.speeds_rpm)
     ds = campbell(model, rpm * RAD_S_PER_RPM, n_modes, harmonics)
     if args.out:
         write_outputs(args.out, "campbell", ds, model,

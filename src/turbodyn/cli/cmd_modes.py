@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import AnalysisInputError
 from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     make_output_folder, parse_speeds_rpm)
+                     make_output_folder, parse_speeds_rpm, require_turning_speed)
 
 log = logging.getLogger(__name__)
 
@@ -151,6 +151,7 @@ def run(args: argparse.Namespace) -> int:
     rpm = single_speed_rpm(args.speed_rpm, "--speed-rpm")
     n_modes = positive_int(args.modes, "--modes") if args.modes is not None else None
     model = load_model_from_args(args)
+    require_turning_speed(model, rpm, "--speed-rpm", args.speed_rpm)
     ds = modes(model, rpm * RAD_S_PER_RPM, n_modes)
     if args.out:
         write_outputs(args.out, "modes", ds, model,

@@ -7,7 +7,8 @@ import argparse
 import numpy as np
 
 from .cmd_modes import RAD_S_PER_RPM, json_ready, single_speed_rpm, write_outputs
-from .common import add_model_arguments, add_output_arguments, emit_json, load_model_from_args
+from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
+                     require_turning_speed)
 
 
 def register(subparsers) -> None:
@@ -51,6 +52,7 @@ def run(args: argparse.Namespace) -> int:
 
     rpm = single_speed_rpm(args.speed_rpm, "--speed-rpm")
     model = load_model_from_args(args)
+    require_turning_speed(model, rpm, "--speed-rpm", args.speed_rpm)
     ds = static_deflection(model, rpm * RAD_S_PER_RPM)
     if args.out:
         write_outputs(args.out, "static", ds, model, {"analysis": "static", "speed_rpm": rpm},

@@ -8,7 +8,7 @@ import numpy as np
 
 from .cmd_modes import RAD_S_PER_RPM, json_ready, write_outputs
 from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     parse_speeds_rpm)
+                     parse_speeds_rpm, require_turning_speed)
 
 
 def register(subparsers) -> None:
@@ -48,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
 
     rpm = parse_speeds_rpm(args.speeds_rpm)
     model = load_model_from_args(args)
+    require_turning_speed(model, rpm, "--speeds-rpm", args.speeds_rpm)
     ds = unbalance_response(model, rpm * RAD_S_PER_RPM)
     doc = summary(ds)
     if args.out:

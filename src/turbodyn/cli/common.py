@@ -47,6 +47,18 @@ def load_model_from_args(args: argparse.Namespace):
     return model
 
 
+def require_turning_speed(model, speeds_rpm, option: str, text: str) -> None:
+    """Film bearings carry no static load at standstill (and cannot be linearised there): a
+    speed <= 0 for a model with film bearings is an error naming the option."""
+    from ..model.components import FloatingRingBearing, PlainJournalBearing
+    films = [b.name for b in model.bearings
+             if isinstance(b, (FloatingRingBearing, PlainJournalBearing))]
+    if films and np.any(np.asarray(speeds_rpm) <= 0):
+        raise AnalysisInputError(
+            f"{option}: must be > 0 rpm: the film bearings {', '.join(films)} of model "
+            f"{model.name!r} carry no static load at standstill (got {text!r})")
+
+
 def report_model_warnings(model, label: str, *, strict: bool = False) -> None:
     """Print the model's warnings to stderr, or, with `strict`, raise them as a ModelError."""
     if not model.warnings:

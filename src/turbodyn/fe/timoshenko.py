@@ -69,8 +69,11 @@ class Section:
         """phi = 12 E I / (kappa G A L^2); 0 gives the Euler-Bernoulli element."""
         if self.shear_coefficient == 0.0:
             return 0.0
-        return 12.0 * self.youngs_modulus_pa * self.second_moment_m4 / (
-            self.shear_coefficient * self.shear_modulus_pa * self.area_m2 * self.length_m**2)
+        denominator = (self.shear_coefficient * self.shear_modulus_pa * self.area_m2
+                       * self.length_m**2)
+        if not denominator > 0:  # underflow (L ~ 1e-300 m): no finite shear parameter
+            return float("inf")
+        return 12.0 * self.youngs_modulus_pa * self.second_moment_m4 / denominator
 
 
 def cowper_shear_coefficient(poisson_ratio: float, outer_diameter_m: float,

@@ -515,7 +515,7 @@ def _diameters(tbl: _Table) -> tuple[float | None, float | None]:
         tbl.problems.rule(tbl.at("inner_diameter_mm"),
                           f"must leave a wall (outer_diameter_mm - inner_diameter_mm) / 2 of at "
                           f"least {format_value(MIN_SIZE_MM)} mm (1 um)", tbl.raw("inner_diameter_mm"),
-                          f"wall {_num((do - di) / 2)} mm")
+                          f"wall {(do - di) / 2:.6g} mm")
         return None, None
     return (None if do is None else _MM(do)), (None if di is None else _MM(di))
 
@@ -584,7 +584,7 @@ def _section(tbl: _Table, materials: Mapping[str, Material | None]) -> ShaftSect
                           f"must give elements of at least {format_value(MIN_SIZE_MM)} mm (1 um): "
                           f"at most {max(int(length / MIN_SIZE_MM), 1)} for length_mm = "
                           f"{format_value(tbl.raw('length_mm'))}", n,
-                          f"elements of {_num(length / n)} mm")
+                          f"elements of {length / n:.6g} mm")
         n = None
     if None in (length, do, di, mat, n):
         return None
@@ -736,7 +736,7 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
             tbl.problems.rule(tbl.at("ring_outer_radius_mm"),
                               f"{rule} by at least {format_value(MIN_SIZE_MM)} mm (the ring wall)",
                               tbl.raw("ring_outer_radius_mm"),
-                              f"ring wall {_num(_m_to_mm(_MM(ro) - ri_m))} mm")
+                              f"ring wall {_m_to_mm(_MM(ro) - ri_m):.6g} mm")
             ro = None
     for key, film, radius in (("inner", inner, rj), ("outer", outer, ro)):
         if film is not None and radius is not None and film.clearance_m >= _MM(radius):

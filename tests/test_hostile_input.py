@@ -1,0 +1,447 @@
+"""Hostile input: model files and command lines that must end in a clear error, never a traceback.
+
+Issue 7, section 3. Each class of bad input (degenerate sizes, sizes that exhaust memory, deep
+nesting, output folders, support layout, option names, closed stdout, physically meaningless
+models, late failures) is run through the CLI's `main()` in-process (a few through a subprocess)
+and must give the right exit status (2: invalid input, 3: analysis failed) and a message naming
+the field or option, the value and the rule that failed.
+"""
+from __future__ import annotations
+
+import json
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from turbodyn.cli.main import main
+from turbodyn.model import schema
+from turbodyn.model.io import load_model, loads_model, read_builtin_text
+
+SEED = read_builtin_text("seed")
+SIZE_RULE = "must be >= 0.001 mm (1 um) and <= 100000 mm (100 m)"
+
+
+def run_cli(argv, capsys) -> tuple[int, str, str]:
+    """main(argv) in-process: (exit status, stdout, stderr); argparse exits count too."""
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as exc:  # argparse's own usage errors
+        code = exc.code
+    out, err = capsys.readouterr()
+    assert "Traceback" not in out + err, out + err
+    return code, out, err
+
+
+def seed_with(*pairs: tuple[str, str], append: str = "") -> str:
+    """The seed model's text with exact substitutions (each must occur) and extra text."""
+    text = SEED
+    for old, new in pairs:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    return text + append
+
+
+def without_block(text: str, start: str, end: str) -> str:
+    i, j = text.index(start), text.index(end)
+    return text[:i] + text[j:]
+
+
+def write(tmp_path: Path, text: str, name: str = "model.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+# ---- hostile model files, through `check` ---------------------------------------------------
+SECTION = ("length_mm = 33.0\nouter_diameter_mm = 11.0", )
+MANY_SECTIONS = "".join("\n[[shaft.sections]]\nlength_mm = 1.0\nouter_diameter_mm = 11.0\n"
+                        "material = \"steel\"\n" for _ in range(20_000))
+FILES = [
+    # degenerate sizes
+    ("tiny length", seed_with(("length_mm = 33.0", "length_mm = 1e-300")),
+     [f"shaft.sections[0].length_mm: {SIZE_RULE} (got 1e-300)"]),
+    ("huge length", seed_with(("length_mm = 39.0", "length_mm = 1e300")),
+     [f"shaft.sections[1].length_mm: {SIZE_RULE} (got 1e+300)"]),
+    ("tiny diameter", seed_with(("outer_diameter_mm = 11.0", "outer_diameter_mm = 1e-300")),
+     [f"shaft.sections[0].outer_diameter_mm: {SIZE_RULE} (got 1e-300)"]),
+    ("thin wall", seed_with(("inner_diameter_mm = 0.0", "inner_diameter_mm = 10.9999999")),
+     ["shaft.sections[0].inner_diameter_mm: must leave a wall (outer_diameter_mm - "
+      "inner_diameter_mm) / 2 of at least 0.001 mm (1 um) (got 10.9999999, wall 5e-08 mm)"]),
+    ("tiny elements", seed_with(("length_mm = 33.0\nouter_diameter_mm = 11.0\ninner_diameter_mm"
+                                 " = 0.0\nmaterial = \"steel\"\nelements = 1",
+                                 "length_mm = 0.1\nouter_diameter_mm = 11.0\ninner_diameter_mm = "
+                                 "0.0\nmaterial = \"steel\"\nelements = 400")),
+     ["shaft.sections[0].elements: must give elements of at least 0.001 mm (1 um): at most 100 "
+      "for length_mm = 0.1 (got 400, elements of 0.00025 mm)"]),
+    ("tiny film", seed_with(("length_mm = 6.5", "length_mm = 1e-300")),
+     [f"bearings.FRB1.inner.length_mm: {SIZE_RULE} (got 1e-300)"]),
+    ("tiny radius", seed_with(("journal_radius_mm = 5.5", "journal_radius_mm = 1e-300")),
+     [f"bearings.FRB1.journal_radius_mm: {SIZE_RULE} (got 1e-300)"]),
+    ("tiny clearance", seed_with(("clearance_um = 34.0", "clearance_um = 1e-300")),
+     ["bearings.FRB1.inner.clearance_um: must be >= 1 um and <= 100000 um (100 mm) "
+      "(got 1e-300)"]),
+    # sizes that exhaust memory
+    ("a million elements", seed_with(("elements = 1", "elements = 1000000")),
+     ["shaft.sections[0].elements: must be <= 500 (the mesh limit: every analysis uses dense "
+      "matrices of 4 DOFs per node) (got 1000000)"]),
+    ("a huge element count", seed_with(("elements = 1", "elements = 99999999999999999999999")),
+     ["shaft.sections[0].elements: must be <= 500 (the mesh limit", "99999999999999999999999"]),
+    ("an element count of 5000 digits", seed_with(("elements = 1", "elements = " + "9" * 5000)),
+     ["invalid TOML", "4300 digits"]),
+    ("elements in all", seed_with(*[("elements = 1", "elements = 200")] * 3),
+     ["shaft.sections: must have at most 500 elements in all (the mesh limit: every analysis "
+      "uses dense matrices of 4 DOFs per node) (got 600 elements)"]),
+    ("20 000 sections", SEED.replace("[disks.compressor]", MANY_SECTIONS + "\n[disks.compressor]"),
+     ["shaft.sections: must have at most 500 sections (the mesh limit of 500 elements) "
+      "(got 20003 sections)"]),
+    # deep nesting
+    ("deep arrays", seed_with(append="\n[extra]\nx = " + "[" * 5000 + "]" * 5000 + "\n"),
+     ["nested too deeply to read"]),
+    ("deep inline tables", seed_with(append="\n[extra]\nx = " + "{a = " * 3000 + "1"
+                                            + "}" * 3000 + "\n"),
+     ["nested too deeply to read"]),
+    ("deep headers", seed_with(append="\n[" + ".".join(["a"] * 5000) + "]\nx = 1\n"),
+     ["a: unknown field (known fields: model, materials"]),
+    ("deep value", seed_with(("offset_um = 5.0", "offset_um = " + "[" * 200 + "]" * 200)),
+     ["unbalances.compressor.offset_um: must be a number (got [[[[...]]]])"]),
+    # support layout
+    ("two bearings at one node", seed_with(("node = 3\njournal_radius_mm", "node = 2\n"
+                                                                          "journal_radius_mm")),
+     ["bearings.FRB2.node: must differ from the node of bearing FRB1 (one film bearing per "
+      "journal) (got 2)",
+      "bearings: must support the rotor at two or more distinct nodes", "FRB1, FRB2 all at node 2"]),
+    ("one film bearing", without_block(SEED, "[bearings.FRB2]", "# Unbalance"),
+     ["bearings: must support the rotor at two or more distinct nodes (a static equilibrium on "
+      "film bearings needs it; a single support cannot resist the moment of the weight) (got "
+      "bearings FRB1 all at node 2)"]),
+    # impossible geometry
+    ("journal smaller than the shaft", seed_with(("journal_radius_mm = 5.5",
+                                                  "journal_radius_mm = 2.0")),
+     ["bearings.FRB1.journal_radius_mm: must not be smaller than the shaft radius at node 2 "
+      "(outer_diameter_mm / 2 = 5.5, 5.5 mm): that shaft does not fit the bearing (got 2)"]),
+    ("film longer than the rotor", seed_with(("length_mm = 6.5", "length_mm = 500.0")),
+     ["bearings.FRB1.inner.length_mm: must not exceed the rotor length 105 mm (got 500)"]),
+    ("lengths in m", seed_with(("length_mm = 33.0", "length_mm = 0.033"),
+                               ("length_mm = 39.0", "length_mm = 0.039"),
+                               ("length_mm = 33.0", "length_mm = 0.033")),
+     ["bearings.FRB1.inner.length_mm: must not exceed the rotor length 0.105 mm (got 6.5)"]),
+    ("clearance in m", seed_with(("clearance_um = 34.0", "clearance_um = 34e-6")),
+     ["bearings.FRB1.inner.clearance_um: must be >= 1 um and <= 100000 um (100 mm) "
+      "(got 3.4e-05)"]),
+    ("clearance equal to the radius", seed_with(("clearance_um = 34.0", "clearance_um = 5500.0")),
+     ["bearings.FRB1.inner.clearance_um: must be smaller than the film radius journal_radius_mm "
+      "= 5.5 mm (got 5500)"]),
+    ("ring wall 1e-10 mm", seed_with(("ring_outer_radius_mm = 8.0",
+                                      "ring_outer_radius_mm = 5.5340000001")),
+     ["bearings.FRB1.ring_outer_radius_mm: must be larger than the ring inner radius "
+      "journal_radius_mm + inner.clearance_um/1000 by at least 0.001 mm (the ring wall) "
+      "(got 5.5340000001, ring wall "]),
+    ("ring wall <= 0", seed_with(("ring_outer_radius_mm = 8.0", "ring_outer_radius_mm = 5.0")),
+     ["bearings.FRB1.ring_outer_radius_mm: must be larger than the ring inner radius "
+      "journal_radius_mm + inner.clearance_um/1000 (got 5 <= 5.534)"]),
+    ("modulus overflow", seed_with(("youngs_modulus_gpa = 200.0", "youngs_modulus_gpa = 1e300")),
+     ["materials.steel.youngs_modulus_gpa: must be > 0 and <= 1e15 GPa (got 1e+300)"]),
+    ("shear form factor", seed_with(('shear_coefficient = "cowper"', "shear_coefficient = 1.11")),
+     ['model.shear_coefficient: must be "cowper" or a number > 0 and <= 1 (a shear coefficient '
+      'kappa, not the form factor 1/kappa) (got 1.11)']),
+    ("huge unbalance", seed_with(("offset_um = 5.0", "offset_um = 1e300")),
+     ["unbalances.compressor.offset_um: must be >= 0 um and <= 1000000 um (1 m) (got 1e+300)"]),
+]
+
+
+@pytest.mark.parametrize("text, expected", [f[1:] for f in FILES], ids=[f[0] for f in FILES])
+def test_hostile_model_file(tmp_path, capsys, text, expected):
+    path = write(tmp_path, text)
+    code, out, err = run_cli(["check", path], capsys)
+    assert code == 2, out + err
+    assert err.startswith(f"invalid model {path}: ")
+    for part in expected:
+        assert part in err, err
+
+
+@pytest.mark.parametrize("command", [["modes", "--speed-rpm", "50000"],
+                                     ["runup", "--from-hz", "500", "--to-hz", "600",
+                                      "--duration-s", "0.01", "--out", "OUT"]])
+def test_other_commands_reject_the_same_files(tmp_path, capsys, command):
+    path = write(tmp_path, seed_with(("length_mm = 33.0", "length_mm = 1e-300")))
+    argv = [command[0], path] + [str(tmp_path / "o") if a == "OUT" else a for a in command[1:]]
+    code, _, err = run_cli(argv, capsys)
+    assert code == 2 and f"shaft.sections[0].length_mm: {SIZE_RULE} (got 1e-300)" in err
+    assert not (tmp_path / "o").exists()  # the folder is made once the model is valid
+
+
+def test_mesh_limit_is_checked_before_anything_is_allocated():
+    """A million elements used to build node positions and then ask for 116 TiB."""
+    import time
+    t0 = time.perf_counter()
+    with pytest.raises(Exception) as info:
+        loads_model(seed_with(("elements = 1", "elements = 99999999999999999999999")))
+    assert "must be <= 500" in str(info.value)
+    assert time.perf_counter() - t0 < 1.0
+    assert schema.MAX_ELEMENTS == 500
+
+
+# ---- every float field rejects nan and inf (through --set, as a file would) -----------------
+FLOAT_FIELDS = [
+    "materials.steel.density_kg_m3", "materials.steel.youngs_modulus_gpa",
+    "materials.steel.poisson_ratio", "shaft.sections[0].length_mm",
+    "shaft.sections[1].outer_diameter_mm", "shaft.sections[2].inner_diameter_mm",
+    "disks.compressor.mass_kg", "disks.turbine.polar_inertia_kg_m2",
+    "disks.turbine.transverse_inertia_kg_m2", "bearings.FRB1.journal_radius_mm",
+    "bearings.FRB1.ring_outer_radius_mm", "bearings.FRB1.ring_mass_kg",
+    "bearings.FRB1.ring_polar_inertia_kg_m2", "bearings.FRB2.inner.clearance_um",
+    "bearings.FRB2.inner.length_mm", "bearings.FRB2.outer.viscosity_pa_s",
+    "unbalances.turbine.offset_um", "unbalances.turbine.phase_deg",
+    "gravity.acceleration_m_s2", "oil.viscosity_pa_s", "oil.density_kg_m3",
+]
+
+
+@pytest.mark.parametrize("value, shown", [("nan", "nan"), ("inf", "inf"), ("-inf", "-inf"),
+                                          ("1e400", "inf")])
+@pytest.mark.parametrize("field", FLOAT_FIELDS)
+def test_every_float_field_rejects_non_finite(capsys, field, value, shown):
+    code, _, err = run_cli(["check", "seed", "--set", f"{field}={value}"], capsys)
+    assert code == 2
+    assert f"{field}: must be a finite number (got {shown})" in err, err
+
+
+def test_every_size_field_has_bounds(capsys):
+    for field in ("shaft.sections[0].length_mm", "shaft.sections[1].outer_diameter_mm",
+                  "bearings.FRB1.journal_radius_mm", "bearings.FRB1.ring_outer_radius_mm",
+                  "bearings.FRB2.inner.length_mm", "bearings.FRB2.outer.length_mm"):
+        for v, shown in (("0", "0"), ("-1", "-1"), ("1e-9", "1e-09"), ("1e6", "1000000")):
+            code, _, err = run_cli(["check", "seed", "--set", f"{field}={v}"], capsys)
+            assert code == 2 and f"{field}: {SIZE_RULE} (got {shown})" in err, (field, v, err)
+
+
+def test_deep_nesting_with_overrides_and_without(tmp_path, capsys):
+    deep = write(tmp_path, seed_with(append="\n[" + ".".join(["a"] * 5000) + "]\nx = 1\n"))
+    code, _, err = run_cli(["check", deep], capsys)  # no --set: no deep copy, a plain problem
+    assert code == 2 and "a: unknown field" in err
+    code, _, err = run_cli(["check", deep, "--set", "gravity.enabled=false"], capsys)
+    assert code == 2 and "nested too deeply to read" in err
+
+
+def test_error_lists_at_most_50_problems(tmp_path, capsys):
+    extra = "".join(f"\n[disks.d{i}]\nnode = 99\nmass_kg = 1\npolar_inertia_kg_m2 = 0\n"
+                    f"transverse_inertia_kg_m2 = 0\n" for i in range(80))
+    code, _, err = run_cli(["check", write(tmp_path, SEED + extra)], capsys)
+    assert code == 2 and "80 problem(s)" in err and "  ... and 30 more" in err
+    assert err.count("must be a node in 1..4") == 50
+
+
+# ---- plausibility warnings: listed by check, errors with --strict ---------------------------
+WARNINGS = [
+    ("modulus in Pa", ["--set", "materials.steel.youngs_modulus_gpa=200e9"],
+     "materials.steel.youngs_modulus_gpa: implausible Young's modulus: expected 1..1000 GPa (a "
+     "value in Pa or MPa typed into a _gpa field?) (got 200000000000)"),
+    ("modulus too low", ["--set", "materials.steel.youngs_modulus_gpa=0.2"],
+     "materials.steel.youngs_modulus_gpa: implausible Young's modulus: expected 1..1000 GPa (a "
+     "value in TPa?) (got 0.2)"),
+    ("density in g/cm3", ["--set", "materials.steel.density_kg_m3=7.86"],
+     "materials.steel.density_kg_m3: implausible density: expected 500..25000 kg/m^3 (a value "
+     "in g/cm^3?) (got 7.86)"),
+    ("density too high", ["--set", "materials.steel.density_kg_m3=78600"],
+     "materials.steel.density_kg_m3: implausible density: expected 500..25000 kg/m^3 (a value "
+     "in g/m^3 or a typo?) (got 78600)"),
+    ("clearance ratio high", ["--set", "bearings.FRB1.inner.clearance_um=200"],
+     "bearings.FRB1.inner.clearance_um: implausible clearance ratio C/R = 0.0364: expected "
+     "0.0001..0.02 (a diametral clearance, or the radius in the wrong unit?) (got 200)"),
+    ("clearance ratio low", ["--set", "shaft.sections[0].outer_diameter_mm=40",
+                             "--set", "shaft.sections[1].outer_diameter_mm=40",
+                             "--set", "bearings.FRB1.journal_radius_mm=20",
+                             "--set", "bearings.FRB1.ring_outer_radius_mm=25",
+                             "--set", "bearings.FRB1.inner.clearance_um=1"],
+     "bearings.FRB1.inner.clearance_um: implausible clearance ratio C/R = 5e-05: expected "
+     "0.0001..0.02 (a clearance in mm typed into a _um field?) (got 1)"),
+    ("journal larger than the shaft", ["--set", "bearings.FRB2.journal_radius_mm=6"],
+     "bearings.FRB2.journal_radius_mm: should equal the shaft radius at node 3 "
+     "(outer_diameter_mm / 2 = 5.5, 5.5 mm) within 2% (a sleeve? a typo?) (got 6)"),
+]
+
+
+@pytest.mark.parametrize("sets, warning", [w[1:] for w in WARNINGS], ids=[w[0] for w in WARNINGS])
+def test_plausibility_warning(capsys, sets, warning):
+    code, out, err = run_cli(["check", "seed", *sets], capsys)
+    assert code == 0
+    assert f"warning: seed: {warning}\n" in err, err
+    assert err.count("warning: ") == 1  # once: not again through the library's log
+    assert "warnings: 1 (listed on stderr; --strict makes them errors)" in out
+    code, out, _ = run_cli(["check", "seed", "--json", *sets], capsys)
+    (w,) = json.loads(out)["warnings"]
+    assert f"{w['path']}: {w['message']}" == warning and w["rule"] in warning
+    code, _, err = run_cli(["check", "seed", "--strict", *sets], capsys)
+    assert code == 2
+    assert err.startswith("invalid model seed (--strict: warnings are errors): 1 problem(s)")
+    assert f"  - {warning}" in err
+
+
+def test_strict_on_an_analysis_command(capsys):
+    code, out, err = run_cli(["modes", "seed", "--speed-rpm", "50000", "--strict",
+                              "--set", "materials.steel.density_kg_m3=7.86"], capsys)
+    assert code == 2 and "--strict: warnings are errors" in err and out == ""
+    code, _, err = run_cli(["study", "seed", "--out", "unused", "--strict",
+                            "--set", "materials.steel.density_kg_m3=7.86"], capsys)
+    assert code == 2 and "materials.steel.density_kg_m3: implausible density" in err
+
+
+@pytest.mark.parametrize("name", ["seed", "plain_bearing_rotor", "friswell_5_9_1",
+                                  "friswell_5_9_2", "friswell_5_9_5", "friswell_5_9_9"])
+def test_builtin_models_have_no_warnings(capsys, name):
+    assert load_model(name).warnings == ()
+    code, out, err = run_cli(["check", name, "--strict"], capsys)
+    assert code == 0 and err == "" and "warnings: none" in out
+
+
+def test_warnings_are_logged_by_the_library(caplog):
+    import logging
+    with caplog.at_level(logging.WARNING, logger="turbodyn.model.io"):
+        m = load_model("seed", overrides=["materials.steel.density_kg_m3=7.86"])
+    assert len(m.warnings) == 1 and m.warnings[0].path == "materials.steel.density_kg_m3"
+    assert m.warnings[0].value == 7.86 and m.warnings[0].rule.startswith("implausible density")
+    assert [r.getMessage() for r in caplog.records] == [f"seed: {m.warnings[0]}"]
+
+
+# ---- command-line options: the option's own name, the rule, the value ------------------------
+RUNUP = ["runup", "seed", "--from-hz", "500", "--to-hz", "600", "--duration-s", "0.01"]
+OPTIONS = [
+    (["--from-hz", "-5"], "--from-hz: must be finite and > 0 Hz (the run starts from the static "
+                          "equilibrium of the films, which needs a turning journal) (got -5)"),
+    (["--from-hz", "0"], "--from-hz: must be finite and > 0 Hz"),
+    (["--to-hz", "nan"], "--to-hz: must be finite and >= 0 Hz (got nan)"),
+    (["--to-hz", "-1"], "--to-hz: must be finite and >= 0 Hz (got -1)"),
+    (["--duration-s", "inf"], "--duration-s: must be finite and > 0 s (got inf)"),
+    (["--duration-s", "0"], "--duration-s: must be finite and > 0 s (got 0)"),
+    (["--sample-rate-hz", "0"], "--sample-rate-hz: must be finite and > 0 Hz (got 0)"),
+    (["--rtol", "1"], "--rtol: must be finite and > 0 and < 1 (got 1)"),
+    (["--atol", "nan"], "--atol: must be finite and > 0 m (got nan)"),
+    (["--eccentricity-limit", "1.5"], "--eccentricity-limit: must be finite and > 0 and < 1 "
+                                      "(got 1.5)"),
+    (["--modal-reduction-hz", "-1"], "--modal-reduction-hz: must be finite and > 0 Hz (got -1)"),
+    (["--final-window-ms", "inf"], "--final-window-ms: must be finite and > 0 ms (got inf)"),
+    (["--unbalance-offset-um", "-3"], "--unbalance-offset-um: must be finite and >= 0 um "
+                                      "(got -3)"),
+    (["--duration-s", "1000", "--sample-rate-hz", "1e6"],
+     "--duration-s x --sample-rate-hz: at most 10,000,000 samples (each stores every node, ring "
+     "and film variable) (got 1000 s x 1e+06 Hz = 1e+09 samples)"),
+]
+
+
+@pytest.mark.parametrize("extra, message", OPTIONS, ids=[" ".join(o[0]) for o in OPTIONS])
+def test_runup_options_named_as_typed(tmp_path, capsys, extra, message):
+    code, _, err = run_cli(RUNUP + ["--out", tmp_path / "o"] + extra, capsys)
+    assert code == 2 and message in err, err
+    assert "start_hz" not in err and "end_hz" not in err and "ramp_s" not in err
+    assert not (tmp_path / "o").exists()  # checked before anything is made
+
+
+def test_argparse_rejects_non_numbers(capsys, tmp_path):
+    code, _, err = run_cli(RUNUP + ["--out", tmp_path, "--rtol", "tight"], capsys)
+    assert code == 2 and "--rtol: invalid float value: 'tight'" in err
+
+
+LINEAR_OPTIONS = [
+    (["modes", "seed", "--speed-rpm", "nan"], "--speed-rpm: speeds must be finite and >= 0 rpm"),
+    (["modes", "seed", "--speed-rpm", "-100"], "--speed-rpm: speeds must be finite and >= 0 rpm"),
+    (["modes", "seed", "--modes", "0"], "--modes: expected an integer >= 1 (got '0')"),
+    (["campbell", "seed", "--speeds-rpm", "0:1e5:100000000"],
+     "--speeds-rpm: COUNT must be <= 10000 (each speed is one analysis) (got 100000000)"),
+    (["campbell", "seed", "--speeds-rpm", ",".join(["1"] * 10001)],
+     "--speeds-rpm: at most 10000 speeds (each speed is one analysis) (got 10001)"),
+    (["campbell", "seed", "--speeds-rpm", "1000:2000:3", "--harmonics", "-1"],
+     "--harmonics: expected positive numbers"),
+    (["unbalance", "seed", "--speeds-rpm", "0:1e5:" + "9" * 5000],
+     "--speeds-rpm: expected START:STOP:COUNT"),
+    (["critical-map", "seed", "--stiffness-n-m", "1e5:1e9:99999999"],
+     "--stiffness-n-m: COUNT must be <= 10000 (each stiffness is one analysis) (got 99999999)"),
+    (["critical-map", "seed", "--stiffness-n-m", "1e5,inf"],
+     "--stiffness-n-m: stiffnesses must be finite and > 0 N/m"),
+    (["study", "seed", "--out", "x", "--jobs", "0"], "--jobs: must be >= 1 (got 0)"),
+]
+
+
+@pytest.mark.parametrize("argv, message", LINEAR_OPTIONS, ids=[a[1][-1][:40] for a in
+                                                                LINEAR_OPTIONS])
+def test_linear_command_options(capsys, argv, message):
+    code, _, err = run_cli(argv, capsys)
+    assert code == 2 and message in err, err
+
+
+# ---- output folders: one helper for every command ------------------------------------------
+OUT_COMMANDS = {
+    "modes": ["modes", "seed", "--speed-rpm", "50000"],
+    "campbell": ["campbell", "seed", "--speeds-rpm", "10000:20000:2"],
+    "unbalance": ["unbalance", "seed", "--speeds-rpm", "10000,20000"],
+    "static": ["static", "seed", "--speed-rpm", "50000"],
+    "critical-map": ["critical-map", "seed"],
+    "study": ["study", "seed", "--quick"],
+    "runup": RUNUP,
+}
+
+
+@pytest.mark.parametrize("kind", ["an existing file", "below a file", "cannot be created"])
+@pytest.mark.parametrize("command", list(OUT_COMMANDS))
+def test_output_folder_problems(tmp_path, capsys, command, kind):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    out, message = {
+        "an existing file": (afile, f"--out: must name a folder, but '{afile}' is an existing "
+                                    f"file"),
+        "below a file": (afile / "sub" / "dir", f"--out: cannot create the folder "
+                                                f"'{afile / 'sub' / 'dir'}': '{afile}' is a file, "
+                                                f"not a folder"),
+        "cannot be created": (Path("/proc/turbodyn-no-such/out"),
+                              "--out: cannot create the folder '/proc/turbodyn-no-such/out' ("),
+    }[kind]
+    code, _, err = run_cli(OUT_COMMANDS[command] + ["--out", out], capsys)
+    assert code == 2 and err.startswith("error: ") and message in err, err
+
+
+# ---- a closed stdout (``turbodyn modes ... | head``) ----------------------------------------
+@pytest.mark.parametrize("argv", [["modes", "seed", "--speed-rpm", "50000"],
+                                  ["critical-map", "seed", "--stiffness-n-m", "1e6,1e7"],
+                                  ["check", "seed"]])
+def test_closed_stdout_quiet_exit(argv):
+    p = subprocess.Popen([sys.executable, "-m", "turbodyn.cli.main", *argv],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p.stdout.close()  # the reader is gone before the first line
+    err = p.stderr.read().decode()
+    p.wait(timeout=120)
+    assert err == "" and p.returncode == 141
+
+
+# ---- late failures say which bearing and what to change ------------------------------------
+def test_zero_speed_names_the_option_and_the_bearings(capsys):
+    for argv in (["modes", "seed"], ["static", "seed", "--speed-rpm", "0"],
+                 ["unbalance", "seed", "--speeds-rpm", "0,1000"]):
+        code, _, err = run_cli(argv, capsys)
+        assert code == 2 and "must be > 0 rpm: the film bearings FRB1, FRB2 of model 'seed'" in err
+    code, _, err = run_cli(["equilibrium", "seed", "--speed-rpm", "0"], capsys)  # the solver
+    assert code == 3
+    assert "bearing 'FRB1', inner film must carry a static load" in err
+    assert "give a rotor speed > 0" in err
+
+
+def test_overloaded_film_names_the_fields_to_change(capsys):
+    code, _, err = run_cli(["static", "plain_bearing_rotor", "--speed-rpm", "5",
+                            "--set", "bearings.B1.film.clearance_um=500",
+                            "--set", "bearings.B2.film.clearance_um=500"], capsys)
+    assert code == 3, err
+    assert re.search(r"bearing 'B\d', film cannot carry its load", err), err
+    assert re.search(r"to carry it, raise the speed, bearings\.B\d\.film\.viscosity_pa_s or "
+                     r"bearings\.B\d\.film\.length_mm, or lower bearings\.B\d\.film\."
+                     r"clearance_um or the load", err), err
+
+
+def test_section_refuses_degenerate_elements():
+    from turbodyn.fe.timoshenko import Section
+    with pytest.raises(ValueError, match=r"Section.length_m: invalid value 0.0"):
+        Section(0.0, 0.01, 0.0, 7800, 2e11, 8e10, 0.9)
+    with pytest.raises(ValueError, match=r"Section.shear_modulus_pa: invalid value nan"):
+        Section(0.01, 0.01, 0.0, 7800, 2e11, math.nan, 0.9)
+    with pytest.raises(ValueError, match=r"the shear parameter is not finite"):
+        Section(1e-300, 0.01, 0.0, 7800, 2e11, 8e10, 0.9)
