@@ -135,6 +135,14 @@ FILES = [
     ("clearance equal to the radius", seed_with(("clearance_um = 34.0", "clearance_um = 5500.0")),
      ["bearings.FRB1.inner.clearance_um: must be smaller than the film radius journal_radius_mm "
       "= 5.5 mm (got 5500)"]),
+    ("plain film clearance equal to the radius",
+     read_builtin_text("plain_bearing_rotor").replace("clearance_um = 34.0", "clearance_um = 5500.0"),
+     ["bearings.B1.film.clearance_um: must be smaller than the film radius journal_radius_mm = "
+      "5.5 mm (got 5500)"]),
+    ("outer clearance above the ring radius", seed_with(("clearance_um = 74.0",
+                                                         "clearance_um = 9000.0")),
+     ["bearings.FRB1.outer.clearance_um: must be smaller than the film radius "
+      "ring_outer_radius_mm = 8 mm (got 9000)"]),
     ("ring wall 1e-10 mm", seed_with(("ring_outer_radius_mm = 8.0",
                                       "ring_outer_radius_mm = 5.5340000001")),
      ["bearings.FRB1.ring_outer_radius_mm: must be larger than the ring inner radius "
@@ -435,6 +443,24 @@ def test_overloaded_film_names_the_fields_to_change(capsys):
     assert re.search(r"to carry it, raise the speed, bearings\.B\d\.film\.viscosity_pa_s or "
                      r"bearings\.B\d\.film\.length_mm, or lower bearings\.B\d\.film\."
                      r"clearance_um or the load", err), err
+
+
+def test_a_folder_where_an_output_file_goes(tmp_path, capsys):
+    (tmp_path / "modes.nc").mkdir()
+    code, _, err = run_cli(["modes", "seed", "--speed-rpm", "50000", "--out", tmp_path], capsys)
+    assert code == 2 and err.startswith("error: ") and "modes.nc" in err, err
+
+
+def test_single_support_from_code_names_the_bearings():
+    import dataclasses
+    from turbodyn.analysis.modal import modes
+    from turbodyn.errors import AnalysisInputError
+    m = load_model("seed")
+    m = dataclasses.replace(m, bearings=(m.bearings[0], dataclasses.replace(m.bearings[1],
+                                                                             node=2)))
+    with pytest.raises(AnalysisInputError, match=r"rests on bearings at node 2 only \(bearings "
+                                                 r"FRB1, FRB2: set bearings.NAME.node"):
+        modes(m, 5000.0)
 
 
 def test_section_refuses_degenerate_elements():

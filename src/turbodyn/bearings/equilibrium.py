@@ -358,9 +358,10 @@ def _build(model: Model) -> _Prepared:
             nodes.append(b.node)
     if len(nodes) < 2:
         raise AnalysisInputError(
-            f"model {model.name!r}: the rotor rests on bearings at node {nodes[0]} only; a "
-            f"static equilibrium needs bearings at two or more distinct nodes (a single support "
-            f"cannot resist the moment of the weight)")
+            f"model {model.name!r}: the rotor rests on bearings at node {nodes[0]} only "
+            f"(bearings {', '.join(b.name for b in bearings)}: set bearings.NAME.node of one of "
+            f"them to another node); a static equilibrium needs bearings at two or more distinct "
+            f"nodes (a single support cannot resist the moment of the weight)")
     nb = len(bearings)
     btype = np.empty(nb, dtype=np.int64)
     jidx = np.empty(nb, dtype=np.int64)

@@ -98,6 +98,9 @@ def main(argv: list[str] | None = None) -> int:
     except TurbodynError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2 if isinstance(exc, ValueError) else 3
+    except OSError as exc:  # files the command reads or writes (a folder where a file goes...)
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     except MemoryError:
         print("error: out of memory (the model or the options ask for more than this machine "
               "has; see the limits in README 'Model files')", file=sys.stderr)

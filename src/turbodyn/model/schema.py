@@ -55,6 +55,18 @@ Tables and fields
     ``name``, ``viscosity_pa_s``, ``density_kg_m3`` (defaults of `~turbodyn.model.components.Oil`).
 
 Disks, point masses, bearings and unbalances keep their file order.
+
+Limits and plausibility
+-----------------------
+Sizes lie in `MIN_SIZE_MM` .. `MAX_SIZE_MM` (1 um .. 100 m), clearances in `MIN_CLEARANCE_UM`
+.. `MAX_CLEARANCE_UM` and below their film radius, walls (shaft, disk, ring) are >= 1 um, the
+whole shaft has at most `MAX_ELEMENTS` elements (checked before the mesh is built); a journal
+radius is not below the shaft radius at its node, a film not longer than the rotor; there is one
+film bearing per node, and film bearings need supports at two or more nodes. Implausible values
+(`PLAUSIBLE_MODULUS_GPA`, `PLAUSIBLE_DENSITY_KG_M3`, `PLAUSIBLE_CLEARANCE_RATIO`, a journal more
+than `JOURNAL_RADIUS_TOLERANCE` above the shaft radius, a rotor shorter than
+`MIN_PLAUSIBLE_ROTOR_LENGTH_MM`) are not errors: they become ``Model.warnings`` (Problems with
+path, rule and value), which `turbodyn.model.io` logs and the CLI prints (``--strict``: errors).
 """
 from __future__ import annotations
 
