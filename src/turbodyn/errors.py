@@ -32,6 +32,10 @@ class Problem:
         return f"{self.path}: {self.message}"
 
 
+MODEL_WARNING = "turbodyn_model_warning"
+"""Attribute set on the log records of model warnings (`turbodyn.model.io` logs them; the CLI
+prints them itself and drops those records)."""
+
 MAX_LISTED_PROBLEMS = 50
 """How many problems the text of a `ModelError` lists (all are kept in ``.problems``)."""
 

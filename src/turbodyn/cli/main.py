@@ -31,8 +31,7 @@ import logging
 import sys
 
 from .. import __version__
-from ..errors import ModelError, TurbodynError
-from ..model.io import MODEL_WARNING
+from ..errors import MODEL_WARNING, ModelError, TurbodynError
 
 COMMANDS = ("check", "modes", "campbell", "unbalance", "static", "critical_map",
             "equilibrium", "study", "runup")

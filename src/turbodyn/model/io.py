@@ -26,7 +26,7 @@ from typing import Any, Callable, Iterable
 
 import numpy as np
 
-from ..errors import ModelError, Problem
+from ..errors import MODEL_WARNING, ModelError, Problem
 from .components import (FloatingRingBearing, LinearBearing, Material, Model, PlainJournalBearing)
 from .overrides import apply_overrides
 from .schema import UNITS, model_from_dict as _model_from_dict, quote_key
@@ -154,9 +154,6 @@ def loads_model(text: str, overrides: Iterable[str] = (), *, source: str | None 
 
 _TOO_DEEP = ("arrays, inline tables or table headers are nested too deeply to read (a model "
              "file nests at most 4 levels, as in bearings.NAME.inner.clearance_um)")
-
-MODEL_WARNING = "turbodyn_model_warning"
-"""Attribute set on the log records of model warnings (the CLI prints those itself)."""
 
 
 def _log_warnings(model: Model, label: str) -> None:
