@@ -471,3 +471,12 @@ def test_section_refuses_degenerate_elements():
         Section(0.01, 0.01, 0.0, 7800, 2e11, math.nan, 0.9)
     with pytest.raises(ValueError, match=r"the shear parameter is not finite"):
         Section(1e-300, 0.01, 0.0, 7800, 2e11, 8e10, 0.9)
+
+
+def test_library_profile_states_the_finite_rule():
+    from turbodyn.errors import AnalysisInputError
+    from turbodyn.transient.profile import LinearProfile
+    with pytest.raises(AnalysisInputError, match=r"^ramp_s: must be finite and > 0 s \(got inf\)$"):
+        LinearProfile(10.0, 20.0, math.inf)
+    with pytest.raises(AnalysisInputError, match=r"^t_start_s: must be finite and >= 0 s \(got nan"):
+        LinearProfile(10.0, 20.0, 1.0, math.nan)

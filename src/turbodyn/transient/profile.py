@@ -98,9 +98,9 @@ class LinearProfile(SpeedProfile):
         _check_speed(self.start_hz, "start_hz")
         _check_speed(self.end_hz, "end_hz")
         if not (math.isfinite(self.ramp_s) and self.ramp_s > 0):
-            raise AnalysisInputError(f"ramp_s: must be > 0 s (got {self.ramp_s})")
+            raise AnalysisInputError(f"ramp_s: must be finite and > 0 s (got {self.ramp_s})")
         if not (math.isfinite(self.t_start_s) and self.t_start_s >= 0):
-            raise AnalysisInputError(f"t_start_s: must be >= 0 s (got {self.t_start_s})")
+            raise AnalysisInputError(f"t_start_s: must be finite and >= 0 s (got {self.t_start_s})")
 
     def knots(self, duration_s):
         t = [0.0]
