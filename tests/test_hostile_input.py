@@ -234,6 +234,15 @@ def test_deep_nesting_with_overrides_and_without(tmp_path, capsys):
     assert code == 2 and "nested too deeply to read" in err
 
 
+def test_hostile_override_values(capsys):
+    code, _, err = run_cli(["check", "seed", "--set", "gravity.direction=" + "[" * 5000
+                            + "]" * 5000], capsys)
+    assert code == 2 and "--set gravity.direction: the value is nested too deeply" in err
+    code, _, err = run_cli(["check", "seed", "--set", "shaft.sections[0].elements=" + "9" * 5000],
+                           capsys)
+    assert code == 2 and "--set shaft.sections[0].elements: the value cannot be read" in err
+
+
 def test_error_lists_at_most_50_problems(tmp_path, capsys):
     extra = "".join(f"\n[disks.d{i}]\nnode = 99\nmass_kg = 1\npolar_inertia_kg_m2 = 0\n"
                     f"transverse_inertia_kg_m2 = 0\n" for i in range(80))
@@ -266,10 +275,58 @@ WARNINGS = [
                              "--set", "bearings.FRB1.inner.clearance_um=1"],
      "bearings.FRB1.inner.clearance_um: implausible clearance ratio C/R = 5e-05: expected "
      "0.0001..0.02 (a clearance in mm typed into a _um field?) (got 1)"),
+    ("viscosity in mPa s", ["--set", "bearings.FRB1.inner.viscosity_pa_s=6.4"],
+     "bearings.FRB1.inner.viscosity_pa_s: implausible viscosity: expected 0.0001..1 Pa s (a value "
+     "in mPa s typed into a _pa_s field?) (got 6.4)"),
+    ("oil viscosity tiny", ["--set", "oil.viscosity_pa_s=1e-6"],
+     "oil.viscosity_pa_s: implausible viscosity: expected 0.0001..1 Pa s (a value in mPa s would "
+     "be larger: check the unit) (got 1e-06)"),
     ("journal larger than the shaft", ["--set", "bearings.FRB2.journal_radius_mm=6"],
      "bearings.FRB2.journal_radius_mm: should equal the shaft radius at node 3 "
      "(outer_diameter_mm / 2 = 5.5, 5.5 mm) within 2% (a sleeve? a typo?) (got 6)"),
 ]
+
+
+LINEAR_WARNINGS = [
+    ("stiffness in N/mm?", "bearings.left.kxx_n_m=1e15",
+     "bearings.left.kxx_n_m: implausible coefficient: |value| above 1e13 N/m (stiffer than any "
+     "bearing: a unit mistake?) (got 1000000000000000)"),
+    ("damping huge", "bearings.right.cyy_n_s_m=-1e12",
+     "bearings.right.cyy_n_s_m: implausible coefficient: |value| above 1e9 N s/m (stiffer than "
+     "any bearing: a unit mistake?) (got -1000000000000)"),
+    ("negative direct damping", "bearings.right.cxx_n_s_m=-10",
+     "bearings.right.cxx_n_s_m: implausible negative direct coefficient (an active or unstable "
+     "support?) (got -10)"),
+]
+
+
+@pytest.mark.parametrize("sets, warning", [w[1:] for w in LINEAR_WARNINGS],
+                         ids=[w[0] for w in LINEAR_WARNINGS])
+def test_linear_bearing_warning(capsys, sets, warning):
+    code, _, err = run_cli(["check", "friswell_5_9_1", "--set", sets], capsys)
+    assert code == 0 and err == f"warning: friswell_5_9_1: {warning}\n"
+    code, _, err = run_cli(["check", "friswell_5_9_1", "--strict", "--set", sets], capsys)
+    assert code == 2 and f"  - {warning}" in err
+
+
+def test_overflow_guards(capsys):
+    for sets, message in (
+            ("disks.compressor.polar_inertia_kg_m2=1e300", "disks.compressor.polar_inertia_kg_m2: "
+             "must be >= 0 kg m^2 and <= 1e9 kg m^2 (got 1e+300)"),
+            ("bearings.FRB1.inner.viscosity_pa_s=1e300", "bearings.FRB1.inner.viscosity_pa_s: "
+             "must be > 0 and <= 1000000 Pa s (got 1e+300)"),
+            ("gravity.direction=[1e-300, 1e400]", "gravity.direction: must be a nonzero "
+             "2-vector [dx, dy] (got [1e-300, inf])")):
+        code, _, err = run_cli(["check", "seed", "--set", sets], capsys)
+        assert code == 2 and message in err, err
+    code, _, err = run_cli(["check", "friswell_5_9_1", "--set", "bearings.left.kxx_n_m=1e300"],
+                           capsys)
+    assert code == 2 and "bearings.left.kxx_n_m: must be within +-1e20 (got 1e+300)" in err
+
+
+def test_tiny_gravity_direction_is_a_direction():
+    m = load_model("seed", overrides=["gravity.direction=[1e-300, 0]"])
+    assert m.gravity.vector_m_s2.tolist() == [9.80665, 0.0]
 
 
 @pytest.mark.parametrize("sets, warning", [w[1:] for w in WARNINGS], ids=[w[0] for w in WARNINGS])

@@ -187,7 +187,8 @@ class Gravity:
         if not self.enabled:
             return np.zeros(2)
         d = np.asarray(self.direction, dtype=float)
-        return self.acceleration_m_s2 * d / np.linalg.norm(d)
+        d = d / np.max(np.abs(d))  # scaled first: no underflow for [1e-300, 0]
+        return self.acceleration_m_s2 * d / math.hypot(*d)
 
 
 @dataclass(frozen=True)

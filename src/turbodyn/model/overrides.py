@@ -112,7 +112,7 @@ def parse_override(text: str) -> tuple[str, list[str | int], Any]:
     Raises
     ------
     OverrideError
-        Without '=', or with an empty or malformed path.
+        Without '=', with an empty or malformed path, or a value nested too deeply.
     """
     if "=" not in text:
         raise OverrideError("expected PATH=VALUE")
@@ -125,6 +125,10 @@ def parse_override(text: str) -> tuple[str, list[str | int], Any]:
         value = tomllib.loads("v = " + value_text.strip())["v"]
     except tomllib.TOMLDecodeError:
         value = value_text.strip()
+    except RecursionError:
+        raise OverrideError("the value is nested too deeply") from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise OverrideError(f"the value cannot be read ({exc})") from None
     return path, tokens, value
 
 

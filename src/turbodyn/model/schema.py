@@ -114,10 +114,22 @@ MAX_OFFSET_UM = 1e6
 """Largest unbalance offset [um] (1 m)."""
 MAX_UNBALANCE_G_MM = 1e9
 """Largest unbalance magnitude [g mm] (1 kg m)."""
+MAX_MASS_KG = 1e9
+"""Hard limit of masses [kg] and inertias [kg m^2]: an overflow guard (no rotor part is near)."""
+MAX_VISCOSITY_PA_S = 1e6
+"""Hard limit of viscosities [Pa s]; values outside `PLAUSIBLE_VISCOSITY_PA_S` warn."""
+MAX_COEFFICIENT = 1e20
+"""Hard limit of |linear bearing coefficients| [N/m, N s/m]: an overflow guard."""
 
 # plausibility: outside these ranges a model loads, with a warning (an error with --strict)
 PLAUSIBLE_MODULUS_GPA = (1.0, 1000.0)
 PLAUSIBLE_DENSITY_KG_M3 = (500.0, 25_000.0)
+PLAUSIBLE_VISCOSITY_PA_S = (1e-4, 1.0)
+"""Oil viscosities (engine oils at operating temperature: a few mPa s)."""
+PLAUSIBLE_STIFFNESS_N_M = 1e13
+PLAUSIBLE_DAMPING_N_S_M = 1e9
+"""|Linear bearing coefficients| above these warn (stiffer than any bearing: a unit mistake?);
+negative direct (xx, yy) coefficients warn too (an active or unstable support?)."""
 PLAUSIBLE_CLEARANCE_RATIO = (1e-4, 2e-2)
 """Radial clearance / radius C/R of a film (bearings are typically 1e-3..3e-3)."""
 JOURNAL_RADIUS_TOLERANCE = 0.02
@@ -217,7 +229,7 @@ def format_value(v: Any, _depth: int = 0) -> str:
             return f"an integer of about {int(v.bit_length() * math.log10(2)) + 1} digits"
         return str(v)
     if isinstance(v, float):
-        if math.isfinite(v) and v.is_integer() and abs(v) < 1e15:
+        if math.isfinite(v) and v.is_integer() and abs(v) < 1e16:  # repr: exponent from 1e16
             return str(int(v))
         return repr(v)
     if isinstance(v, str):
@@ -282,11 +294,19 @@ def _between(lo: float, hi: float, unit: str = "", note: str = ""
 
 _SIZE = _between(MIN_SIZE_MM, MAX_SIZE_MM, "mm", " (1 um)| (100 m)")
 _CLEARANCE = _between(MIN_CLEARANCE_UM, MAX_CLEARANCE_UM, "um", "| (100 mm)")
-_MODULUS = _between(0.0, MAX_MODULUS_GPA, "GPa")
+_MASS = _between(0.0, MAX_MASS_KG, "kg")
+_INERTIA = _between(0.0, MAX_MASS_KG, "kg m^2")
 
 
 def _positive_at_most(hi: float, unit: str) -> Callable[[float], str | None]:
     return lambda x: None if 0 < x <= hi else f"must be > 0 and <= {_limit(hi)} {unit}"
+
+
+_VISCOSITY = _positive_at_most(MAX_VISCOSITY_PA_S, "Pa s")
+
+
+def _COEFFICIENT(x: float) -> str | None:
+    return None if abs(x) <= MAX_COEFFICIENT else f"must be within +-{_limit(MAX_COEFFICIENT)}"
 
 
 def _open(lo: float, hi: float) -> Callable[[float], str | None]:
@@ -429,7 +449,8 @@ def _check_number(problems: _Problems, path: str, v: Any,
     return x
 
 
-def _number_list(problems: _Problems, path: str, v: Any) -> list[float] | None:
+def _number_list(problems: _Problems, path: str, v: Any,
+                 check: Callable[[float], str | None] | None = None) -> list[float] | None:
     """A non-empty array of finite numbers (every bad entry reported)."""
     if not isinstance(v, list):
         problems.add(path, f"must be an array of numbers (got {format_value(v)})")
@@ -437,7 +458,7 @@ def _number_list(problems: _Problems, path: str, v: Any) -> list[float] | None:
     if not v:
         problems.add(path, "must have at least one value (got [])")
         return None
-    out = [_check_number(problems, join_path(path, i), x, None) for i, x in enumerate(v)]
+    out = [_check_number(problems, join_path(path, i), x, check) for i, x in enumerate(v)]
     return None if any(x is None for x in out) else out
 
 
@@ -619,9 +640,9 @@ def _disk(tbl: _Table, name: str, mesh: tuple, materials: Mapping[str, Material 
                                    "material (got neither)")
         return None
     if by_mass:
-        m = tbl.number("mass_kg", check=_ge(0))
-        ip = tbl.number("polar_inertia_kg_m2", check=_ge(0))
-        it = tbl.number("transverse_inertia_kg_m2", check=_ge(0))
+        m = tbl.number("mass_kg", check=_MASS)
+        ip = tbl.number("polar_inertia_kg_m2", check=_INERTIA)
+        it = tbl.number("transverse_inertia_kg_m2", check=_INERTIA)
         if None in (node, m, ip, it):
             return None
         return Disk(name, node, m, ip, it)
@@ -635,7 +656,7 @@ def _disk(tbl: _Table, name: str, mesh: tuple, materials: Mapping[str, Material 
 
 def _point_mass(tbl: _Table, name: str, mesh: tuple) -> PointMass | None:
     node = _node_of(tbl, *mesh, allow_position=True)
-    m = tbl.number("mass_kg", check=_ge(0))
+    m = tbl.number("mass_kg", check=_MASS)
     return None if node is None or m is None else PointMass(name, node, m)
 
 
@@ -646,7 +667,7 @@ def _film(parent: _Table, key: str, oil_viscosity: float | None) -> Film | None:
     c = tbl.number("clearance_um", check=_CLEARANCE)
     length = tbl.number("length_mm", check=_SIZE)
     # default: the oil's viscosity (None if that is invalid: the oil's problem is reported)
-    mu = (tbl.number("viscosity_pa_s", check=_gt(0)) if tbl.has("viscosity_pa_s")
+    mu = (tbl.number("viscosity_pa_s", check=_VISCOSITY) if tbl.has("viscosity_pa_s")
           else oil_viscosity)
     if None in (c, length, mu):
         return None
@@ -689,7 +710,7 @@ def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None
                                               f"(got {format_value(v)})")
                 ok = False
                 continue
-            arr = _number_list(tbl.problems, tbl.at(key), v)
+            arr = _number_list(tbl.problems, tbl.at(key), v, _COEFFICIENT)
             if arr is not None and speeds is not None and len(arr) != len(speeds):
                 tbl.problems.add(tbl.at(key), f"must have the same length as speeds_rpm "
                                               f"({len(speeds)} values) (got {len(arr)} values)")
@@ -697,7 +718,7 @@ def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None
             ok = ok and arr is not None
             values[key] = arr
         else:
-            x = _check_number(tbl.problems, tbl.at(key), v, None)
+            x = _check_number(tbl.problems, tbl.at(key), v, _COEFFICIENT)
             ok = ok and x is not None
             values[key] = x
     if not ok:
@@ -720,8 +741,8 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
     node = _node_of(tbl, *mesh, allow_position=False)
     rj = tbl.number("journal_radius_mm", check=_SIZE)
     ro = tbl.number("ring_outer_radius_mm", check=_SIZE)
-    m = tbl.number("ring_mass_kg", check=_gt(0))
-    j = (tbl.number("ring_polar_inertia_kg_m2", check=_gt(0))
+    m = tbl.number("ring_mass_kg", check=_positive_at_most(MAX_MASS_KG, "kg"))
+    j = (tbl.number("ring_polar_inertia_kg_m2", check=_positive_at_most(MAX_MASS_KG, "kg m^2"))
          if tbl.has("ring_polar_inertia_kg_m2") else None)
     bad_j = tbl.has("ring_polar_inertia_kg_m2") and j is None
     ecc = tbl.number("outer_static_eccentricity_ratio", default=0.0, check=_half_open(0, 1))
@@ -840,7 +861,8 @@ def _gravity(tbl: _Table) -> Gravity | None:
     if tbl.has("direction"):
         v = tbl.raw("direction")
         if (isinstance(v, list) and len(v) == 2 and all(_is_number(x) and math.isfinite(x)
-                                                       for x in v) and any(x != 0 for x in v)):
+                                                       for x in v)
+                and math.isfinite(math.hypot(*v)) and math.hypot(*v) > 0):
             direction = (float(v[0]), float(v[1]))
         else:
             tbl.problems.add(tbl.at("direction"),
@@ -854,7 +876,7 @@ def _gravity(tbl: _Table) -> Gravity | None:
 def _oil(tbl: _Table) -> tuple[Oil | None, float | None]:
     d = Oil()
     name = tbl.string("name", default=d.name)
-    mu = tbl.number("viscosity_pa_s", default=d.viscosity_pa_s, check=_gt(0))
+    mu = tbl.number("viscosity_pa_s", default=d.viscosity_pa_s, check=_VISCOSITY)
     rho = tbl.number("density_kg_m3", default=d.density_kg_m3,
                      check=_positive_at_most(MAX_DENSITY_KG_M3, "kg/m^3"))
     if None in (name, mu, rho):
@@ -972,6 +994,9 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
                         [b for b in bearings if b is not None], raw_bearings)
         _plausibility(warnings, sections, [b for b in bearings if b is not None], raw_bearings,
                       {n: dict(d) for n, d in root.named("materials")})
+        _plausible_viscosities(warnings, data, raw_bearings)
+        _plausible_linear(warnings, [b for b in bearings if isinstance(b, LinearBearing)],
+                          raw_bearings)
     if problems:
         raise ModelError(list(problems), source)
     return Model(name=name, sections=tuple(sections), disks=tuple(disks),
@@ -1057,6 +1082,47 @@ def _warn_range(warnings: _Problems, path: str, v: Any, x: float, lo: float, hi:
         hint = hints[0] if x < lo else hints[1]
         warnings.rule(path, f"implausible {what}: expected {format_value(lo)}..{format_value(hi)}"
                             f"{unit} ({hint})", v)
+
+
+_VISCOSITY_HINTS = ("a value in mPa s would be larger: check the unit",
+                    "a value in mPa s typed into a _pa_s field?")
+
+
+def _plausible_viscosities(warnings: _Problems, data: Mapping[str, Any],
+                           raw_bearings: Mapping[str, Mapping]) -> None:
+    oil = data.get("oil")
+    if isinstance(oil, dict) and "viscosity_pa_s" in oil:
+        _warn_range(warnings, "oil.viscosity_pa_s", oil["viscosity_pa_s"],
+                    float(oil["viscosity_pa_s"]), *PLAUSIBLE_VISCOSITY_PA_S, "viscosity", " Pa s",
+                    _VISCOSITY_HINTS)
+    for name, b in raw_bearings.items():
+        for key in ("inner", "outer", "film"):
+            f = b.get(key)
+            if isinstance(f, dict) and "viscosity_pa_s" in f:
+                _warn_range(warnings, join_path(join_path(join_path("bearings", name), key),
+                                                "viscosity_pa_s"), f["viscosity_pa_s"],
+                            float(f["viscosity_pa_s"]), *PLAUSIBLE_VISCOSITY_PA_S, "viscosity",
+                            " Pa s", _VISCOSITY_HINTS)
+
+
+def _plausible_linear(warnings: _Problems, bearings: list, raw: Mapping[str, Mapping]) -> None:
+    for b in bearings:
+        path = join_path("bearings", b.name)
+        for keys, arr, limit, unit in ((STIFFNESS_KEYS, b.stiffness_n_m, PLAUSIBLE_STIFFNESS_N_M,
+                                        "N/m"),
+                                       (DAMPING_KEYS, b.damping_n_s_m, PLAUSIBLE_DAMPING_N_S_M,
+                                        "N s/m")):
+            a = np.asarray(arr).reshape(-1, 4)
+            for j, key in enumerate(keys):
+                col = a[:, j]
+                given = raw[b.name].get(key, 0.0)
+                if float(np.max(np.abs(col))) > limit:
+                    warnings.rule(join_path(path, key), f"implausible coefficient: |value| above "
+                                  f"{_limit(limit)} {unit} (stiffer than any bearing: a unit "
+                                  f"mistake?)", given)
+                elif key[1] == key[2] and float(col.min()) < 0:
+                    warnings.rule(join_path(path, key), "implausible negative direct coefficient "
+                                  "(an active or unstable support?)", given)
 
 
 def _plausibility(warnings: _Problems, sections: list, bearings: list,
