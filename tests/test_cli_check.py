@@ -114,7 +114,7 @@ def test_check_invalid_model_exit_2(tmp_path, capsys):
     assert err.startswith(f"invalid model {f}: 2 problem(s)")
     assert "  - shaft.sections[0].inner_diameter_mm: must be smaller than outer_diameter_mm " \
            "(got 6 >= 5)" in err
-    assert "  - disks.d.mass_kg: must be >= 0 (got -1)" in err
+    assert "  - disks.d.mass_kg: must be >= 0 kg and <= 1e9 kg (got -1)" in err
     # while the mesh is invalid, node 3 of the 2-node shaft is not checked; fix the bore and it is
     assert main(["check", str(f), "--set", "shaft.sections[0].inner_diameter_mm=0"]) == 2
     assert "disks.d.node: must be a node in 1..2 (got 3)" in capsys.readouterr().err

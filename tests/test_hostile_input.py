@@ -448,7 +448,8 @@ OUT_COMMANDS = {
 }
 
 
-@pytest.mark.parametrize("kind", ["an existing file", "below a file", "cannot be created"])
+@pytest.mark.parametrize("kind", ["an existing file", "below a file", "cannot be created",
+                                  "empty"])
 @pytest.mark.parametrize("command", list(OUT_COMMANDS))
 def test_output_folder_problems(tmp_path, capsys, command, kind):
     afile = tmp_path / "afile"
@@ -461,6 +462,7 @@ def test_output_folder_problems(tmp_path, capsys, command, kind):
                                                 f"not a folder"),
         "cannot be created": (Path("/proc/turbodyn-no-such/out"),
                               "--out: cannot create the folder '/proc/turbodyn-no-such/out' ("),
+        "empty": ("", "--out: must name a folder (got '')"),
     }[kind]
     code, _, err = run_cli(OUT_COMMANDS[command] + ["--out", out], capsys)
     assert code == 2 and err.startswith("error: ") and message in err, err

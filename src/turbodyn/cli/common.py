@@ -42,7 +42,7 @@ def load_model_from_args(args: argparse.Namespace):
     from ..model.io import load_model
     model = load_model(args.model, overrides=args.overrides)
     report_model_warnings(model, args.model, strict=getattr(args, "strict", False))
-    if getattr(args, "out", None):
+    if getattr(args, "out", None) is not None:
         make_output_folder(args.out)
     return model
 
@@ -73,6 +73,8 @@ def make_output_folder(path: str | os.PathLike, option: str = "--out") -> Path:
     """Create the output folder `path` (and its parents) or raise AnalysisInputError (exit 2)
     naming the option and the path: an existing file, a path below a file, a folder that cannot
     be created or written."""
+    if not str(path).strip():
+        raise AnalysisInputError(f"{option}: must name a folder (got {str(path)!r})")
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise AnalysisInputError(f"{option}: must name a folder, but {str(out)!r} is an existing "
