@@ -281,6 +281,10 @@ WARNINGS = [
     ("oil viscosity tiny", ["--set", "oil.viscosity_pa_s=1e-6"],
      "oil.viscosity_pa_s: implausible viscosity: expected 0.0001..1 Pa s (a value in mPa s would "
      "be larger: check the unit) (got 1e-06)"),
+    ("rotor of 9 mm", ["--set", "shaft.sections[0].length_mm=3", "--set",
+                       "shaft.sections[1].length_mm=3", "--set", "shaft.sections[2].length_mm=3"],
+     "shaft.sections: implausible rotor length: shorter than 10 mm (lengths in m typed into _mm "
+     "fields?) (got a rotor of 9 mm)"),
     ("journal larger than the shaft", ["--set", "bearings.FRB2.journal_radius_mm=6"],
      "bearings.FRB2.journal_radius_mm: should equal the shaft radius at node 3 "
      "(outer_diameter_mm / 2 = 5.5, 5.5 mm) within 2% (a sleeve? a typo?) (got 6)"),

@@ -1033,7 +1033,7 @@ def _check_supports(problems: _Problems, bearings: list) -> None:
                      "must support the rotor at two or more distinct nodes", node)
 
 
-def _shaft_radii_mm(sections: list, z: np.ndarray, node: int) -> list[float]:
+def _shaft_radii_mm(sections: list, node: int) -> list[float]:
     """Outer radii [mm] of the sections on either side of a node (1 or 2 values)."""
     out, k = [], 0
     for s in sections:
@@ -1053,7 +1053,7 @@ def _check_journals(problems: _Problems, warnings: _Problems, sections: list, z:
             continue
         path = join_path("bearings", b.name)
         rj = _m_to_mm(b.journal_radius_m)
-        radii = _shaft_radii_mm(sections, z, b.node)
+        radii = _shaft_radii_mm(sections, b.node)
         shaft = ", ".join(_num(r) for r in radii)
         given = raw[b.name].get("journal_radius_mm")
         if rj < min(radii) * (1 - 1e-9) - MIN_SIZE_MM:
@@ -1144,9 +1144,11 @@ def _plausibility(warnings: _Problems, sections: list, bearings: list,
                     ("a value in g/cm^3?", "a value in g/m^3 or a typo?"))
     length_mm = _m_to_mm(sum(s.length_m for s in sections))
     if length_mm < MIN_PLAUSIBLE_ROTOR_LENGTH_MM:
-        warnings.rule("shaft.sections", f"implausible rotor length: shorter than "
-                                        f"{format_value(MIN_PLAUSIBLE_ROTOR_LENGTH_MM)} mm (lengths "
-                                        f"in m typed into _mm fields?)", _num(length_mm) + " mm")
+        rule = (f"implausible rotor length: shorter than "
+                f"{format_value(MIN_PLAUSIBLE_ROTOR_LENGTH_MM)} mm (lengths in m typed into _mm "
+                f"fields?)")
+        warnings.add("shaft.sections", f"{rule} (got a rotor of {length_mm:.6g} mm)", rule,
+                     length_mm)
     for b in bearings:
         if not isinstance(b, _FILM_BEARINGS):
             continue
