@@ -113,7 +113,8 @@ FILES = [
                                                                           "journal_radius_mm")),
      ["bearings.FRB2.node: must differ from the node of bearing FRB1 (one film bearing per "
       "journal) (got 2)",
-      "bearings: must support the rotor at two or more distinct nodes", "FRB1, FRB2 all at node 2"]),
+      "bearings: must support the rotor at two or more distinct nodes",
+      "FRB1, FRB2 all at node 2"]),
     ("one film bearing", without_block(SEED, "[bearings.FRB2]", "# Unbalance"),
      ["bearings: must support the rotor at two or more distinct nodes (a static equilibrium on "
       "film bearings needs it; a single support cannot resist the moment of the weight) (got "
@@ -136,7 +137,8 @@ FILES = [
      ["bearings.FRB1.inner.clearance_um: must be smaller than the film radius journal_radius_mm "
       "= 5.5 mm (got 5500)"]),
     ("plain film clearance equal to the radius",
-     read_builtin_text("plain_bearing_rotor").replace("clearance_um = 34.0", "clearance_um = 5500.0"),
+     read_builtin_text("plain_bearing_rotor").replace("clearance_um = 34.0",
+                                                      "clearance_um = 5500.0"),
      ["bearings.B1.film.clearance_um: must be smaller than the film radius journal_radius_mm = "
       "5.5 mm (got 5500)"]),
     ("outer clearance above the ring radius", seed_with(("clearance_um = 74.0",
@@ -541,5 +543,6 @@ def test_library_profile_states_the_finite_rule():
     from turbodyn.transient.profile import LinearProfile
     with pytest.raises(AnalysisInputError, match=r"^ramp_s: must be finite and > 0 s \(got inf\)$"):
         LinearProfile(10.0, 20.0, math.inf)
-    with pytest.raises(AnalysisInputError, match=r"^t_start_s: must be finite and >= 0 s \(got nan"):
+    with pytest.raises(AnalysisInputError,
+                       match=r"^t_start_s: must be finite and >= 0 s \(got nan"):
         LinearProfile(10.0, 20.0, 1.0, math.nan)

@@ -139,9 +139,11 @@ CASES = [
                                          '> 0 and <= 1 (a shear coefficient kappa, not the '
                                          'form factor 1/kappa) (got 0)'),
     # ranges
-    (edit("shaft.sections[0].length_mm", -1), "shaft.sections[0].length_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got -1)"),
+    (edit("shaft.sections[0].length_mm", -1),
+     "shaft.sections[0].length_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got -1)"),
     (edit("shaft.sections[1].outer_diameter_mm", 0),
-     "shaft.sections[1].outer_diameter_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got 0)"),
+     "shaft.sections[1].outer_diameter_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) "
+     "(got 0)"),
     (edit("shaft.sections[1].inner_diameter_mm", -2),
      "shaft.sections[1].inner_diameter_mm: must be >= 0 (got -2)"),
     (edit("shaft.sections[1].inner_diameter_mm", 12.0),
@@ -285,8 +287,10 @@ CASES = [
      'gravity.direction: must be a nonzero 2-vector [dx, dy] (got "down")'),
     (edit("gravity", {"acceleration_m_s2": -9.81}),
      "gravity.acceleration_m_s2: must be >= 0 (got -9.81)"),
-    (edit("oil", {"viscosity_pa_s": 0}), "oil.viscosity_pa_s: must be > 0 and <= 1000000 Pa s (got 0)"),
-    (edit("oil", {"density_kg_m3": -1}), "oil.density_kg_m3: must be > 0 and <= 1e9 kg/m^3 (got -1)"),
+    (edit("oil", {"viscosity_pa_s": 0}),
+     "oil.viscosity_pa_s: must be > 0 and <= 1000000 Pa s (got 0)"),
+    (edit("oil", {"density_kg_m3": -1}),
+     "oil.density_kg_m3: must be > 0 and <= 1e9 kg/m^3 (got -1)"),
     (edit("oil", {"name": 5}), "oil.name: must be a string (got 5)"),
     # names that are not bare keys are quoted in paths
     (edit("disks", {"my disk": {"node": 7, "mass_kg": 1, "polar_inertia_kg_m2": 0,

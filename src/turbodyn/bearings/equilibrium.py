@@ -511,7 +511,8 @@ def _film_key(prep: _Prepared, b: int, f: int) -> str:
 
 def _remedy(prep: _Prepared, b: int, f: int) -> str:
     """What to change so that film f of bearing b can carry its load (the TOML fields)."""
-    path = f"bearings.{prep.names[b]}.{'film' if prep.types[b] == 'plain' else _film_key(prep, b, f)}"
+    key = "film" if prep.types[b] == "plain" else _film_key(prep, b, f)
+    path = f"bearings.{prep.names[b]}.{key}"
     return (f"; to carry it, raise the speed, {path}.viscosity_pa_s or {path}.length_mm, or "
             f"lower {path}.clearance_um or the load")
 

@@ -52,8 +52,9 @@ class Section:
         if not (np.isfinite(self.shear_parameter) and self.area_m2 > 0
                 and np.isfinite(self.second_moment_m4)):
             raise ValueError(f"Section: degenerate element (L = {self.length_m!r} m, "
-                             f"Do = {self.outer_diameter_m!r} m, Di = {self.inner_diameter_m!r} m): "
-                             f"the shear parameter is not finite")
+                             f"Do = {self.outer_diameter_m!r} m, "
+                             f"Di = {self.inner_diameter_m!r} m): the shear parameter is not "
+                             f"finite")
 
     @property
     def area_m2(self) -> float:

@@ -305,8 +305,10 @@ def _positive_at_most(hi: float, unit: str) -> Callable[[float], str | None]:
 _VISCOSITY = _positive_at_most(MAX_VISCOSITY_PA_S, "Pa s")
 
 
-def _COEFFICIENT(x: float) -> str | None:
-    return None if abs(x) <= MAX_COEFFICIENT else f"must be within +-{_limit(MAX_COEFFICIENT)}"
+def _coefficient_rule(x: float) -> str | None:
+    if abs(x) <= MAX_COEFFICIENT:
+        return None
+    return f"must be within +-{_limit(MAX_COEFFICIENT)}"
 
 
 def _open(lo: float, hi: float) -> Callable[[float], str | None]:
@@ -547,7 +549,8 @@ def _diameters(tbl: _Table) -> tuple[float | None, float | None]:
     if do is not None and di is not None and di > 0 and (do - di) / 2 < MIN_SIZE_MM:
         tbl.problems.rule(tbl.at("inner_diameter_mm"),
                           f"must leave a wall (outer_diameter_mm - inner_diameter_mm) / 2 of at "
-                          f"least {format_value(MIN_SIZE_MM)} mm (1 um)", tbl.raw("inner_diameter_mm"),
+                          f"least {format_value(MIN_SIZE_MM)} mm (1 um)",
+                          tbl.raw("inner_diameter_mm"),
                           f"wall {(do - di) / 2:.6g} mm")
         return None, None
     return (None if do is None else _MM(do)), (None if di is None else _MM(di))
@@ -710,7 +713,7 @@ def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None
                                               f"(got {format_value(v)})")
                 ok = False
                 continue
-            arr = _number_list(tbl.problems, tbl.at(key), v, _COEFFICIENT)
+            arr = _number_list(tbl.problems, tbl.at(key), v, _coefficient_rule)
             if arr is not None and speeds is not None and len(arr) != len(speeds):
                 tbl.problems.add(tbl.at(key), f"must have the same length as speeds_rpm "
                                               f"({len(speeds)} values) (got {len(arr)} values)")
@@ -718,7 +721,7 @@ def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None
             ok = ok and arr is not None
             values[key] = arr
         else:
-            x = _check_number(tbl.problems, tbl.at(key), v, _COEFFICIENT)
+            x = _check_number(tbl.problems, tbl.at(key), v, _coefficient_rule)
             ok = ok and x is not None
             values[key] = x
     if not ok:
