@@ -546,3 +546,37 @@ def test_library_profile_states_the_finite_rule():
     with pytest.raises(AnalysisInputError,
                        match=r"^t_start_s: must be finite and >= 0 s \(got nan"):
         LinearProfile(10.0, 20.0, 1.0, math.nan)
+
+
+def test_unwritable_output_folder(tmp_path, capsys, monkeypatch):
+    import turbodyn.cli.common as common
+    monkeypatch.setattr(common.os, "access", lambda path, mode: False)
+    code, _, err = run_cli(["modes", "seed", "--speed-rpm", "50000", "--out", tmp_path / "o"],
+                           capsys)
+    assert code == 2 and f"--out: cannot write into the folder '{tmp_path / 'o'}' (permission " \
+                         f"denied)" in err
+
+
+def test_stiffness_list_limit(capsys):
+    code, _, err = run_cli(["critical-map", "seed", "--stiffness-n-m", ",".join(["1e6"] * 10001)],
+                           capsys)
+    assert code == 2 and "--stiffness-n-m: at most 10000 stiffnesses (each is one analysis) " \
+                         "(got 10001)" in err
+
+
+def test_out_of_memory_is_reported_not_raised(capsys, monkeypatch):
+    import turbodyn.cli.cmd_check as cmd_check
+
+    def exhaust(args):
+        raise MemoryError
+    monkeypatch.setattr(cmd_check, "run", exhaust)
+    code, _, err = run_cli(["check", "seed"], capsys)
+    assert code == 3 and err.startswith("error: out of memory (the model or the options ask for "
+                                        "more than this machine has")
+
+
+def test_cowper_refuses_degenerate_sections():
+    from turbodyn.fe.timoshenko import cowper_shear_coefficient
+    with pytest.raises(ValueError, match=r"cowper_shear_coefficient: needs 0 <= inner < outer "
+                                         r"diameter \(got 0.01, 0.01 m\)"):
+        cowper_shear_coefficient(0.3, 0.01, 0.01)
