@@ -380,11 +380,13 @@ def test_warnings_are_logged_by_the_library(caplog):
 # ---- command-line options: the option's own name, the rule, the value ------------------------
 RUNUP = ["runup", "seed", "--from-hz", "500", "--to-hz", "600", "--duration-s", "0.01"]
 OPTIONS = [
-    (["--from-hz", "-5"], "--from-hz: must be finite and > 0 Hz (the run starts from the static "
-                          "equilibrium of the films, which needs a turning journal) (got -5)"),
+    (["--from-hz", "-5"], "--from-hz: must be finite and > 0 Hz and <= 166667 Hz (the run starts "
+                          "from the static equilibrium of the films, which needs a turning "
+                          "journal) (got -5)"),
     (["--from-hz", "0"], "--from-hz: must be finite and > 0 Hz"),
-    (["--to-hz", "nan"], "--to-hz: must be finite and >= 0 Hz (got nan)"),
-    (["--to-hz", "-1"], "--to-hz: must be finite and >= 0 Hz (got -1)"),
+    (["--to-hz", "nan"], "--to-hz: must be finite and >= 0 Hz and <= 166667 Hz (got nan)"),
+    (["--to-hz", "-1"], "--to-hz: must be finite and >= 0 Hz and <= 166667 Hz (got -1)"),
+    (["--to-hz", "1e300"], "--to-hz: must be finite and >= 0 Hz and <= 166667 Hz (got 1e+300)"),
     (["--duration-s", "inf"], "--duration-s: must be finite and > 0 s (got inf)"),
     (["--duration-s", "0"], "--duration-s: must be finite and > 0 s (got 0)"),
     (["--sample-rate-hz", "0"], "--sample-rate-hz: must be finite and > 0 Hz (got 0)"),
@@ -419,6 +421,10 @@ LINEAR_OPTIONS = [
     (["modes", "seed", "--speed-rpm", "nan"], "--speed-rpm: speeds must be finite and >= 0 rpm"),
     (["modes", "seed", "--speed-rpm", "-100"], "--speed-rpm: speeds must be finite and >= 0 rpm"),
     (["modes", "seed", "--modes", "0"], "--modes: expected an integer >= 1 (got '0')"),
+    (["modes", "seed", "--speed-rpm", "1e300"], "--speed-rpm: speeds must be <= 1e+07 rpm (got "
+                                               "'1e300')"),
+    (["unbalance", "seed", "--speeds-rpm", "1000,2e7"], "--speeds-rpm: speeds must be <= 1e+07 "
+                                                       "rpm (got '1000,2e7')"),
     (["campbell", "seed", "--speeds-rpm", "0:1e5:100000000"],
      "--speeds-rpm: COUNT must be <= 10000 (each speed is one analysis) (got 100000000)"),
     (["campbell", "seed", "--speeds-rpm", ",".join(["1"] * 10001)],

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AnalysisInputError
-from .common import add_model_arguments, emit_json, finite_option, load_model_from_args
+from .common import (MAX_SPEED_RPM, add_model_arguments, emit_json, finite_option,
+                     load_model_from_args)
 
 log = logging.getLogger(__name__)
 
@@ -221,10 +222,11 @@ node, ring and film variables in runup.nc (1e7 samples: several GB; 500 s at 20 
 def check_options(args) -> None:
     """Every numeric option, checked before the model is loaded; errors name the option (not
     the library's parameter), the rule and the value."""
-    finite_option(args.from_hz, "--from-hz", above=0, unit="Hz",
+    max_hz = round(MAX_SPEED_RPM / 60.0)
+    finite_option(args.from_hz, "--from-hz", above=0, maximum=max_hz, unit="Hz",
                   why="the run starts from the static equilibrium of the films, which needs a "
                       "turning journal")
-    finite_option(args.to_hz, "--to-hz", minimum=0, unit="Hz")
+    finite_option(args.to_hz, "--to-hz", minimum=0, maximum=max_hz, unit="Hz")
     finite_option(args.duration_s, "--duration-s", above=0, unit="s")
     finite_option(args.sample_rate_hz, "--sample-rate-hz", above=0, unit="Hz")
     finite_option(args.rtol, "--rtol", above=0, below=1)

@@ -12,6 +12,9 @@ import numpy as np
 
 from ..errors import AnalysisInputError, ModelError
 
+MAX_SPEED_RPM = 1e7
+"""Fastest rotor speed of any option [rpm] (10 million rpm, 166 667 Hz): several times the
+fastest turbocharger; far above it the film forces overflow."""
 MAX_SPEEDS = 10_000
 """Most speeds (or stiffnesses) of one grid: each is one eigenproblem or one solve; 10 000 take
 hours already."""
@@ -98,16 +101,18 @@ def make_output_folder(path: str | os.PathLike, option: str = "--out") -> Path:
 
 
 def finite_option(value: float, option: str, *, minimum: float | None = None,
-                  above: float | None = None, below: float | None = None, unit: str = "",
-                  why: str = "") -> float:
+                  above: float | None = None, below: float | None = None,
+                  maximum: float | None = None, unit: str = "", why: str = "") -> float:
     """`value` of a numeric command-line option checked: finite, >= minimum, > above, < below;
     else AnalysisInputError naming the option, the rule and the value."""
     u = f" {unit}" if unit else ""
     rules = (["finite"] + ([f">= {minimum:g}{u}"] if minimum is not None else [])
              + ([f"> {above:g}{u}"] if above is not None else [])
-             + ([f"< {below:g}{u}"] if below is not None else []))
+             + ([f"< {below:g}{u}"] if below is not None else [])
+             + ([f"<= {maximum:g}{u}"] if maximum is not None else []))
     ok = (math.isfinite(value) and (minimum is None or value >= minimum)
-          and (above is None or value > above) and (below is None or value < below))
+          and (above is None or value > above) and (below is None or value < below)
+          and (maximum is None or value <= maximum))
     if not ok:
         rule = rules[0] + (" and " + " and ".join(rules[1:]) if rules[1:] else "")
         raise AnalysisInputError(f"{option}: must be {rule}{f' ({why})' if why else ''} "
@@ -143,6 +148,9 @@ def parse_speeds_rpm(text: str, field: str = "--speeds-rpm") -> np.ndarray:
             f"(got {text!r})") from None
     if speeds.size == 0 or np.any(~np.isfinite(speeds)) or np.any(speeds < 0):
         raise AnalysisInputError(f"{field}: speeds must be finite and >= 0 rpm (got {text!r})")
+    if np.any(speeds > MAX_SPEED_RPM):
+        raise AnalysisInputError(f"{field}: speeds must be <= {MAX_SPEED_RPM:.0e} rpm (got "
+                                 f"{text!r})")
     return speeds
 
 
