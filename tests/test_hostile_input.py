@@ -219,6 +219,13 @@ def test_every_float_field_rejects_non_finite(capsys, field, value, shown):
     assert f"{field}: must be a finite number (got {shown})" in err, err
 
 
+def test_table_length_is_bounded(capsys):
+    code, _, err = run_cli(["check", "friswell_5_9_1", "--set",
+                            "bearings.left.speeds_rpm=[" + ", ".join(["1"] * 10001) + "]"], capsys)
+    assert code == 2 and "bearings.left.speeds_rpm: must have at most 10000 values (got 10001 " \
+                         "values)" in err
+
+
 def test_every_size_field_has_bounds(capsys):
     for field in ("shaft.sections[0].length_mm", "shaft.sections[1].outer_diameter_mm",
                   "bearings.FRB1.journal_radius_mm", "bearings.FRB1.ring_outer_radius_mm",

@@ -451,6 +451,10 @@ def _check_number(problems: _Problems, path: str, v: Any,
     return x
 
 
+MAX_TABLE = 10_000
+"""Most entries of a table column (``speeds_rpm`` and the coefficients tabulated against it)."""
+
+
 def _number_list(problems: _Problems, path: str, v: Any,
                  check: Callable[[float], str | None] | None = None) -> list[float] | None:
     """A non-empty array of finite numbers (every bad entry reported)."""
@@ -459,6 +463,10 @@ def _number_list(problems: _Problems, path: str, v: Any,
         return None
     if not v:
         problems.add(path, "must have at least one value (got [])")
+        return None
+    if len(v) > MAX_TABLE:
+        problems.add(path, f"must have at most {MAX_TABLE} values (got {len(v)} values)",
+                     f"must have at most {MAX_TABLE} values", len(v))
         return None
     out = [_check_number(problems, join_path(path, i), x, check) for i, x in enumerate(v)]
     return None if any(x is None for x in out) else out
