@@ -593,3 +593,21 @@ def test_cowper_refuses_degenerate_sections():
     with pytest.raises(ValueError, match=r"cowper_shear_coefficient: needs 0 <= inner < outer "
                                          r"diameter \(got 0.01, 0.01 m\)"):
         cowper_shear_coefficient(0.3, 0.01, 0.01)
+
+
+@pytest.mark.parametrize("case", ["deep arrays", "a huge element count", "20 000 sections"])
+def test_hostile_files_in_a_real_process(tmp_path, case):
+    """The console entry point, with the interpreter's own recursion limit and streams."""
+    text, expected = next(f[1:] for f in FILES if f[0] == case)
+    path = write(tmp_path, text)
+    r = subprocess.run([sys.executable, "-m", "turbodyn.cli.main", "check", str(path)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and r.stdout == "" and "Traceback" not in r.stderr
+    assert all(part in r.stderr for part in expected), r.stderr
+
+
+def test_runup_option_in_a_real_process(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "turbodyn.cli.main", *RUNUP[:-1], "inf",
+                        "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr == "error: --duration-s: must be finite and > 0 s (got inf)\n"
