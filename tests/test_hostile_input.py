@@ -184,6 +184,12 @@ def test_other_commands_reject_the_same_files(tmp_path, capsys, command):
     assert not (tmp_path / "o").exists()  # the folder is made once the model is valid
 
 
+def test_checks_read_the_coefficients_in_the_schema_order():
+    from turbodyn.model import checks
+    assert checks.STIFFNESS_KEYS == schema.STIFFNESS_KEYS
+    assert checks.DAMPING_KEYS == schema.DAMPING_KEYS
+
+
 def test_mesh_limit_is_checked_before_anything_is_allocated():
     """A million elements used to build node positions and then ask for 116 TiB."""
     import time

@@ -58,8 +58,10 @@ Disks, point masses, bearings and unbalances keep their file order.
 
 Limits and plausibility
 -----------------------
-Sizes lie in `MIN_SIZE_MM` .. `MAX_SIZE_MM` (1 um .. 100 m), clearances in `MIN_CLEARANCE_UM`
-.. `MAX_CLEARANCE_UM` and below their film radius, walls (shaft, disk, ring) are >= 1 um, the
+The limits are the constants of `turbodyn.model.limits`; rules across tables and the
+plausibility warnings are in `turbodyn.model.checks`. Sizes lie in `MIN_SIZE_MM` ..
+`MAX_SIZE_MM` (1 um .. 100 m), clearances in `MIN_CLEARANCE_UM` .. `MAX_CLEARANCE_UM` and below
+their film radius, walls (shaft, disk, ring) are >= 1 um, the
 whole shaft has at most `MAX_ELEMENTS` elements (checked before the mesh is built); a journal
 radius is not below the shaft radius at its node, a film not longer than the rotor; there is one
 film bearing per node, and film bearings need supports at two or more nodes. Implausible values
@@ -73,71 +75,26 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-import re
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
 from ..errors import ModelError, Problem
+from ._messages import Problems as _Problems
+from ._messages import format_value, join_path, limit as _limit, num as _num, quote_key
+from .checks import check_layout, plausibility
 from .components import (Disk, Film, FloatingRingBearing, Gravity, LinearBearing, Material, Model,
                          Oil, PlainJournalBearing, PointMass, ShaftSection, Unbalance)
+from .limits import (MAX_CLEARANCE_UM, MAX_COEFFICIENT, MAX_DENSITY_KG_M3, MAX_ELEMENTS,
+                     MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM, MAX_TABLE,
+                     MAX_UNBALANCE_G_MM, MAX_VISCOSITY_PA_S, MIN_CLEARANCE_UM, MIN_SIZE_MM)
 
-__all__ = ["POSITION_TOLERANCE_M", "UNITS", "BUILTIN_TYPES", "model_from_dict",
-           "disk_from_geometry", "format_value", "join_path"]
+__all__ = ["POSITION_TOLERANCE_M", "UNITS", "BUILTIN_TYPES", "MAX_ELEMENTS", "MIN_SIZE_MM",
+           "model_from_dict", "disk_from_geometry", "format_value", "join_path", "quote_key"]
 
 POSITION_TOLERANCE_M = 1e-6
 """How close [m] a ``position_mm`` must be to a node."""
-
-# ---- limits (README "Model files: limits and plausibility" explains each) --------------------
-MIN_SIZE_MM = 1e-3
-"""Smallest length, diameter, width, radius or wall thickness [mm] (1 um): far below any real
-rotor part, and far enough above 0 that the element formulas (L^2 in the shear parameter, 1/L^3
-in the stiffness) stay finite."""
-MAX_SIZE_MM = 1e5
-"""Largest length, diameter, width or radius [mm] (100 m): far above any rotor; keeps D^4 and
-L^3 finite."""
-MIN_CLEARANCE_UM = 1.0
-"""Smallest film clearance [um]: an oil film thinner than 1 um is no hydrodynamic film."""
-MAX_CLEARANCE_UM = 1e5
-"""Largest film clearance [um] (100 mm); a clearance must also be below its radius."""
-MAX_ELEMENTS = 500
-"""Most finite elements of the whole shaft. Every analysis works with dense matrices of
-4 DOFs per node (the complex eigenproblem has 8 (N + 1) unknowns): 500 elements give a
-4 000-unknown eigenproblem, 0.25 GB per complex matrix and about a minute per speed; far more
-than a turbocharger rotor needs (the seed model has 3)."""
-MAX_MODULUS_GPA = 1e15
-"""Hard limit of Young's and shear moduli [GPa]; values outside `PLAUSIBLE_MODULUS_GPA` warn."""
-MAX_DENSITY_KG_M3 = 1e9
-"""Hard limit of material and oil densities [kg/m^3]."""
-MAX_OFFSET_UM = 1e6
-"""Largest unbalance offset [um] (1 m)."""
-MAX_UNBALANCE_G_MM = 1e9
-"""Largest unbalance magnitude [g mm] (1 kg m)."""
-MAX_MASS_KG = 1e9
-"""Hard limit of masses [kg] and inertias [kg m^2]: an overflow guard (no rotor part is near)."""
-MAX_VISCOSITY_PA_S = 1e6
-"""Hard limit of viscosities [Pa s]; values outside `PLAUSIBLE_VISCOSITY_PA_S` warn."""
-MAX_COEFFICIENT = 1e20
-"""Hard limit of |linear bearing coefficients| [N/m, N s/m]: an overflow guard."""
-
-# plausibility: outside these ranges a model loads, with a warning (an error with --strict)
-PLAUSIBLE_MODULUS_GPA = (1.0, 1000.0)
-PLAUSIBLE_DENSITY_KG_M3 = (500.0, 25_000.0)
-PLAUSIBLE_VISCOSITY_PA_S = (1e-4, 1.0)
-"""Oil viscosities (engine oils at operating temperature: a few mPa s)."""
-PLAUSIBLE_STIFFNESS_N_M = 1e13
-PLAUSIBLE_DAMPING_N_S_M = 1e9
-"""|Linear bearing coefficients| above these warn (stiffer than any bearing: a unit mistake?);
-negative direct (xx, yy) coefficients warn too (an active or unstable support?)."""
-PLAUSIBLE_CLEARANCE_RATIO = (1e-4, 2e-2)
-"""Radial clearance / radius C/R of a film (bearings are typically 1e-3..3e-3)."""
-JOURNAL_RADIUS_TOLERANCE = 0.02
-"""A journal radius more than 2 % above the shaft radius at its node warns (a sleeve, or a
-typo); one below the shaft radius is an error (that shaft does not fit the bearing)."""
-MIN_PLAUSIBLE_ROTOR_LENGTH_MM = 10.0
-"""A whole rotor shorter than this warns: most likely lengths in m typed into _mm fields."""
-
 
 @dataclass(frozen=True)
 class Unit:
@@ -192,65 +149,6 @@ OIL_KEYS = ("name", "viscosity_pa_s", "density_kg_m3")
 MISSING_FIELD = "required field is missing"
 MISSING_TABLE = "required table is missing"
 
-_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+\Z")
-
-
-def quote_key(key: str) -> str:
-    """`key` as a TOML key: bare if it can be, else a quoted basic string."""
-    if _BARE_KEY.match(key):
-        return key
-    out = []
-    for ch in key:
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04x}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
-
-
-def join_path(path: str, key: str | int) -> str:
-    """Extend a problem path by a table key (``a.b``) or an array index (``a[0]``)."""
-    if isinstance(key, int):
-        return f"{path}[{key}]"
-    return f"{path}.{quote_key(key)}" if path else quote_key(key)
-
-
-def format_value(v: Any, _depth: int = 0) -> str:
-    """A value as the ``got ...`` part of a message: TOML-like, integral floats without '.0'.
-
-    Safe for any input: huge integers, long strings and deeply nested arrays are abbreviated.
-    """
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        if v.bit_length() > 128:
-            return f"an integer of about {int(v.bit_length() * math.log10(2)) + 1} digits"
-        return str(v)
-    if isinstance(v, float):
-        if math.isfinite(v) and v.is_integer() and abs(v) < 1e16:  # repr: exponent from 1e16
-            return str(int(v))
-        return repr(v)
-    if isinstance(v, str):
-        if len(v) > 80:
-            v = v[:77] + "..."
-        return quote_key(v) if not _BARE_KEY.match(v) else f'"{v}"'
-    if isinstance(v, list):
-        if _depth >= 3:
-            return "[...]"
-        items = [format_value(x, _depth + 1) for x in v[:8]]
-        return "[" + ", ".join(items + (["..."] if len(v) > 8 else [])) + "]"
-    if isinstance(v, dict):
-        return "a table"
-    return str(v)
-
-
-def _num(x: float) -> str:
-    """A computed number in a message (12 significant digits)."""
-    return f"{x:.12g}"
-
-
 def _unknown(key: str, known: Sequence[str]) -> str:
     close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
     if close:
@@ -274,13 +172,6 @@ def _ge(bound: float) -> Callable[[float], str | None]:
 def _half_open(lo: float, hi: float) -> Callable[[float], str | None]:
     return lambda x: (None if lo <= x < hi
                       else f"must be >= {format_value(lo)} and < {format_value(hi)}")
-
-
-def _limit(x: float) -> str:
-    """A limit in a rule: 100000 up to 1e7, then 1e9, 1e15."""
-    if abs(x) < 1e7:
-        return format_value(x)
-    return f"{x:.0e}".replace("e+0", "e").replace("e+", "e")
 
 
 def _between(lo: float, hi: float, unit: str = "", note: str = ""
@@ -317,16 +208,6 @@ def _open(lo: float, hi: float) -> Callable[[float], str | None]:
 
 
 _MISSING = object()
-
-
-class _Problems(list):
-    def add(self, path: str, message: str, rule: str | None = None, value: Any = None) -> None:
-        self.append(Problem(path, message, rule, value))
-
-    def rule(self, path: str, rule: str, value: Any, detail: str = "") -> None:
-        """A broken rule: ``PATH: RULE (got VALUE[, DETAIL])``."""
-        got = format_value(value) + (f", {detail}" if detail else "")
-        self.add(path, f"{rule} (got {got})", rule, value)
 
 
 class _Table:
@@ -449,10 +330,6 @@ def _check_number(problems: _Problems, path: str, v: Any,
         problems.rule(path, msg, v)
         return None
     return x
-
-
-MAX_TABLE = 10_000
-"""Most entries of a table column (``speeds_rpm`` and the coefficients tabulated against it)."""
 
 
 def _number_list(problems: _Problems, path: str, v: Any,
@@ -907,6 +784,12 @@ def _shear_coefficient(tbl: _Table) -> str | float | None:
     return None
 
 
+def _tables_of(data: Mapping[str, Any], key: str) -> dict[str, Mapping]:
+    """The named tables under `key` (``[bearings.NAME]``) without reporting anything again."""
+    v = data.get(key)
+    return {n: d for n, d in v.items() if isinstance(d, dict)} if isinstance(v, dict) else {}
+
+
 def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Model:
     """Validate a raw model dict (as read from TOML) and build the frozen `Model` in SI units.
 
@@ -998,182 +881,12 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
 
     warnings = _Problems()
     if mesh[0] is not None:
-        raw_bearings = dict(root.named("bearings"))
-        if all(b is not None for b in bearings):
-            _check_supports(problems, bearings)
-        _check_journals(problems, warnings, sections, mesh[1],
-                        [b for b in bearings if b is not None], raw_bearings)
-        _plausibility(warnings, sections, [b for b in bearings if b is not None], raw_bearings,
-                      {n: dict(d) for n, d in root.named("materials")})
-        _plausible_viscosities(warnings, data, raw_bearings)
-        _plausible_linear(warnings, [b for b in bearings if isinstance(b, LinearBearing)],
-                          raw_bearings)
+        raw_bearings, raw_materials = _tables_of(data, "bearings"), _tables_of(data, "materials")
+        check_layout(problems, sections, mesh[1], bearings, raw_bearings)
+        plausibility(warnings, data, sections, bearings, raw_bearings, raw_materials)
     if problems:
         raise ModelError(list(problems), source)
     return Model(name=name, sections=tuple(sections), disks=tuple(disks),
                  point_masses=tuple(point_masses), bearings=tuple(bearings),
                  unbalances=tuple(unbalances), gravity=gravity, oil=oil, shear_coefficient=shear,
                  description=description, warnings=tuple(warnings))
-
-
-# ---- checks across tables (once the shaft is valid) ----------------------------------------
-_FILM_BEARINGS = (FloatingRingBearing, PlainJournalBearing)
-
-
-def _names(bs) -> str:
-    return ", ".join(quote_key(b.name) for b in bs)
-
-
-def _check_supports(problems: _Problems, bearings: list) -> None:
-    """One film bearing per node; film bearings need supports at two or more nodes."""
-    by_node: dict[int, list] = {}
-    for b in bearings:
-        by_node.setdefault(b.node, []).append(b)
-    for node, here in by_node.items():
-        films = [b for b in here if isinstance(b, _FILM_BEARINGS)]
-        for b in films[1:]:
-            problems.rule(join_path(join_path("bearings", b.name), "node"),
-                          f"must differ from the node of bearing {quote_key(films[0].name)} "
-                          f"(one film bearing per journal)", node)
-    if any(isinstance(b, _FILM_BEARINGS) for b in bearings) and len(by_node) == 1:
-        (node,) = by_node
-        problems.add("bearings", f"must support the rotor at two or more distinct nodes (a "
-                                 f"static equilibrium on film bearings needs it; a single support "
-                                 f"cannot resist the moment of the weight) (got bearings "
-                                 f"{_names(bearings)} all at node {node})",
-                     "must support the rotor at two or more distinct nodes", node)
-
-
-def _shaft_radii_mm(sections: list, node: int) -> list[float]:
-    """Outer radii [mm] of the sections on either side of a node (1 or 2 values)."""
-    out, k = [], 0
-    for s in sections:
-        first, last = k + 1, k + 1 + s.elements  # nodes of this section
-        if first <= node <= last:
-            out.append(_m_to_mm(s.outer_diameter_m) / 2)
-        k += s.elements
-    return out
-
-
-def _check_journals(problems: _Problems, warnings: _Problems, sections: list, z: np.ndarray,
-                    bearings: list, raw: Mapping[str, Mapping]) -> None:
-    """Journal radius against the shaft at its node; film lengths against the rotor."""
-    rotor_mm = _m_to_mm(z[-1] - z[0])
-    for b in bearings:
-        if not isinstance(b, _FILM_BEARINGS):
-            continue
-        path = join_path("bearings", b.name)
-        rj = _m_to_mm(b.journal_radius_m)
-        radii = _shaft_radii_mm(sections, b.node)
-        shaft = ", ".join(_num(r) for r in radii)
-        given = raw[b.name].get("journal_radius_mm")
-        if rj < min(radii) * (1 - 1e-9) - MIN_SIZE_MM:
-            problems.rule(join_path(path, "journal_radius_mm"),
-                          f"must not be smaller than the shaft radius at node {b.node} "
-                          f"(outer_diameter_mm / 2 = {shaft} mm): that shaft does not fit the "
-                          f"bearing", given)
-        elif all(rj > r * (1 + JOURNAL_RADIUS_TOLERANCE) for r in radii):
-            warnings.rule(join_path(path, "journal_radius_mm"),
-                          f"should equal the shaft radius at node {b.node} (outer_diameter_mm / 2 "
-                          f"= {shaft} mm) within {JOURNAL_RADIUS_TOLERANCE:.0%} (a sleeve? a "
-                          f"typo?)", given)
-        films = (("inner", b.inner), ("outer", b.outer)) if isinstance(
-            b, FloatingRingBearing) else (("film", b.film),)
-        for key, f in films:
-            if _m_to_mm(f.length_m) > rotor_mm:
-                problems.rule(join_path(join_path(path, key), "length_mm"),
-                              f"must not exceed the rotor length {_num(rotor_mm)} mm",
-                              raw[b.name][key].get("length_mm"))
-
-
-def _warn_range(warnings: _Problems, path: str, v: Any, x: float, lo: float, hi: float,
-                what: str, unit: str, hints: tuple[str, str]) -> None:
-    """A warning if x is outside [lo, hi]; hints: the likely mistake when too low, too high."""
-    if not lo <= x <= hi:
-        hint = hints[0] if x < lo else hints[1]
-        warnings.rule(path, f"implausible {what}: expected {format_value(lo)}..{format_value(hi)}"
-                            f"{unit} ({hint})", v)
-
-
-_VISCOSITY_HINTS = ("a value in mPa s would be larger: check the unit",
-                    "a value in mPa s typed into a _pa_s field?")
-
-
-def _plausible_viscosities(warnings: _Problems, data: Mapping[str, Any],
-                           raw_bearings: Mapping[str, Mapping]) -> None:
-    oil = data.get("oil")
-    if isinstance(oil, dict) and "viscosity_pa_s" in oil:
-        _warn_range(warnings, "oil.viscosity_pa_s", oil["viscosity_pa_s"],
-                    float(oil["viscosity_pa_s"]), *PLAUSIBLE_VISCOSITY_PA_S, "viscosity", " Pa s",
-                    _VISCOSITY_HINTS)
-    for name, b in raw_bearings.items():
-        for key in ("inner", "outer", "film"):
-            f = b.get(key)
-            if isinstance(f, dict) and "viscosity_pa_s" in f:
-                _warn_range(warnings, join_path(join_path(join_path("bearings", name), key),
-                                                "viscosity_pa_s"), f["viscosity_pa_s"],
-                            float(f["viscosity_pa_s"]), *PLAUSIBLE_VISCOSITY_PA_S, "viscosity",
-                            " Pa s", _VISCOSITY_HINTS)
-
-
-def _plausible_linear(warnings: _Problems, bearings: list, raw: Mapping[str, Mapping]) -> None:
-    for b in bearings:
-        path = join_path("bearings", b.name)
-        for keys, arr, limit, unit in ((STIFFNESS_KEYS, b.stiffness_n_m, PLAUSIBLE_STIFFNESS_N_M,
-                                        "N/m"),
-                                       (DAMPING_KEYS, b.damping_n_s_m, PLAUSIBLE_DAMPING_N_S_M,
-                                        "N s/m")):
-            a = np.asarray(arr).reshape(-1, 4)
-            for j, key in enumerate(keys):
-                col = a[:, j]
-                given = raw[b.name].get(key, 0.0)
-                if float(np.max(np.abs(col))) > limit:
-                    warnings.rule(join_path(path, key), f"implausible coefficient: |value| above "
-                                  f"{_limit(limit)} {unit} (stiffer than any bearing: a unit "
-                                  f"mistake?)", given)
-                elif key[1] == key[2] and float(col.min()) < 0:
-                    warnings.rule(join_path(path, key), "implausible negative direct coefficient "
-                                  "(an active or unstable support?)", given)
-
-
-def _plausibility(warnings: _Problems, sections: list, bearings: list,
-                  raw_bearings: Mapping[str, Mapping], raw_materials: Mapping[str, Mapping]
-                  ) -> None:
-    """Warnings: values that are possible but most likely a unit mistake or a typo."""
-    used = {s.material.name for s in sections}
-    for name, m in raw_materials.items():
-        if name not in used:
-            continue
-        path = join_path("materials", name)
-        e = m.get("youngs_modulus_gpa")
-        _warn_range(warnings, join_path(path, "youngs_modulus_gpa"), e, float(e),
-                    *PLAUSIBLE_MODULUS_GPA, "Young's modulus", " GPa",
-                    ("a value in TPa?", "a value in Pa or MPa typed into a _gpa field?"))
-        rho = m.get("density_kg_m3")
-        _warn_range(warnings, join_path(path, "density_kg_m3"), rho, float(rho),
-                    *PLAUSIBLE_DENSITY_KG_M3, "density", " kg/m^3",
-                    ("a value in g/cm^3?", "a value in g/m^3 or a typo?"))
-    length_mm = _m_to_mm(sum(s.length_m for s in sections))
-    if length_mm < MIN_PLAUSIBLE_ROTOR_LENGTH_MM:
-        rule = (f"implausible rotor length: shorter than "
-                f"{format_value(MIN_PLAUSIBLE_ROTOR_LENGTH_MM)} mm (lengths in m typed into _mm "
-                f"fields?)")
-        warnings.add("shaft.sections", f"{rule} (got a rotor of {length_mm:.6g} mm)", rule,
-                     length_mm)
-    for b in bearings:
-        if not isinstance(b, _FILM_BEARINGS):
-            continue
-        path = join_path("bearings", b.name)
-        films = ((("inner", b.inner, b.journal_radius_m), ("outer", b.outer, b.ring_outer_radius_m))
-                 if isinstance(b, FloatingRingBearing) else (("film", b.film, b.journal_radius_m),))
-        for key, f, r in films:
-            ratio = f.clearance_m / r
-            lo, hi = PLAUSIBLE_CLEARANCE_RATIO
-            if not lo <= ratio <= hi:
-                hint = ("a clearance in mm typed into a _um field?" if ratio < lo
-                        else "a diametral clearance, or the radius in the wrong unit?")
-                warnings.rule(join_path(join_path(path, key), "clearance_um"),
-                              f"implausible clearance ratio C/R = {ratio:.3g}: expected "
-                              f"{lo:g}..{hi:g} ({hint})",
-                              raw_bearings[b.name][key].get("clearance_um"))
-
