@@ -617,3 +617,8 @@ def test_runup_option_in_a_real_process(tmp_path):
                         "--out", str(tmp_path / "o")], capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr == "error: --duration-s: must be finite and > 0 s (got inf)\n"
+
+
+def test_a_bearing_that_is_not_a_table_is_reported_once(capsys):
+    code, _, err = run_cli(["check", "seed", "--set", "bearings.FRB2=3"], capsys)
+    assert code == 2 and err.count("bearings.FRB2: must be a table (got 3)") == 1, err
