@@ -17,7 +17,7 @@ import numpy as np
 
 from ..errors import AnalysisInputError
 from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     parse_speeds_rpm)
+                     make_output_folder, parse_speeds_rpm, require_turning_speed)
 
 log = logging.getLogger(__name__)
 
@@ -98,8 +98,7 @@ def write_outputs(out_dir: str | Path, stem: str, ds, model, settings: dict,
     """
     from ..results_io import dataset_to_csv, save_dataset
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_output_folder(out_dir)
     written = list(dataset_to_csv(ds, out / f"{stem}.csv", primary))
     written.append(save_dataset(ds, out / f"{stem}.nc", model=model, settings=settings))
     if figures:
@@ -152,6 +151,7 @@ def run(args: argparse.Namespace) -> int:
     rpm = single_speed_rpm(args.speed_rpm, "--speed-rpm")
     n_modes = positive_int(args.modes, "--modes") if args.modes is not None else None
     model = load_model_from_args(args)
+    require_turning_speed(model, rpm, "--speed-rpm", args.speed_rpm)
     ds = modes(model, rpm * RAD_S_PER_RPM, n_modes)
     if args.out:
         write_outputs(args.out, "modes", ds, model,

@@ -187,7 +187,8 @@ class Gravity:
         if not self.enabled:
             return np.zeros(2)
         d = np.asarray(self.direction, dtype=float)
-        return self.acceleration_m_s2 * d / np.linalg.norm(d)
+        d = d / np.max(np.abs(d))  # scaled first: no underflow for [1e-300, 0]
+        return self.acceleration_m_s2 * d / math.hypot(*d)
 
 
 @dataclass(frozen=True)
@@ -214,6 +215,8 @@ class Model:
     shear_coefficient: Literal["cowper"] | float = "cowper"  # Cowper (1966) or a number
     description: str = ""
     source_text: str = field(default="", compare=False, repr=False)  # TOML text it came from
+    # plausibility warnings of the loader (turbodyn.errors.Problem): implausible, not impossible
+    warnings: tuple = field(default=(), compare=False, repr=False)
 
     @property
     def n_nodes(self) -> int:

@@ -112,7 +112,7 @@ def parse_override(text: str) -> tuple[str, list[str | int], Any]:
     Raises
     ------
     OverrideError
-        Without '=', or with an empty or malformed path.
+        Without '=', with an empty or malformed path, or a value nested too deeply.
     """
     if "=" not in text:
         raise OverrideError("expected PATH=VALUE")
@@ -125,6 +125,10 @@ def parse_override(text: str) -> tuple[str, list[str | int], Any]:
         value = tomllib.loads("v = " + value_text.strip())["v"]
     except tomllib.TOMLDecodeError:
         value = value_text.strip()
+    except RecursionError:
+        raise OverrideError("the value is nested too deeply") from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise OverrideError(f"the value cannot be read ({exc})") from None
     return path, tokens, value
 
 
@@ -194,7 +198,7 @@ def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str] = ()
     Parameters
     ----------
     data
-        The raw dict (not modified).
+        The raw dict (not modified; without overrides it is returned as a shallow copy).
     overrides
         Strings such as ``bearings.FRB1.inner.viscosity_pa_s=4.9e-3`` or
         ``shaft.sections[1].length_mm=40`` (0-based index). The path must exist in the schema;
@@ -206,6 +210,9 @@ def apply_overrides(data: Mapping[str, Any], overrides: Iterable[str] = ()
         The modified copy, and one problem per override that could not be applied, with path
         ``--set PATH``. Values are not checked here: the result is validated like a file.
     """
+    overrides = list(overrides)
+    if not overrides:  # nothing to change: no copy (a deep copy of deep input could recurse)
+        return dict(data) if isinstance(data, Mapping) else data, []
     out = copy.deepcopy(dict(data))
     problems: list[Problem] = []
     for text in overrides:

@@ -55,28 +55,46 @@ Tables and fields
     ``name``, ``viscosity_pa_s``, ``density_kg_m3`` (defaults of `~turbodyn.model.components.Oil`).
 
 Disks, point masses, bearings and unbalances keep their file order.
+
+Limits and plausibility
+-----------------------
+The limits are the constants of `turbodyn.model.limits`; rules across tables and the
+plausibility warnings are in `turbodyn.model.checks`. Sizes lie in `MIN_SIZE_MM` ..
+`MAX_SIZE_MM` (1 um .. 100 m), clearances in `MIN_CLEARANCE_UM` .. `MAX_CLEARANCE_UM` and below
+their film radius, walls (shaft, disk, ring) are >= 1 um, the
+whole shaft has at most `MAX_ELEMENTS` elements (checked before the mesh is built); a journal
+radius is not below the shaft radius at its node, a film not longer than the rotor; there is one
+film bearing per node, and film bearings need supports at two or more nodes. Implausible values
+(`PLAUSIBLE_MODULUS_GPA`, `PLAUSIBLE_DENSITY_KG_M3`, `PLAUSIBLE_CLEARANCE_RATIO`, a journal more
+than `JOURNAL_RADIUS_TOLERANCE` above the shaft radius, a rotor shorter than
+`MIN_PLAUSIBLE_ROTOR_LENGTH_MM`) are not errors: they become ``Model.warnings`` (Problems with
+path, rule and value), which `turbodyn.model.io` logs and the CLI prints (``--strict``: errors).
 """
 from __future__ import annotations
 
 import dataclasses
 import difflib
 import math
-import re
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
 from ..errors import ModelError, Problem
+from ._messages import Problems as _Problems
+from ._messages import format_value, join_path, limit as _limit, num as _num, quote_key
+from .checks import check_layout, plausibility
 from .components import (Disk, Film, FloatingRingBearing, Gravity, LinearBearing, Material, Model,
                          Oil, PlainJournalBearing, PointMass, ShaftSection, Unbalance)
+from .limits import (MAX_CLEARANCE_UM, MAX_COEFFICIENT, MAX_DENSITY_KG_M3, MAX_ELEMENTS,
+                     MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM, MAX_TABLE,
+                     MAX_UNBALANCE_G_MM, MAX_VISCOSITY_PA_S, MIN_CLEARANCE_UM, MIN_SIZE_MM)
 
-__all__ = ["POSITION_TOLERANCE_M", "UNITS", "BUILTIN_TYPES", "model_from_dict",
-           "disk_from_geometry", "format_value", "join_path"]
+__all__ = ["POSITION_TOLERANCE_M", "UNITS", "BUILTIN_TYPES", "MAX_ELEMENTS", "MIN_SIZE_MM",
+           "model_from_dict", "disk_from_geometry", "format_value", "join_path", "quote_key"]
 
 POSITION_TOLERANCE_M = 1e-6
 """How close [m] a ``position_mm`` must be to a node."""
-
 
 @dataclass(frozen=True)
 class Unit:
@@ -131,56 +149,6 @@ OIL_KEYS = ("name", "viscosity_pa_s", "density_kg_m3")
 MISSING_FIELD = "required field is missing"
 MISSING_TABLE = "required table is missing"
 
-_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+\Z")
-
-
-def quote_key(key: str) -> str:
-    """`key` as a TOML key: bare if it can be, else a quoted basic string."""
-    if _BARE_KEY.match(key):
-        return key
-    out = []
-    for ch in key:
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04x}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
-
-
-def join_path(path: str, key: str | int) -> str:
-    """Extend a problem path by a table key (``a.b``) or an array index (``a[0]``)."""
-    if isinstance(key, int):
-        return f"{path}[{key}]"
-    return f"{path}.{quote_key(key)}" if path else quote_key(key)
-
-
-def format_value(v: Any) -> str:
-    """A value as the ``got ...`` part of a message: TOML-like, integral floats without '.0'."""
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isfinite(v) and v.is_integer() and abs(v) < 1e15:
-            return str(int(v))
-        return repr(v)
-    if isinstance(v, str):
-        return quote_key(v) if not _BARE_KEY.match(v) else f'"{v}"'
-    if isinstance(v, list):
-        items = [format_value(x) for x in v[:8]]
-        return "[" + ", ".join(items + (["..."] if len(v) > 8 else [])) + "]"
-    if isinstance(v, dict):
-        return "a table"
-    return str(v)
-
-
-def _num(x: float) -> str:
-    """A computed number in a message (12 significant digits)."""
-    return f"{x:.12g}"
-
-
 def _unknown(key: str, known: Sequence[str]) -> str:
     close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
     if close:
@@ -206,17 +174,40 @@ def _half_open(lo: float, hi: float) -> Callable[[float], str | None]:
                       else f"must be >= {format_value(lo)} and < {format_value(hi)}")
 
 
+def _between(lo: float, hi: float, unit: str = "", note: str = ""
+             ) -> Callable[[float], str | None]:
+    """lo <= x <= hi, the rule stated with the unit and a note: 'must be >= 0.001 mm (1 um) ...'."""
+    u = f" {unit}" if unit else ""
+    lo_note, hi_note = (note.split("|") + [""])[:2] if note else ("", "")
+    rule = f"must be >= {_limit(lo)}{u}{lo_note} and <= {_limit(hi)}{u}{hi_note}"
+    return lambda x: None if lo <= x <= hi else rule
+
+
+_SIZE = _between(MIN_SIZE_MM, MAX_SIZE_MM, "mm", " (1 um)| (100 m)")
+_CLEARANCE = _between(MIN_CLEARANCE_UM, MAX_CLEARANCE_UM, "um", "| (100 mm)")
+_MASS = _between(0.0, MAX_MASS_KG, "kg")
+_INERTIA = _between(0.0, MAX_MASS_KG, "kg m^2")
+
+
+def _positive_at_most(hi: float, unit: str) -> Callable[[float], str | None]:
+    return lambda x: None if 0 < x <= hi else f"must be > 0 and <= {_limit(hi)} {unit}"
+
+
+_VISCOSITY = _positive_at_most(MAX_VISCOSITY_PA_S, "Pa s")
+
+
+def _coefficient_rule(x: float) -> str | None:
+    if abs(x) <= MAX_COEFFICIENT:
+        return None
+    return f"must be within +-{_limit(MAX_COEFFICIENT)}"
+
+
 def _open(lo: float, hi: float) -> Callable[[float], str | None]:
     return lambda x: (None if lo < x < hi
                       else f"must be in the open interval ({format_value(lo)}, {format_value(hi)})")
 
 
 _MISSING = object()
-
-
-class _Problems(list):
-    def add(self, path: str, message: str) -> None:
-        self.append(Problem(path, message))
 
 
 class _Table:
@@ -264,7 +255,7 @@ class _Table:
             return None
         msg = check(v) if check else None
         if msg:
-            self.problems.add(self.at(key), f"{msg} (got {format_value(v)})")
+            self.problems.rule(self.at(key), msg, v)
             return None
         return v
 
@@ -325,20 +316,24 @@ class _Table:
 def _check_number(problems: _Problems, path: str, v: Any,
                   check: Callable[[float], str | None] | None) -> float | None:
     if not _is_number(v):
-        problems.add(path, f"must be a number (got {format_value(v)})")
+        problems.rule(path, "must be a number", v)
         return None
-    x = float(v)
+    try:
+        x = float(v)
+    except OverflowError:  # an integer beyond the float range
+        x = math.inf
     if not math.isfinite(x):
-        problems.add(path, f"must be a finite number (got {format_value(v)})")
+        problems.rule(path, "must be a finite number", v)
         return None
     msg = check(x) if check else None
     if msg:
-        problems.add(path, f"{msg} (got {format_value(v)})")
+        problems.rule(path, msg, v)
         return None
     return x
 
 
-def _number_list(problems: _Problems, path: str, v: Any) -> list[float] | None:
+def _number_list(problems: _Problems, path: str, v: Any,
+                 check: Callable[[float], str | None] | None = None) -> list[float] | None:
     """A non-empty array of finite numbers (every bad entry reported)."""
     if not isinstance(v, list):
         problems.add(path, f"must be an array of numbers (got {format_value(v)})")
@@ -346,7 +341,11 @@ def _number_list(problems: _Problems, path: str, v: Any) -> list[float] | None:
     if not v:
         problems.add(path, "must have at least one value (got [])")
         return None
-    out = [_check_number(problems, join_path(path, i), x, None) for i, x in enumerate(v)]
+    if len(v) > MAX_TABLE:
+        problems.add(path, f"must have at most {MAX_TABLE} values (got {len(v)} values)",
+                     f"must have at most {MAX_TABLE} values", len(v))
+        return None
+    out = [_check_number(problems, join_path(path, i), x, check) for i, x in enumerate(v)]
     return None if any(x is None for x in out) else out
 
 
@@ -421,14 +420,23 @@ def _m_to_mm(x: float) -> float:
 
 
 def _diameters(tbl: _Table) -> tuple[float | None, float | None]:
-    """(outer, inner) diameters [m]: outer > 0, 0 <= inner < outer."""
-    do = tbl.number("outer_diameter_mm", check=_gt(0))
+    """(outer, inner) diameters [m]: outer a size, 0 <= inner, wall (outer - inner)/2 >= 1 um."""
+    do = tbl.number("outer_diameter_mm", check=_SIZE)
     di = tbl.number("inner_diameter_mm", default=0.0, check=_ge(0))
     if do is not None and di is not None and di >= do:
         tbl.problems.add(tbl.at("inner_diameter_mm"),
                          "must be smaller than outer_diameter_mm (got "
                          f"{format_value(tbl.data.get('inner_diameter_mm', 0.0))} >= "
-                         f"{format_value(tbl.raw('outer_diameter_mm'))})")
+                         f"{format_value(tbl.raw('outer_diameter_mm'))})",
+                         "must be smaller than outer_diameter_mm",
+                         tbl.data.get("inner_diameter_mm", 0.0))
+        return None, None
+    if do is not None and di is not None and di > 0 and (do - di) / 2 < MIN_SIZE_MM:
+        tbl.problems.rule(tbl.at("inner_diameter_mm"),
+                          f"must leave a wall (outer_diameter_mm - inner_diameter_mm) / 2 of at "
+                          f"least {format_value(MIN_SIZE_MM)} mm (1 um)",
+                          tbl.raw("inner_diameter_mm"),
+                          f"wall {(do - di) / 2:.6g} mm")
         return None, None
     return (None if do is None else _MM(do)), (None if di is None else _MM(di))
 
@@ -450,8 +458,8 @@ def _material_ref(tbl: _Table, key: str,
 
 # ---- the tables ------------------------------------------------------------------------------
 def _material(tbl: _Table, name: str) -> Material | None:
-    rho = tbl.number("density_kg_m3", check=_gt(0))
-    e_gpa = tbl.number("youngs_modulus_gpa", check=_gt(0))
+    rho = tbl.number("density_kg_m3", check=_positive_at_most(MAX_DENSITY_KG_M3, "kg/m^3"))
+    e_gpa = tbl.number("youngs_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
     has_g, has_nu = tbl.has("shear_modulus_gpa"), tbl.has("poisson_ratio")
     g = None
     if has_g == has_nu:
@@ -462,7 +470,7 @@ def _material(tbl: _Table, name: str) -> Material | None:
         if nu is not None and e_gpa is not None:
             g = _GPA(e_gpa) / (2.0 * (1.0 + nu))
     else:
-        g_gpa = tbl.number("shear_modulus_gpa", check=_gt(0))
+        g_gpa = tbl.number("shear_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
         if g_gpa is not None and e_gpa is not None:
             g = _GPA(g_gpa)
             nu = _GPA(e_gpa) / (2.0 * g) - 1.0
@@ -478,11 +486,27 @@ def _material(tbl: _Table, name: str) -> Material | None:
     return Material(name, rho, _GPA(e_gpa), g)
 
 
+def _elements_rule(k: int) -> str | None:
+    if k < 1:
+        return "must be >= 1"
+    if k > MAX_ELEMENTS:
+        return (f"must be <= {MAX_ELEMENTS} (the mesh limit: every analysis uses dense matrices "
+                f"of 4 DOFs per node)")
+    return None
+
+
 def _section(tbl: _Table, materials: Mapping[str, Material | None]) -> ShaftSection | None:
-    length = tbl.number("length_mm", check=_gt(0))
+    length = tbl.number("length_mm", check=_SIZE)
     do, di = _diameters(tbl)
     mat = _material_ref(tbl, "material", materials)
-    n = tbl.integer("elements", default=1, check=lambda k: None if k >= 1 else "must be >= 1")
+    n = tbl.integer("elements", default=1, check=_elements_rule)
+    if n is not None and length is not None and length / n < MIN_SIZE_MM:
+        tbl.problems.rule(tbl.at("elements"),
+                          f"must give elements of at least {format_value(MIN_SIZE_MM)} mm (1 um): "
+                          f"at most {max(int(length / MIN_SIZE_MM), 1)} for length_mm = "
+                          f"{format_value(tbl.raw('length_mm'))}", n,
+                          f"elements of {length / n:.6g} mm")
+        n = None
     if None in (length, do, di, mat, n):
         return None
     return ShaftSection(_MM(length), do, di, mat, n)
@@ -504,13 +528,13 @@ def _disk(tbl: _Table, name: str, mesh: tuple, materials: Mapping[str, Material 
                                    "material (got neither)")
         return None
     if by_mass:
-        m = tbl.number("mass_kg", check=_ge(0))
-        ip = tbl.number("polar_inertia_kg_m2", check=_ge(0))
-        it = tbl.number("transverse_inertia_kg_m2", check=_ge(0))
+        m = tbl.number("mass_kg", check=_MASS)
+        ip = tbl.number("polar_inertia_kg_m2", check=_INERTIA)
+        it = tbl.number("transverse_inertia_kg_m2", check=_INERTIA)
         if None in (node, m, ip, it):
             return None
         return Disk(name, node, m, ip, it)
-    w = tbl.number("width_mm", check=_gt(0))
+    w = tbl.number("width_mm", check=_SIZE)
     do, di = _diameters(tbl)
     mat = _material_ref(tbl, "material", materials)
     if None in (node, w, do, di, mat):
@@ -520,7 +544,7 @@ def _disk(tbl: _Table, name: str, mesh: tuple, materials: Mapping[str, Material 
 
 def _point_mass(tbl: _Table, name: str, mesh: tuple) -> PointMass | None:
     node = _node_of(tbl, *mesh, allow_position=True)
-    m = tbl.number("mass_kg", check=_ge(0))
+    m = tbl.number("mass_kg", check=_MASS)
     return None if node is None or m is None else PointMass(name, node, m)
 
 
@@ -528,10 +552,10 @@ def _film(parent: _Table, key: str, oil_viscosity: float | None) -> Film | None:
     tbl = parent.table(key, FILM_KEYS)
     if tbl is None:
         return None
-    c = tbl.number("clearance_um", check=_gt(0))
-    length = tbl.number("length_mm", check=_gt(0))
+    c = tbl.number("clearance_um", check=_CLEARANCE)
+    length = tbl.number("length_mm", check=_SIZE)
     # default: the oil's viscosity (None if that is invalid: the oil's problem is reported)
-    mu = (tbl.number("viscosity_pa_s", check=_gt(0)) if tbl.has("viscosity_pa_s")
+    mu = (tbl.number("viscosity_pa_s", check=_VISCOSITY) if tbl.has("viscosity_pa_s")
           else oil_viscosity)
     if None in (c, length, mu):
         return None
@@ -574,7 +598,7 @@ def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None
                                               f"(got {format_value(v)})")
                 ok = False
                 continue
-            arr = _number_list(tbl.problems, tbl.at(key), v)
+            arr = _number_list(tbl.problems, tbl.at(key), v, _coefficient_rule)
             if arr is not None and speeds is not None and len(arr) != len(speeds):
                 tbl.problems.add(tbl.at(key), f"must have the same length as speeds_rpm "
                                               f"({len(speeds)} values) (got {len(arr)} values)")
@@ -582,7 +606,7 @@ def _linear_bearing(tbl: _Table, name: str, mesh: tuple) -> LinearBearing | None
             ok = ok and arr is not None
             values[key] = arr
         else:
-            x = _check_number(tbl.problems, tbl.at(key), v, None)
+            x = _check_number(tbl.problems, tbl.at(key), v, _coefficient_rule)
             ok = ok and x is not None
             values[key] = x
     if not ok:
@@ -603,10 +627,10 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
                            ) -> FloatingRingBearing | None:
     kind = tbl.string("kind", choices=RING_KINDS)
     node = _node_of(tbl, *mesh, allow_position=False)
-    rj = tbl.number("journal_radius_mm", check=_gt(0))
-    ro = tbl.number("ring_outer_radius_mm", check=_gt(0))
-    m = tbl.number("ring_mass_kg", check=_gt(0))
-    j = (tbl.number("ring_polar_inertia_kg_m2", check=_gt(0))
+    rj = tbl.number("journal_radius_mm", check=_SIZE)
+    ro = tbl.number("ring_outer_radius_mm", check=_SIZE)
+    m = tbl.number("ring_mass_kg", check=_positive_at_most(MAX_MASS_KG, "kg"))
+    j = (tbl.number("ring_polar_inertia_kg_m2", check=_positive_at_most(MAX_MASS_KG, "kg m^2"))
          if tbl.has("ring_polar_inertia_kg_m2") else None)
     bad_j = tbl.has("ring_polar_inertia_kg_m2") and j is None
     ecc = tbl.number("outer_static_eccentricity_ratio", default=0.0, check=_half_open(0, 1))
@@ -622,12 +646,25 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
     outer = _film(tbl, "outer", oil_viscosity)
     if rj is not None and ro is not None and inner is not None:
         ri_m = _MM(rj) + inner.clearance_m
+        rule = ("must be larger than the ring inner radius journal_radius_mm + "
+                "inner.clearance_um/1000")
         if not _MM(ro) > ri_m:
             tbl.problems.add(tbl.at("ring_outer_radius_mm"),
-                             "must be larger than the ring inner radius journal_radius_mm + "
-                             "inner.clearance_um/1000 (got "
-                             f"{format_value(tbl.raw('ring_outer_radius_mm'))} <= "
-                             f"{_num(_m_to_mm(ri_m))})")
+                             f"{rule} (got {format_value(tbl.raw('ring_outer_radius_mm'))} <= "
+                             f"{_num(_m_to_mm(ri_m))})", rule, tbl.raw("ring_outer_radius_mm"))
+            ro = None
+        elif _m_to_mm(_MM(ro) - ri_m) < MIN_SIZE_MM:
+            tbl.problems.rule(tbl.at("ring_outer_radius_mm"),
+                              f"{rule} by at least {format_value(MIN_SIZE_MM)} mm (the ring wall)",
+                              tbl.raw("ring_outer_radius_mm"),
+                              f"ring wall {_m_to_mm(_MM(ro) - ri_m):.6g} mm")
+            ro = None
+    for key, film, radius in (("inner", inner, rj), ("outer", outer, ro)):
+        if film is not None and radius is not None and film.clearance_m >= _MM(radius):
+            name = "journal_radius_mm" if key == "inner" else "ring_outer_radius_mm"
+            tbl.problems.rule(join_path(tbl.at(key), "clearance_um"),
+                              f"must be smaller than the film radius {name} = "
+                              f"{format_value(tbl.raw(name))} mm", tbl.data[key]["clearance_um"])
             ro = None
     if None in (kind, node, rj, ro, m, inner, outer) or bad_j or bad_static:
         return None
@@ -641,8 +678,14 @@ def _floating_ring_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: f
 def _plain_bearing(tbl: _Table, name: str, mesh: tuple, oil_viscosity: float | None
                    ) -> PlainJournalBearing | None:
     node = _node_of(tbl, *mesh, allow_position=False)
-    rj = tbl.number("journal_radius_mm", check=_gt(0))
+    rj = tbl.number("journal_radius_mm", check=_SIZE)
     film = _film(tbl, "film", oil_viscosity)
+    if film is not None and rj is not None and film.clearance_m >= _MM(rj):
+        tbl.problems.rule(tbl.at("film") + ".clearance_um",
+                          f"must be smaller than the film radius journal_radius_mm = "
+                          f"{format_value(tbl.raw('journal_radius_mm'))} mm",
+                          tbl.data["film"]["clearance_um"])
+        film = None
     if None in (node, rj, film):
         return None
     return PlainJournalBearing(name, node, _MM(rj), film)
@@ -685,10 +728,11 @@ def _unbalance(tbl: _Table, name: str, disk_names: Sequence[str],
         tbl.problems.add(tbl.path, "must give exactly one of offset_um or magnitude_g_mm "
                                    f"(got {'both' if has_e else 'neither'})")
     elif has_u:
-        u = tbl.number("magnitude_g_mm", check=_ge(0))
+        u = tbl.number("magnitude_g_mm", check=_between(0, MAX_UNBALANCE_G_MM, "g mm",
+                                                              "| (1 kg m)"))
         magnitude = None if u is None else _G_MM(u)
     else:
-        e = tbl.number("offset_um", check=_ge(0))
+        e = tbl.number("offset_um", check=_between(0, MAX_OFFSET_UM, "um", "| (1 m)"))
         if e is not None and disk in disks:
             magnitude = disks[disk].mass_kg * _UM(e)
     phase = tbl.number("phase_deg", default=0.0)
@@ -705,7 +749,8 @@ def _gravity(tbl: _Table) -> Gravity | None:
     if tbl.has("direction"):
         v = tbl.raw("direction")
         if (isinstance(v, list) and len(v) == 2 and all(_is_number(x) and math.isfinite(x)
-                                                       for x in v) and any(x != 0 for x in v)):
+                                                       for x in v)
+                and math.isfinite(math.hypot(*v)) and math.hypot(*v) > 0):
             direction = (float(v[0]), float(v[1]))
         else:
             tbl.problems.add(tbl.at("direction"),
@@ -719,8 +764,9 @@ def _gravity(tbl: _Table) -> Gravity | None:
 def _oil(tbl: _Table) -> tuple[Oil | None, float | None]:
     d = Oil()
     name = tbl.string("name", default=d.name)
-    mu = tbl.number("viscosity_pa_s", default=d.viscosity_pa_s, check=_gt(0))
-    rho = tbl.number("density_kg_m3", default=d.density_kg_m3, check=_gt(0))
+    mu = tbl.number("viscosity_pa_s", default=d.viscosity_pa_s, check=_VISCOSITY)
+    rho = tbl.number("density_kg_m3", default=d.density_kg_m3,
+                     check=_positive_at_most(MAX_DENSITY_KG_M3, "kg/m^3"))
     if None in (name, mu, rho):
         return None, mu
     return Oil(name, mu, rho), mu
@@ -730,11 +776,18 @@ def _shear_coefficient(tbl: _Table) -> str | float | None:
     v = tbl.data.get("shear_coefficient", "cowper")
     if v == "cowper":
         return "cowper"
-    if _is_number(v) and math.isfinite(v) and v > 0:
+    if _is_number(v) and math.isfinite(v) and 0 < v <= 1:
         return float(v)
-    tbl.problems.add(tbl.at("shear_coefficient"),
-                     f'must be "cowper" or a number > 0 (got {format_value(v)})')
+    tbl.problems.rule(tbl.at("shear_coefficient"),
+                      'must be "cowper" or a number > 0 and <= 1 (a shear coefficient kappa, not '
+                      'the form factor 1/kappa)', v)
     return None
+
+
+def _tables_of(data: Mapping[str, Any], key: str) -> dict[str, Mapping]:
+    """The named tables under `key` (``[bearings.NAME]``) without reporting anything again."""
+    v = data.get(key)
+    return {n: d for n, d in v.items() if isinstance(d, dict)} if isinstance(v, dict) else {}
 
 
 def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Model:
@@ -790,10 +843,21 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
                                                f"(got {format_value(bad)})")
         elif not raw:
             problems.add(shaft.at("sections"), "must have at least one section (got [])")
+        elif len(raw) > MAX_ELEMENTS:  # checked before reading them: each is >= 1 element
+            problems.add(shaft.at("sections"),
+                         f"must have at most {MAX_ELEMENTS} sections (the mesh limit of "
+                         f"{MAX_ELEMENTS} elements) (got {len(raw)} sections)",
+                         f"must have at most {MAX_ELEMENTS} sections", len(raw))
         else:
             for i, sdata in enumerate(raw):
                 sections.append(_section(_Table(problems, shaft.at("sections") + f"[{i}]", sdata,
                                                 SECTION_KEYS), materials))
+    total = sum(s.elements for s in sections if s is not None)
+    if total > MAX_ELEMENTS:
+        rule = (f"must have at most {MAX_ELEMENTS} elements in all (the mesh limit: every "
+                f"analysis uses dense matrices of 4 DOFs per node)")
+        problems.add(shaft.at("sections"), f"{rule} (got {total} elements)", rule, total)
+        sections.append(None)  # no mesh: node checks below are skipped
     mesh: tuple = (None, None)  # (number of nodes, node positions [m]) once the shaft is valid
     if sections and all(s is not None for s in sections):
         probe = Model("probe", tuple(sections))
@@ -815,10 +879,14 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
     grav_tbl = root.table("gravity", GRAVITY_KEYS, required=False)
     gravity = _gravity(grav_tbl) if grav_tbl is not None else None
 
+    warnings = _Problems()
+    if mesh[0] is not None:
+        raw_bearings, raw_materials = _tables_of(data, "bearings"), _tables_of(data, "materials")
+        check_layout(problems, sections, mesh[1], bearings, raw_bearings)
+        plausibility(warnings, data, sections, bearings, raw_bearings, raw_materials)
     if problems:
         raise ModelError(list(problems), source)
     return Model(name=name, sections=tuple(sections), disks=tuple(disks),
                  point_masses=tuple(point_masses), bearings=tuple(bearings),
                  unbalances=tuple(unbalances), gravity=gravity, oil=oil, shear_coefficient=shear,
-                 description=description)
-
+                 description=description, warnings=tuple(warnings))
