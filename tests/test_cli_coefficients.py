@@ -128,3 +128,10 @@ def test_one_of_the_speed_options_is_required(capsys):
         main(["coefficients", "seed"])
     assert exc.value.code == 2
     assert "--speed-rpm" in capsys.readouterr().err
+
+
+def test_out_naming_a_file_exits_2_naming_the_path(tmp_path, capsys):
+    target = tmp_path / "taken"
+    target.write_text("x")
+    code, _, err = _run(capsys, "coefficients", "seed", "--speed-rpm", "1e5", "--out", str(target))
+    assert code == 2 and str(target) in err and "Traceback" not in err
