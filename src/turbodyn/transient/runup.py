@@ -5,6 +5,7 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import logging
+import contextlib
 import math
 import time
 from dataclasses import dataclass, field
@@ -19,6 +20,7 @@ from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE
 from ..model.components import Model
 from . import rosenbrock as rb
+from .interrupts import DeferredInterrupts
 from .profile import ConstantSpeed, SpeedProfile, TableProfile
 from .stream import NetCDFStream, SampleSink
 from .system import (BT_FRB_FULL, BT_FRB_SEMI, BT_LINEAR, BT_PLAIN, HousingExcitation,
@@ -45,6 +47,7 @@ class RunUpResult:
     final_state: np.ndarray = field(repr=False)
     final_time_s: float = 0.0
     path: Path | None = None
+    interrupt_signal: int | None = None  # the signal that stopped the run (SIGINT for Ctrl-C)
 
 
 # --------------------------------------------------------------------------------------------
@@ -229,7 +232,8 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
            store_state: bool = False, h_max_s: float | None = None,
            spool_dir=None, chunk_wall_s: float | None = 0.2,
            keep_in_memory: bool = True, method: str = "rodas4p",
-           jac_reuse=(1, 2.0, 1.0)) -> RunUpResult:
+           jac_reuse=(1, 2.0, 1.0),
+           interrupts: DeferredInterrupts | None = None) -> RunUpResult:
     """Integrate the nonlinear rotor-bearing equations along a speed profile.
 
     Parameters
@@ -277,6 +281,13 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         ROS34PW2 only: keep the Jacobian up to max_age steps and freeze the step (keeping the
         LU) while the proposed step factor lies in [keep_lo, keep_hi]. Default (1, 2, 1): none
         (with film bearings reuse costs more steps than it saves).
+    interrupts : DeferredInterrupts, optional
+        Signals that stop the run at the next safe point (between chunks, with the samples so
+        far in memory and in the file): status 'interrupted', `.interrupt_signal` set. Default:
+        SIGINT only (Ctrl-C), installed for the duration of the call in the main thread; a
+        SIGINT that arrives after the last chunk is re-delivered on return. The `turbodyn
+        runup` command passes its own, entered before the model is loaded, for SIGINT, SIGTERM
+        and SIGHUP. A KeyboardInterrupt raised by `progress` also stops the run (SIGINT).
 
     Returns
     -------
@@ -329,6 +340,34 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
                         jac_reuse=jac_reuse)
     base_attrs = _base_attrs(model, system, prof, sample_rate_hz, rtol, atol, modal_reduction,
                              duration_s, eccentricity_limit, housing_excitation, method)
+    if out_path is None and not keep_in_memory:
+        raise AnalysisInputError("keep_in_memory=False needs out_path (the samples go there)")
+    own_guard = interrupts is None
+    guard = DeferredInterrupts() if own_guard else interrupts
+    # within `guard`, SIGINT (and the caller's signals) only set guard.received: the loop
+    # looks at it between chunks, where the buffer and the file hold whole blocks
+    with guard if own_guard else contextlib.nullcontext():
+        out = _integrate(it, system, model, prof, duration_s, base_attrs, out_path, spool_dir,
+                         keep_in_memory, store_state, housing_excitation, eccentricity_limit,
+                         progress, guard)
+    if own_guard and guard.received is not None and out[-1] is None:
+        # the signal came after the last chunk: the run is complete; deliver it as usual
+        import signal as _signal
+        log.info("%s after the last chunk: delivered on return", guard.name)
+        _signal.raise_signal(guard.received)
+    ds, status, message, stats, wall, path, sig = out
+    res = RunUpResult(ds, status, message, stats, wall, system, it.y.copy(), float(it.t))
+    res.path = path
+    res.interrupt_signal = sig
+    return res
+
+
+def _integrate(it, system, model, prof, duration_s, base_attrs, out_path, spool_dir,
+               keep_in_memory, store_state, housing_excitation, eccentricity_limit, progress,
+               guard):
+    """The chunk loop of `run_up`: samples to the sink (memory, file), progress, safe-point
+    checks of `guard`; then the final attributes and the dataset. Returns (dataset, status,
+    message, stats, wall, path, signal that stopped the run or None)."""
     writer = None
     if out_path is not None:
         template = _dataset(system, _empty_block(system, system.n_state, store_state),
@@ -337,8 +376,6 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
                                           "wall_time_s": 0.0}
                             | {f"stats_{k}": 0 for k in rb.STAT_NAMES})
         writer = NetCDFStream(out_path, netcdf_ready(template, model, _settings(base_attrs)))
-    elif not keep_in_memory:
-        raise AnalysisInputError("keep_in_memory=False needs out_path (the samples go there)")
     sink = SampleSink(spool_dir, keep=keep_in_memory, writer=writer)
 
     def emit(tb, yb):
@@ -354,21 +391,30 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
     status, message = "failed", ""
     t_wall0 = time.perf_counter()
     t_last = -np.inf
+    stop_signal = None
     try:
-        for tb, yb in it.blocks():
-            emit(tb, yb)
-            t_last = tb[-1]
-            if progress is not None:
-                wall = time.perf_counter() - t_wall0
-                frac = it.t / duration_s
-                progress({"t_s": it.t, "duration_s": duration_s,
-                          "speed_hz": float(prof.speed_rad_s(it.t, duration_s)) / TWO_PI,
-                          "fraction": frac, "wall_s": wall,
-                          "eta_s": wall * (1 - frac) / frac if frac > 0 else float("nan")})
-        status, message = it.status, it.message
-    except KeyboardInterrupt:
-        status = "interrupted"
-        message = f"interrupted by the user at t = {it.t:.6g} s"
+        if guard.received is None:  # (a signal before the start: integrate nothing)
+            for tb, yb in it.blocks():
+                emit(tb, yb)
+                t_last = tb[-1]
+                if progress is not None:
+                    wall = time.perf_counter() - t_wall0
+                    frac = it.t / duration_s
+                    progress({"t_s": it.t, "duration_s": duration_s,
+                              "speed_hz": float(prof.speed_rad_s(it.t, duration_s)) / TWO_PI,
+                              "fraction": frac, "wall_s": wall,
+                              "eta_s": wall * (1 - frac) / frac if frac > 0 else float("nan")})
+                if guard.received is not None and it.code == rb.CONTINUE:
+                    break  # safe point: every sample of the chunk is stored
+        if guard.received is not None and it.code == rb.CONTINUE:
+            stop_signal = guard.received
+            status, message = "interrupted", _interrupt_message(guard.name, t_last)
+        else:
+            status, message = it.status, it.message
+    except KeyboardInterrupt:  # raised by `progress` (after the chunk's samples are stored)
+        import signal as _signal
+        stop_signal = int(_signal.SIGINT)
+        status, message = "interrupted", _interrupt_message("KeyboardInterrupt", t_last)
     except Exception as exc:  # keep what was computed; report the failure as data
         status = "failed"
         message = f"{type(exc).__name__}: {exc}"
@@ -414,9 +460,15 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         ds = _dataset(system, arrays, t, omega, phi, attrs)
     else:  # samples stay on disk; the dataset reads them lazily
         ds = xr.open_dataset(path, engine="scipy")
-    res = RunUpResult(ds, status, message, stats, wall, system, it.y.copy(), float(it.t))
-    res.path = path
-    return res
+    return ds, status, message, stats, wall, path, stop_signal
+
+
+def _interrupt_message(cause: str | None, t_last: float) -> str:
+    """'interrupted by SIGTERM at t = 0.006 s (the last sample)': the stop time is the last
+    stored sample's (repr: exact, never rounded past it)."""
+    if not np.isfinite(t_last):
+        return f"interrupted by {cause} before the first sample"
+    return f"interrupted by {cause} at t = {float(t_last)!r} s (the last sample)"
 
 
 def _base_attrs(model, system, prof, sample_rate_hz, rtol, atol, modal_reduction, duration_s,

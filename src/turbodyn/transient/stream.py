@@ -197,8 +197,15 @@ class NetCDFStream:
 
 
 class SampleSink:
+    """Receives the derived output blocks of a run-up (see the module docstring).
+
+    `append` builds everything it needs before it changes anything, and commits a block with
+    single operations (one list append, one file write then one record-count write), so an
+    exception between any two statements never leaves variables of different lengths.
+    """
+
     def __init__(self, spool_dir: str | Path | None = None, *, keep: bool = True, writer=None):
-        self.blocks: dict[str, list[np.ndarray]] = {}
+        self._blocks: list[dict[str, np.ndarray]] = []
         self.keep = keep
         self.writer = writer
         self.n = 0
@@ -209,30 +216,108 @@ class SampleSink:
             self.spool.mkdir(parents=True, exist_ok=True)
 
     def append(self, block: dict[str, np.ndarray]) -> None:
-        m = None
-        for name, arr in block.items():
-            arr = np.ascontiguousarray(arr, dtype=np.float64)
-            m = arr.shape[0] if m is None else m
-            if self.keep:
-                self.blocks.setdefault(name, []).append(arr)
-            if self.spool is not None:
+        block = {k: np.ascontiguousarray(v, dtype=np.float64) for k, v in block.items()}
+        sizes = {v.shape[0] for v in block.values()}
+        if len(sizes) != 1:
+            raise ValueError(f"block variables of different lengths: {sorted(sizes)}")
+        m = sizes.pop()
+        if not m:
+            return
+        if self.spool is not None:
+            for name, arr in block.items():
                 if name not in self._files:
                     self._files[name] = open(self.spool / f"{name}.f64", "ab")
                     self._layout[name] = list(arr.shape[1:])
                     (self.spool / "layout.json").write_text(json.dumps(self._layout))
                 arr.tofile(self._files[name])
                 self._files[name].flush()
-        if self.writer is not None and m:
+        if self.writer is not None:
             self.writer.append(block)
-        self.n += m or 0
+        if self.keep:
+            self._blocks.append(block)  # one operation: all variables or none
+        self.n += m
 
     def arrays(self) -> dict[str, np.ndarray]:
-        return {k: np.concatenate(v, axis=0) for k, v in self.blocks.items()}
+        if not self._blocks:
+            return {}
+        return {k: np.concatenate([b[k] for b in self._blocks], axis=0)
+                for k in self._blocks[0]}
 
     def close(self) -> None:
         for f in self._files.values():
             f.close()
         self._files = {}
+
+
+class RecordReader:
+    """Slices of the record (time) variables of a netCDF-3 64-bit-offset file, such as the
+    files `NetCDFStream` writes, read with positioned reads.
+
+    xarray's 'scipy' engine memory-maps the file, and the records interleave every variable,
+    so reading one variable over the whole run maps in every page of the file: the process's
+    resident memory grows by the file size. Here only the requested records pass through
+    memory, one slice at a time (`read(names, start, stop)`), and nothing is kept.
+    """
+
+    def __init__(self, path):
+        self.path = Path(path)
+        size = 1 << 16
+        with open(self.path, "rb") as fh:
+            while True:
+                buf = fh.read(size)
+                try:
+                    dims, variables, _ = _parse_header(buf)
+                    break
+                except (struct.error, IndexError, UnicodeDecodeError):
+                    if len(buf) < size:
+                        raise ValueError(f"{self.path}: truncated netCDF header") from None
+                    fh.seek(0)
+                    size *= 4
+        self.n = struct.unpack(">i", buf[4:8])[0]
+        rec = [v for v in variables if v["record"]]
+        if not rec:
+            raise ValueError(f"{self.path}: no record variables")
+        self._begin = min(v["begin"] for v in rec)
+        fields = [(v["name"], np.dtype(_NC_DTYPE[v["nctype"]]),
+                   tuple(dims[d][1] for d in v["dimids"][1:])) for v in rec]
+        self.dtype = np.dtype(fields)
+        if len(rec) == 1:  # a lone record variable is not padded: its slab size is the record
+            self.recsize = self.dtype.itemsize
+        else:
+            self.recsize = sum(v["vsize"] for v in rec)
+            if self.recsize != self.dtype.itemsize:
+                self.dtype = np.dtype({"names": [f[0] for f in fields],
+                                       "formats": [(f[1], f[2]) for f in fields],
+                                       "offsets": [v["begin"] - self._begin for v in rec],
+                                       "itemsize": self.recsize})
+        self.names = [v["name"] for v in rec]
+
+    def read(self, names, start: int = 0, stop: int | None = None, columns=None
+             ) -> dict[str, np.ndarray]:
+        """Records [start, stop) of the variables `names` as native float64 arrays (rows
+        first). `columns` maps a name to an index (or index array) of its second dimension to
+        keep (e.g. one node)."""
+        stop = self.n if stop is None else min(int(stop), self.n)
+        start = max(int(start), 0)
+        m = max(stop - start, 0)
+        with open(self.path, "rb") as fh:
+            fh.seek(self._begin + start * self.recsize)
+            raw = np.fromfile(fh, dtype=self.dtype, count=m)
+        if raw.size != m:
+            raise ValueError(f"{self.path}: {raw.size} of {m} records readable")
+        out = {}
+        for k in names:
+            a = raw[k]
+            if columns is not None and k in columns:
+                a = a[:, columns[k]]
+            out[k] = np.array(a, dtype=np.float64)
+        return out
+
+    def slices(self, names, step: int, start: int = 0, stop: int | None = None, columns=None):
+        """Iterate (start, arrays) over consecutive slices of `step` records."""
+        stop = self.n if stop is None else min(int(stop), self.n)
+        for a in range(int(start), stop, int(step)):
+            yield a, self.read(names, a, min(a + step, stop), columns)
 
 
 def read_spool(spool_dir: str | Path) -> dict[str, np.ndarray]:
