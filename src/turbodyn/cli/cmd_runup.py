@@ -213,8 +213,87 @@ def _figures(ds, out_dir: Path, model=None) -> list[str]:
     return written
 
 
+def _figures_from_file(path: Path, out_dir: Path, model=None, guard=None) -> list[str]:
+    """The figures of `_figures`, from the streamed file in slices (runup_streamed: what is
+    read). Stops early (keeping what is written) when `guard` has received a signal."""
+    written: list[str] = []
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        from ..plot import save_figure
+        from ..plot.runup import plot_journal_orbits, plot_runup
+        from ..plot.waterfall import plot_spectrum_map, plot_waterfall
+        from ..post import subsynchronous_components
+        from . import runup_streamed as rs
+        run = rs.StreamedRun(path)
+    except Exception as exc:  # pragma: no cover - plotting stack missing
+        log.warning("run-up figures not written: %s", exc)
+        return written
+
+    def stop() -> bool:
+        if guard is not None and guard.received is not None:
+            log.warning("%s: remaining figures skipped", guard.name)
+            return True
+        return False
+
+    def _save(fig, name):
+        import matplotlib.pyplot as plt
+        for p in save_figure(fig, out_dir / name):
+            written.append(p.name)
+        plt.close(fig)
+
+    try:
+        _save(plot_runup(rs.runup_figure_data(run)), "runup")
+    except Exception as exc:
+        log.warning("run-up figure not written: %s", exc)
+    if stop():
+        return written
+    try:
+        t = run.t
+        span = float(t[-1] - t[0]) if t.size else 0.0
+        wf = rs.batched_waterfall(run, node=int(run.fixed["bearing_node"][0]), direction="r",
+                                  window_s=min(0.05, max(span / 8,
+                                                         10.0 / run.attrs["sample_rate_hz"])))
+        fmax = 1.25 * float(np.nanmax(run.speed_hz))
+        try:
+            tracks = subsynchronous_components(wf)
+        except Exception:  # too few slices for tracking: draw the map without tracks
+            tracks = None
+        _save(plot_spectrum_map(wf, tracks=tracks, max_frequency_hz=fmax), "spectrum_map")
+        if stop():
+            return written
+        _save(plot_waterfall(wf, max_frequency_hz=fmax), "waterfall")
+    except Exception as exc:
+        log.warning("waterfall figures not written: %s", exc)
+    if stop():
+        return written
+    try:
+        sub, wins = rs.orbit_figure_data(run)
+        _save(plot_journal_orbits(sub, model=model, windows=wins), "orbits")
+    except Exception as exc:
+        log.warning("orbit figure not written: %s", exc)
+    return written
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    """Write via a temporary file and a rename: a reader (or a kill) never sees half a file."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
 def run(args) -> int:
+    from ..transient.interrupts import TERMINATING, DeferredInterrupts
+    # SIGINT, SIGTERM, SIGHUP: an orderly stop (status 'interrupted', summary written, exit
+    # status 128 + signal) at the next safe point, from here to the end of the command
+    with DeferredInterrupts(TERMINATING) as guard:
+        return _run(args, guard)
+
+
+def _run(args, guard) -> int:
     from ..transient import LinearProfile, run_up
+    from ..transient.interrupts import signal_name
+    from .runup_streamed import summarize_file
     model = load_model_from_args(args)
     if not args.duration_s > 0:
         raise AnalysisInputError(f"--duration-s: must be > 0 (got {args.duration_s})")
@@ -223,19 +302,27 @@ def run(args) -> int:
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     e = None if args.unbalance_offset_um is None else args.unbalance_offset_um * 1e-6
+    # streamed, nothing kept in memory: the summary and the figures read the file in slices
     res = run_up(model, LinearProfile(args.from_hz, args.to_hz, args.duration_s),
                  duration_s=args.duration_s, sample_rate_hz=args.sample_rate_hz,
                  rtol=args.rtol, atol=args.atol, unbalance_offset_m=e,
                  modal_reduction=args.modal_reduction_hz,
                  eccentricity_limit=args.eccentricity_limit, progress=ProgressBar(),
-                 out_path=out_dir / "runup.nc")
+                 out_path=out_dir / "runup.nc", keep_in_memory=False, interrupts=guard)
     sys.stderr.write("\n")
-    ds = res.dataset
-    summary = summarize(ds, args.final_window_ms * 1e-3)
-    summary["figures"] = [] if args.no_figures else _figures(ds, out_dir, model)
-    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    res.dataset.close()
+    summary = summarize_file(res.path, args.final_window_ms * 1e-3)
+    summary["figures"] = ([] if args.no_figures or guard.received is not None
+                          else _figures_from_file(res.path, out_dir, model, guard))
+    _write_atomic(out_dir / "summary.json", json.dumps(summary, indent=2, default=str) + "\n")
     if args.json:
         emit_json(summary)
     if res.status != "completed":
         print(f"{res.status}: {res.message}", file=sys.stderr)
-    return {"completed": 0, "event": 0, "interrupted": 130}.get(res.status, 3)
+    sig = guard.received if guard.received is not None else res.interrupt_signal
+    if sig is not None:
+        if res.status != "interrupted":
+            print(f"{signal_name(sig)} after the run ended: summary written, figures may be "
+                  "missing", file=sys.stderr)
+        return 128 + int(sig)
+    return {"completed": 0, "event": 0}.get(res.status, 3)

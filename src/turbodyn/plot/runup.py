@@ -182,7 +182,7 @@ def _clearances(model, name: str) -> dict[str, float]:
     return {}
 
 
-def _windows(ds, speeds_rpm, revolutions: float) -> list[tuple[int, int, float]]:
+def orbit_windows(ds, speeds_rpm, revolutions: float) -> list[tuple[int, int, float]]:
     """(start, stop, speed_rpm) sample windows of `revolutions` rotor turns at each speed."""
     t = _time(ds)
     sp = _speed_hz(ds)
@@ -211,15 +211,18 @@ def _windows(ds, speeds_rpm, revolutions: float) -> list[tuple[int, int, float]]
 def plot_journal_orbits(ds, speeds_rpm: Sequence[float] | None = None, *, bearings=None,
                         revolutions: float = 20.0, model=None,
                         films: Sequence[str] = ("inner", "outer"),
-                        unit: str = "um", title: str | None = None) -> Figure:
+                        unit: str = "um", title: str | None = None,
+                        windows: Sequence[tuple[int, int, float]] | None = None) -> Figure:
     """Film orbits of each bearing (rows) in windows of `revolutions` rotor turns around the
     rotor speeds `speeds_rpm` (columns; default four speeds over the run).
 
     'inner': the journal centre relative to the ring (relative to the housing for a plain
     bearing); 'outer': the ring centre relative to the housing. With `model` the film
-    clearance circles are drawn. Equal aspect; one scale per row.
+    clearance circles are drawn. Equal aspect; one scale per row. `windows`: the sample
+    windows (start, stop, speed_rpm) into `ds` to draw instead of those `orbit_windows` picks
+    (a caller that reads only the windows from a file passes `ds` holding just them).
     """
-    wins = _windows(ds, speeds_rpm, revolutions)
+    wins = orbit_windows(ds, speeds_rpm, revolutions) if windows is None else list(windows)
     bsel = _bearings(ds, bearings)
     names = [str(b) for b in ds["bearing"].values]
     ldiv, lunit = length_scale(unit)

@@ -108,7 +108,8 @@ def detect_total_instability(ds: xr.Dataset, wf: xr.Dataset | None = None, *,
                              eccentricity_quantile: float = 0.5, bearing=None,
                              window_s: float | None = None, overlap: float | None = None,
                              zero_pad: int | None = None, min_fraction: float = 0.05,
-                             max_fraction: float = 0.95, prominence: float = 0.05) -> dict:
+                             max_fraction: float = 0.95, prominence: float = 0.05,
+                             film_source=None) -> dict:
     """Onset of Total Instability: locked inner/outer whirl with both films near the wall.
 
     Parameters
@@ -136,6 +137,13 @@ def detect_total_instability(ds: xr.Dataset, wf: xr.Dataset | None = None, *,
         Slicing of the film waterfalls when `wf` is not given (default 0.05 s, 0.5, 4).
     min_fraction, max_fraction, prominence
         Sub-synchronous band and peak significance, as in `subsynchronous_components`.
+    film_source : optional
+        Where the per-slice film data come from, for runs too long to hold in memory: an
+        object with ``bearings_with_ring()`` (labels of the bearings with finite ring data)
+        and ``film_slices(bearing, waterfall_kwargs, quantile)`` -> (inner-film waterfall,
+        outer-film waterfall, per-slice inner and outer eccentricity quantiles), equal to what
+        `ds` gives (`turbodyn.cli.runup_streamed` reads them from the file in batches). `ds`
+        then only supplies the bearing labels and the variable names. Default: `ds` itself.
 
     Returns
     -------
@@ -168,37 +176,30 @@ def detect_total_instability(ds: xr.Dataset, wf: xr.Dataset | None = None, *,
     overlap = 0.5 if overlap is None else overlap
     zero_pad = 4 if zero_pad is None else zero_pad
     labels = _d.bearing_labels(ds)
+    source = film_source if film_source is not None else _InMemoryFilms(ds)
     if bearing is not None:
         if bearing not in labels:
             raise AnalysisInputError(f"unknown bearing {bearing!r}: the dataset has bearings "
                                      f"{', '.join(map(repr, labels))}")
         chosen = [bearing]
     else:  # every bearing with a floating ring
-        ring = _d.per_bearing(ds, "ring_x_m")
-        chosen = [b for i, b in enumerate(labels) if np.any(np.isfinite(ring[:, i]))]
+        chosen = source.bearings_with_ring()
     if not chosen:
         raise AnalysisInputError("detect_total_instability needs a floating ring bearing; the "
                                  f"dataset has bearings {', '.join(map(repr, labels)) or 'none'}")
-    ds = _d.uniform(ds)
     kw = dict(direction="r", window_s=window_s, overlap=overlap, zero_pad=zero_pad,
               max_order=1.0)
     ck = dict(min_fraction=min_fraction, max_fraction=max_fraction, prominence=prominence,
               max_peaks=1)
-    all_idx = {b: i for i, b in enumerate(labels)}
     f_in, f_out, e_in, e_out = [], [], [], []
     base = None
     for b in chosen:
-        wi = waterfall(ds, signal="inner_film", bearing=b, **kw)
-        wo = waterfall(ds, signal="outer_film", bearing=b, **kw)
+        wi, wo, qi, qo = source.film_slices(b, kw, eccentricity_quantile)
         base = wi
         f_in.append(subsynchronous_components(wi, **ck)["dominant_frequency_hz"].values)
         f_out.append(subsynchronous_components(wo, **ck)["dominant_frequency_hz"].values)
-        n_win, hop = int(wi.attrs["samples_per_slice"]), int(wi.attrs["hop_samples"])
-        starts = np.arange(wi.sizes["slice"]) * hop
-        for film, store in (("inner", e_in), ("outer", e_out)):
-            e = _d.per_bearing(ds, f"{film}_eccentricity_ratio")[:, all_idx[b]]
-            seg = sliding_window_view(e, n_win)[starts]
-            store.append(np.quantile(seg, eccentricity_quantile, axis=1))
+        e_in.append(qi)
+        e_out.append(qo)
     f_in, f_out = np.array(f_in).T, np.array(f_out).T  # (slice, bearing)
     e_in, e_out = np.array(e_in).T, np.array(e_out).T
     res = float(base.attrs["resolution_hz"])
@@ -263,3 +264,33 @@ def detect_total_instability(ds: xr.Dataset, wf: xr.Dataset | None = None, *,
             out["rotor_amplitude_m"] = float(
                 wf["amplitude_m"].isel(slice=i).sel(frequency_hz=f_lock, method="nearest"))
     return out
+
+
+def eccentricity_quantiles(e: np.ndarray, n_win: int, starts: np.ndarray,
+                           quantile: float) -> np.ndarray:
+    """`quantile` of the eccentricity ratios `e` in each slice [start, start + n_win)."""
+    return np.quantile(sliding_window_view(e, n_win)[starts], quantile, axis=1)
+
+
+class _InMemoryFilms:
+    """The per-slice film data of `detect_total_instability` from a Dataset in memory."""
+
+    def __init__(self, ds: xr.Dataset):
+        self.ds = ds
+        self.uniform = _d.uniform(ds)
+
+    def bearings_with_ring(self) -> list:
+        ring = _d.per_bearing(self.ds, "ring_x_m")
+        return [b for i, b in enumerate(_d.bearing_labels(self.ds))
+                if np.any(np.isfinite(ring[:, i]))]
+
+    def film_slices(self, bearing, kw: dict, quantile: float):
+        ds = self.uniform
+        wi = waterfall(ds, signal="inner_film", bearing=bearing, **kw)
+        wo = waterfall(ds, signal="outer_film", bearing=bearing, **kw)
+        n_win, hop = int(wi.attrs["samples_per_slice"]), int(wi.attrs["hop_samples"])
+        starts = np.arange(wi.sizes["slice"]) * hop
+        j = _d.bearing_labels(ds).index(bearing)
+        q = [eccentricity_quantiles(_d.per_bearing(ds, f"{film}_eccentricity_ratio")[:, j],
+                                    n_win, starts, quantile) for film in ("inner", "outer")]
+        return wi, wo, q[0], q[1]
