@@ -1,0 +1,147 @@
+"""Signals during a run-up (issue 7, section 4): deferred to the chunk boundary, never in the
+middle of a buffer or file update; the reported stop time is the last sample's."""
+from __future__ import annotations
+
+import os
+import re
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from turbodyn.model.io import load_model
+from turbodyn.transient import LinearProfile, run_up
+from turbodyn.transient.interrupts import TERMINATING, DeferredInterrupts
+
+# a short run with many small chunks at a high sample rate: the sample buffer and the file
+# are being updated for a large part of the wall time (there the old race struck)
+PROFILE = LinearProfile(1000.0, 1100.0, 0.02)
+KW = dict(duration_s=0.02, rtol=1e-3, unbalance_offset_m=2e-6, sample_rate_hz=200e3,
+          chunk_s=2e-4, chunk_wall_s=None)
+RECORD_VARS = ("x_m", "y_m", "ring_x_m", "ring_y_m", "journal_rel_x_m", "ring_speed_ratio",
+               "inner_eccentricity_ratio", "outer_eccentricity_ratio", "housing_x_m")
+
+
+@pytest.fixture(scope="module")
+def seed():
+    return load_model("seed")
+
+
+@pytest.fixture(scope="module")
+def reference(seed, tmp_path_factory):
+    """An uninterrupted run (and its wall time, for the spread of the signal delays)."""
+    run_up(seed, PROFILE, **KW)  # warm-up
+    t0 = time.perf_counter()
+    res = run_up(seed, PROFILE, **KW)
+    return res.dataset, time.perf_counter() - t0
+
+
+def test_deferral_records_the_signal_and_restores_the_handlers():
+    before = {s: signal.getsignal(s) for s in TERMINATING}
+    with DeferredInterrupts(TERMINATING) as guard:
+        assert guard.active
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(0.01)  # the handler runs in the main thread at the next bytecode
+        os.kill(os.getpid(), signal.SIGHUP)
+        time.sleep(0.01)
+        assert guard.received == signal.SIGTERM and guard.name == "SIGTERM"
+        assert guard.count == 2
+    assert {s: signal.getsignal(s) for s in TERMINATING} == before
+
+
+def test_deferral_outside_the_main_thread_installs_nothing():
+    seen = {}
+
+    def worker():
+        with DeferredInterrupts(TERMINATING) as guard:
+            seen["active"] = guard.active
+            seen["handler"] = signal.getsignal(signal.SIGTERM)
+    before = signal.getsignal(signal.SIGTERM)
+    th = threading.Thread(target=worker)
+    th.start()
+    th.join()
+    assert seen == {"active": False, "handler": before}
+
+
+def test_signal_before_the_start_integrates_nothing(seed, tmp_path):
+    path = tmp_path / "a.nc"
+    with DeferredInterrupts(TERMINATING) as guard:
+        os.kill(os.getpid(), signal.SIGHUP)
+        time.sleep(0.01)
+        res = run_up(seed, PROFILE, out_path=path, interrupts=guard, **KW)
+    assert res.status == "interrupted" and res.interrupt_signal == signal.SIGHUP
+    assert res.message == "interrupted by SIGHUP before the first sample"
+    assert res.dataset.sizes["time"] == 0
+    with xr.open_dataset(path, engine="scipy") as ds:
+        assert ds.attrs["status"] == "interrupted" and ds.sizes["time"] == 0
+
+
+def _check_consistent(ds, n=None):
+    """Every record variable as long as time_s; returns that length."""
+    n = ds.sizes["time"] if n is None else n
+    for v in ds.variables:
+        if "time" in ds[v].dims:
+            assert ds[v].shape[0] == n, (v, ds[v].shape, n)
+    return n
+
+
+def test_signals_at_random_moments_stop_at_a_safe_point(seed, reference, tmp_path):
+    """60 runs, each sent SIGINT, SIGTERM or SIGHUP after a random delay spread over the run
+    (seeded): a race that struck 1 run in 17 would be hit with probability 1 - (16/17)^60 =
+    97.4 %. Each run: status 'interrupted' (or 'completed' when it ended first), the in-memory
+    dataset and the file with equal lengths of every variable and the same samples as the
+    uninterrupted run, the stop time in the message = the last sample's time."""
+    ref, wall = reference
+    rng = np.random.default_rng(20261217)
+    n_trials = 60
+    outcomes = {"interrupted": 0, "completed": 0}
+    # a guard around everything: a timer that fires after a run has returned lands here
+    with DeferredInterrupts(TERMINATING):
+        for k in range(n_trials):
+            sig = TERMINATING[k % len(TERMINATING)]
+            delay = float(rng.uniform(0.0, 1.1 * wall))
+            path = tmp_path / f"r{k}.nc"
+            with DeferredInterrupts(TERMINATING) as guard:
+                timer = threading.Timer(delay, os.kill, (os.getpid(), sig))
+                timer.start()
+                res = run_up(seed, PROFILE, out_path=path, interrupts=guard, **KW)
+                timer.cancel()
+                timer.join()
+            outcomes[res.status] += 1
+            mem = res.dataset
+            n = _check_consistent(mem)
+            with xr.open_dataset(path, engine="scipy") as ds:
+                assert ds.attrs["status"] == res.status
+                assert _check_consistent(ds) == n
+                for v in RECORD_VARS:
+                    np.testing.assert_array_equal(ds[v].values, mem[v].values)
+            for v in RECORD_VARS:  # a prefix of the uninterrupted run: nothing lost or doubled
+                np.testing.assert_allclose(mem[v].values, ref[v].values[:n], rtol=1e-12,
+                                           atol=1e-18)
+            if res.status == "interrupted":
+                assert res.interrupt_signal == sig
+                assert signal.Signals(sig).name in res.message
+                if n:
+                    t_msg = float(re.search(r"t = (\S+) s", res.message).group(1))
+                    assert t_msg == mem.time_s.values[-1] <= res.final_time_s
+            else:
+                assert res.status == "completed" and n == ref.sizes["time"]
+    assert outcomes["interrupted"] >= n_trials // 2, outcomes
+
+
+def test_keyboard_interrupt_from_progress_names_sigint(seed, tmp_path):
+    calls = []
+
+    def progress(info):
+        calls.append(info["t_s"])
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+
+    res = run_up(seed, PROFILE, progress=progress, out_path=tmp_path / "k.nc", **KW)
+    assert res.status == "interrupted" and res.interrupt_signal == signal.SIGINT
+    t_msg = float(re.search(r"t = (\S+) s", res.message).group(1))
+    assert "KeyboardInterrupt" in res.message
+    assert t_msg == res.dataset.time_s.values[-1] <= calls[-1]
