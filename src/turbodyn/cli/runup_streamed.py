@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..errors import AnalysisInputError
 from ..post import _dataset as _d
 from ..transient.stream import RecordReader
 
@@ -142,12 +143,19 @@ def batched_waterfall(run: StreamedRun, node=None, direction: str = "x", *,
     names = _signal_variables(signal, "housing_x_m" in run.meta)
     nodes = [node] if signal == "rotor" and node is not None else None
     n = run.n_uniform
-    ok = n >= 2 and 0.0 <= overlap < 1.0
+    ok = n >= 2 and 0.0 <= overlap < 1.0 and window_s > 0
     if ok:
         fs = _d.sample_rate_hz(run.axes(0, n))
         n_win = int(round(window_s * fs))
         hop = max(1, int(round(n_win * (1.0 - overlap))))
-        starts = np.arange(0, n - n_win + 1, hop) if 8 <= n_win <= n else np.zeros(0, int)
+        if n_win < 8 or n_win > n:  # waterfall's own messages, without reading the run
+            t = run.t
+            raise AnalysisInputError(
+                f"window_s = {window_s:g} s holds {n_win} samples at {fs:g} Hz; at least 8 "
+                "needed" if n_win < 8 else
+                f"window_s = {window_s:g} s ({n_win} samples) is longer than the run "
+                f"({n} samples, {t[n - 1] - t[0]:.6g} s)")
+        starts = np.arange(0, n - n_win + 1, hop)
         per_slice = 16.0 * n_win * max(int(zero_pad), 1) * 3
         batch = max(2, int(BATCH_BYTES // per_slice))
     if not ok or starts.size <= batch:  # small: the plain function on the whole (uniform) run
