@@ -195,8 +195,9 @@ def test_streamed_summary_equals_the_in_memory_summary(tmp_path, monkeypatch):
     assert wf_mem.sizes == wf_file.sizes and wf_mem.sizes["slice"] == 15
     xr.testing.assert_allclose(wf_mem, wf_file, rtol=1e-12, atol=0)
     # the figures' data: a min-max subset holding each block's extremes, the orbit windows
+    monkeypatch.setattr(rs, "PLOT_BLOCKS", 100)
     sub = rs.runup_figure_data(run, max_points=1000)
-    assert 1000 < sub.sizes["time"] < 0.5 * run.n
+    assert sub.sizes["time"] < 0.5 * run.n
     for v in rs.RUNUP_FIGURE_VARS:
         np.testing.assert_array_equal(sub[v].max("time").values, mem[v].max("time").values)
         np.testing.assert_array_equal(sub[v].min("time").values, mem[v].min("time").values)

@@ -14,7 +14,7 @@ What is read, and what is held (n = number of samples):
   (the slices are the same as for the whole run, so are the spectra);
 * the run-up figure: a subset of the samples, per block of samples the ones with the
   smallest and largest value of each drawn series (the min-max bands keep their extremes);
-  the orbit figure: the samples of its four windows.
+  the orbit figure: the samples of its four windows (at most 4000 each, evenly strided).
 
 The results are those of `cmd_runup.summarize` on the dataset in memory (tested to 1e-12).
 """
@@ -330,14 +330,20 @@ def runup_figure_data(run: StreamedRun, max_points: int = 20_000) -> xr.Dataset:
     return run.load(0, 0, names, index=idx)
 
 
-def orbit_figure_data(run: StreamedRun, revolutions: float = 20.0):
-    """(Dataset of the samples of the orbit figure's four windows, the windows in it)."""
+def orbit_figure_data(run: StreamedRun, revolutions: float = 20.0, max_points: int = 4000):
+    """(Dataset of the samples of the orbit figure's four windows, the windows in it). A
+    window of more than `max_points` samples is drawn from every k-th sample (and its last):
+    at least `max_points` / `revolutions` samples per revolution, a smooth orbit."""
     from ..plot.runup import orbit_windows
-    wins = orbit_windows(run.axes(), None, revolutions)
+    wins = [(a, min(b, run.n), s) for a, b, s in orbit_windows(run.axes(), None, revolutions)]
     names = ["journal_rel_x_m", "journal_rel_y_m", "ring_x_m", "ring_y_m", "housing_x_m",
              "housing_y_m"]
-    idx = np.unique(np.concatenate([np.arange(a, min(b, run.n)) for a, b, _ in wins]))
+    parts = []
+    for a, b, _ in wins:
+        step = max(1, int(math.ceil((b - a) / max_points)))
+        parts += [np.arange(a, b, step), [b - 1]]
+    idx = np.unique(np.concatenate(parts).astype(np.int64))
     sub = run.load(0, 0, names, index=idx)
     pos = {int(i): j for j, i in enumerate(idx)}
-    local = [(pos[a], pos[min(b, run.n) - 1] + 1, s) for a, b, s in wins]
+    local = [(pos[a], pos[b - 1] + 1, s) for a, b, s in wins]
     return sub, local
