@@ -3,7 +3,11 @@
 Writes DIR/runup.nc (schema: docs/runup.md), DIR/summary.json and figures (waterfall, ring
 speed ratio / eccentricities); a progress bar goes to stderr. Exit status 0 for a completed run
 or a stop at the eccentricity limit (an outcome, reported in the summary), 3 for a failed
-integration, 130 when interrupted (the partial results are written in every case).
+integration, 128 + signal number when SIGINT (130), SIGTERM (143) or SIGHUP (129) stopped it
+at the next chunk boundary (the partial results and summary.json are written in every case;
+docs/runup.md "Signals, faults and memory"). The samples are streamed to runup.nc and the
+summary and figures read it back in slices (`runup_streamed`): memory does not grow with the
+run.
 """
 from __future__ import annotations
 
