@@ -1,7 +1,8 @@
 """Peak memory of `turbodyn runup` against the simulated time (issue 7, section 4).
 
-Runs the command as a child process for each duration (seed model, 1000 -> 2000 Hz ramp (below the seed's eccentricity stop at ~2613 Hz) over
-the duration, 20 kHz samples, --rtol 2e-3, figures on) and reads the child's peak resident set
+Runs the command as a child process for each duration (seed model, 1000 -> 2000 Hz ramp over
+the duration: below the seed's eccentricity stop at ~2613 Hz; 20 kHz samples, --rtol 2e-3,
+figures on) and reads the child's peak resident set
 size from os.wait4 (ru_maxrss, kB on Linux). The bar: the 8 s run within 10 % of the 1 s run.
 
     .venv/bin/python benchmarks/bench_runup_memory.py [--durations 1 8] [--out DIR]

@@ -162,6 +162,37 @@ def test_command_memory_does_not_grow_with_the_run(tmp_path):
     assert rss_long - rss_short < one_copy, (rss_short, rss_long, one_copy)
 
 
+def _same(a, b, where=""):
+    if isinstance(a, dict):
+        assert set(a) == set(b), where
+        for k in a:
+            _same(a[k], b[k], f"{where}/{k}")
+    elif isinstance(a, float) and math.isfinite(a):
+        assert b == pytest.approx(a, rel=1e-12, abs=0), where
+    else:
+        assert a == b, where
+
+
+@pytest.mark.parametrize("case", ["event", "empty"])
+def test_streamed_summary_of_an_event_or_empty_run(case, tmp_path):
+    """An event run (irregular last sample at the event time) and a run stopped before its
+    first sample give the in-memory summary too."""
+    from turbodyn.transient.interrupts import DeferredInterrupts
+    path = tmp_path / f"{case}.nc"
+    kw = dict(duration_s=0.01, rtol=1e-3, unbalance_offset_m=5e-6, out_path=path)
+    if case == "event":
+        res = run_up(load_model("seed"), LinearProfile(1000.0, 3000.0, 0.5),
+                     eccentricity_limit=0.5, **kw)
+    else:
+        with DeferredInterrupts([signal.SIGUSR1]) as guard:
+            os.kill(os.getpid(), signal.SIGUSR1)
+            time.sleep(0.01)
+            res = run_up(load_model("seed"), LinearProfile(1000.0, 3000.0, 0.5),
+                         interrupts=guard, **kw)
+    assert res.status == ("event" if case == "event" else "interrupted")
+    _same(summarize(res.dataset, 0.002), rs.summarize_file(path, 0.002))
+
+
 def test_streamed_summary_equals_the_in_memory_summary(tmp_path, monkeypatch):
     """summary.json from the file, read in slices of 257 records with waterfall batches of
     2 slices, equals `summarize` of the dataset in memory (to 1e-12; in practice exactly),
@@ -173,18 +204,7 @@ def test_streamed_summary_equals_the_in_memory_summary(tmp_path, monkeypatch):
     res = run_up(load_model("seed"), LinearProfile(1000.0, 1400.0, 0.12), duration_s=0.12,
                  rtol=1e-3, unbalance_offset_m=2e-6, out_path=path)
     mem = res.dataset
-
-    def same(a, b, where=""):
-        if isinstance(a, dict):
-            assert set(a) == set(b), where
-            for k in a:
-                same(a[k], b[k], f"{where}/{k}")
-        elif isinstance(a, float) and math.isfinite(a):
-            assert b == pytest.approx(a, rel=1e-12, abs=0), where
-        else:
-            assert a == b, where
-
-    same(summarize(mem, 0.005), rs.summarize_file(path, 0.005))
+    _same(summarize(mem, 0.005), rs.summarize_file(path, 0.005))
     run = rs.StreamedRun(path)
     head = run.load(0, 3, [k for k in run.reader.names if k not in rs.TIME_COORDS])
     ti_mem = detect_total_instability(mem)["per_slice"]

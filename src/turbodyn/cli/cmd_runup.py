@@ -263,7 +263,9 @@ def _figures_from_file(path: Path, out_dir: Path, model=None, guard=None) -> lis
             tracks = subsynchronous_components(wf)
         except Exception:  # too few slices for tracking: draw the map without tracks
             tracks = None
-        _save(plot_spectrum_map(wf, tracks=tracks, max_frequency_hz=fmax), "spectrum_map")
+        wf_map, tracks_map = rs.map_view(wf, tracks)
+        _save(plot_spectrum_map(wf_map, tracks=tracks_map, max_frequency_hz=fmax),
+              "spectrum_map")
         if stop():
             return written
         _save(plot_waterfall(wf, max_frequency_hz=fmax), "waterfall")

@@ -11,7 +11,8 @@ What is read, and what is held (n = number of samples):
   sub-synchronous component): x, y of the first bearing node, speed and angle;
 * waterfalls (Total Instability detection, spectrum map and waterfall figures): batches of
   slices, each batch read with just the signal's columns; the per-slice results are stacked
-  (the slices are the same as for the whole run, so are the spectra);
+  (the slices are the same as for the whole run, so are the spectra); the spectrum map draws
+  at most `MAP_SLICES` of them (every k-th);
 * the run-up figure: a subset of the samples, per block of samples the ones with the
   smallest and largest value of each drawn series (the min-max bands keep their extremes);
   the orbit figure: the samples of its four windows (at most 4000 each, evenly strided).
@@ -36,6 +37,7 @@ log = logging.getLogger(__name__)
 SLICE = 8192  # records per read
 BATCH_BYTES = 4e6  # complex spectra of one waterfall batch (bounds the batch of slices)
 PLOT_BLOCKS = 2000  # blocks of the min-max subset of the run-up figure
+MAP_SLICES = 150  # columns of the spectrum map at most (its mesh costs ~100 B per cell)
 TIME_COORDS = ("time_s", "speed_hz", "rotor_angle_rad")
 
 
@@ -88,9 +90,17 @@ class StreamedRun:
             cols = {v: node_sel for v in rec if "node" in self.meta[v][0]}
         if index is None:
             arr = self.reader.read(rec, start, stop, cols)
-        else:  # blocks of consecutive records
-            parts = [self.reader.read(rec, a, b, cols) for a, b in _runs(index)]
-            arr = {k: np.concatenate([p[k] for p in parts]) for k in rec}
+        else:  # the rows `index` (sorted), slice by slice
+            index = np.asarray(index, dtype=np.int64)
+            parts = []
+            for a in range(0, int(index[-1]) + 1 if index.size else 0, SLICE):
+                lo, hi = np.searchsorted(index, [a, a + SLICE])
+                if hi > lo:
+                    b = int(index[hi - 1]) + 1
+                    got = self.reader.read(rec, a, b, cols)
+                    parts.append({k: v[index[lo:hi] - a] for k, v in got.items()})
+            arr = ({k: np.concatenate([p[k] for p in parts]) for k in rec} if parts else
+                   self.reader.read(rec, 0, 0, cols))
         coords = {}
         for k in self.coord_names:
             dims, attrs = self.meta[k]
@@ -107,17 +117,6 @@ class StreamedRun:
         """Apply `fn(arrays)` to every slice of the whole run (for running reductions)."""
         for _, a in self.reader.slices(names, SLICE, columns=columns):
             fn(a)
-
-
-def _runs(index):
-    """(start, stop) of the runs of consecutive values of a sorted index array."""
-    index = np.asarray(index, dtype=np.int64)
-    if index.size == 0:
-        return []
-    cut = np.flatnonzero(np.diff(index) != 1) + 1
-    starts = np.concatenate([[0], cut])
-    stops = np.concatenate([cut, [index.size]])
-    return [(int(index[a]), int(index[b - 1]) + 1) for a, b in zip(starts, stops)]
 
 
 # --------------------------------------------------------------------------------------------
@@ -328,6 +327,19 @@ def runup_figure_data(run: StreamedRun, max_points: int = 20_000) -> xr.Dataset:
     idx = np.unique(np.concatenate([np.ravel(i) for i in keep]))
     idx = idx[idx < run.n]
     return run.load(0, 0, names, index=idx)
+
+
+def map_view(wf: xr.Dataset, tracks=None, max_slices: int = MAP_SLICES):
+    """Every k-th slice of a long run's waterfall (and of its tracks) for the spectrum map,
+    k = ceil(slices / max_slices): with the default 50 % overlap k = 2 still shows every sample
+    (adjacent windows). The tracks are computed on all slices."""
+    k = int(math.ceil(wf.sizes["slice"] / max_slices))
+    if k <= 1:
+        return wf, tracks
+    sel = {"slice": slice(None, None, k)}
+    if tracks is not None and "slice" in tracks.dims:
+        tracks = tracks.isel(sel)
+    return wf.isel(sel), tracks
 
 
 def orbit_figure_data(run: StreamedRun, revolutions: float = 20.0, max_points: int = 4000):

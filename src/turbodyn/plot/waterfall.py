@@ -90,6 +90,10 @@ def plot_spectrum_map(wf, *, variable: str = "amplitude_m", sel: Mapping | None 
     vmax = float(np.nanmax(a[:, (f >= fmin) & (f <= fmax)]))
     vmin = vmax * 10 ** (-dynamic_range_db / 20.0)
 
+    df = float(np.nanmax(np.diff(f))) if f.size > 1 else 0.0
+    shown = (f >= fmin - df) & (f <= fmax + df)  # the mesh only where the axes show it
+    f, a = f[shown], a[:, shown]
+
     fig = new_figure(*figsize)
     ax = fig.subplots()
     ax.grid(False)
