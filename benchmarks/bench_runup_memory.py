@@ -1,9 +1,9 @@
 """Peak memory of `turbodyn runup` against the simulated time (issue 7, section 4).
 
-Runs the command as a child process for each duration (seed model, 1000 -> 2000 Hz ramp over
-the duration: below the seed's eccentricity stop at ~2613 Hz; 20 kHz samples, --rtol 2e-3,
-figures on) and reads the child's peak resident set
-size from os.wait4 (ru_maxrss, kB on Linux). The bar: the 8 s run within 10 % of the 1 s run.
+Runs the command as a child process for each duration (seed model, 1000 -> 1500 Hz ramp over
+the duration, below the eccentricity stop (1869 Hz on an 8 s ramp to 2000 Hz); 20 kHz samples,
+--rtol 2e-3, figures on) and reads the child's peak resident set size from os.wait4
+(ru_maxrss, kB on Linux). The bar: the 8 s run within 10 % of the 1 s run.
 
     .venv/bin/python benchmarks/bench_runup_memory.py [--durations 1 8] [--out DIR]
 
@@ -24,7 +24,7 @@ from pathlib import Path
 
 def measure(duration_s: float, out: Path, extra=()) -> dict:
     cmd = [sys.executable, "-m", "turbodyn.cli.main", "runup", "seed", "--from-hz", "1000",
-           "--to-hz", "2000", "--duration-s", str(duration_s), "--rtol", "2e-3",
+           "--to-hz", "1500", "--duration-s", str(duration_s), "--rtol", "2e-3",
            "--out", str(out), *extra]
     t0 = time.perf_counter()
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -56,7 +56,7 @@ def main() -> int:
     for r in rows:
         r["relative_to_first"] = r["peak_rss_mb"] / ref
     doc = {"machine": platform.platform(), "python": sys.version.split()[0],
-           "command": "turbodyn runup seed --from-hz 1000 --to-hz 2000 --duration-s D "
+           "command": "turbodyn runup seed --from-hz 1000 --to-hz 1500 --duration-s D "
                       "--rtol 2e-3 --out DIR", "runs": rows}
     Path(args.results).write_text(json.dumps(doc, indent=2) + "\n")
     print(f"last / first: {rows[-1]['relative_to_first']:.3f}")
