@@ -52,6 +52,21 @@ def test_deferral_records_the_signal_and_restores_the_handlers():
     assert {s: signal.getsignal(s) for s in TERMINATING} == before
 
 
+def test_a_second_ctrl_c_acts_at_once():
+    with DeferredInterrupts(TERMINATING) as guard:
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.01)
+        assert guard.received == signal.SIGINT
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+    with DeferredInterrupts([signal.SIGINT], repeat_raises=False) as guard:
+        for _ in range(2):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.01)
+        assert guard.count == 2
+
+
 def test_deferral_outside_the_main_thread_installs_nothing():
     seen = {}
 
@@ -99,7 +114,7 @@ def test_signals_at_random_moments_stop_at_a_safe_point(seed, reference, tmp_pat
     n_trials = 60
     outcomes = {"interrupted": 0, "completed": 0}
     # a guard around everything: a timer that fires after a run has returned lands here
-    with DeferredInterrupts(TERMINATING):
+    with DeferredInterrupts(TERMINATING, repeat_raises=False):
         for k in range(n_trials):
             sig = TERMINATING[k % len(TERMINATING)]
             delay = float(rng.uniform(0.0, 1.1 * wall))

@@ -40,6 +40,9 @@ class DeferredInterrupts:
     ----------
     signals : sequence of int
         Signal numbers (default SIGINT only). An empty sequence installs nothing.
+    repeat_raises : bool
+        A second SIGINT while the first one waits raises KeyboardInterrupt at once (press
+        Ctrl-C twice to stop without waiting for the safe point). Other signals never do.
 
     Attributes
     ----------
@@ -49,8 +52,9 @@ class DeferredInterrupts:
         Whether the handlers are installed (main thread only).
     """
 
-    def __init__(self, signals=(signal.SIGINT,)):
+    def __init__(self, signals=(signal.SIGINT,), repeat_raises: bool = True):
         self.signals = tuple(int(s) for s in signals)
+        self.repeat_raises = bool(repeat_raises)
         self.received: int | None = None
         self.count = 0
         self.active = False
@@ -58,9 +62,15 @@ class DeferredInterrupts:
 
     def _handler(self, signum, frame) -> None:  # noqa: ARG002 - the signal module's signature
         # only assignments: nothing here can be left half done by a second signal
-        if self.received is None:
+        first = self.received is None
+        if first:
             self.received = signum
         self.count += 1
+        if not first and signum == signal.SIGINT and self.repeat_raises:
+            # Ctrl-C pressed again while waiting for the safe point (e.g. a long set-up):
+            # act at once, as without the context (the sample sink commits whole blocks, and
+            # the file's record count follows its records, so both stay consistent)
+            raise KeyboardInterrupt
 
     def __enter__(self) -> DeferredInterrupts:
         if not self.signals or threading.current_thread() is not threading.main_thread():
