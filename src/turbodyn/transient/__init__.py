@@ -4,10 +4,11 @@ See docs/runup.md for the equations and the dataset schema.
 """
 from __future__ import annotations
 
+from .interrupts import DeferredInterrupts
 from .profile import ConstantSpeed, LinearProfile, SpeedProfile, TableProfile
 from .runup import RunUpResult, equilibrium_state, modal_convergence, run_up, save_runup
 from .system import HousingExcitation, build_system
 
 __all__ = ["ConstantSpeed", "LinearProfile", "SpeedProfile", "TableProfile", "RunUpResult",
            "run_up", "save_runup", "modal_convergence", "equilibrium_state", "HousingExcitation",
-           "build_system"]
+           "build_system", "DeferredInterrupts"]
