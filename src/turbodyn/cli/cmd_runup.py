@@ -71,11 +71,15 @@ class ProgressBar:
         n = int(round(self.width * min(max(info["fraction"], 0.0), 1.0)))
         eta = info.get("eta_s", float("nan"))
         eta_txt = f"{eta:6.0f} s left" if math.isfinite(eta) else "   ... left"
-        self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] t = {info['t_s']:.4f} / "
-                          f"{info['duration_s']:.4g} s  {info['speed_hz']:8.1f} Hz  {eta_txt}")
-        if done:
-            self.stream.write("\n")
-        self.stream.flush()
+        try:
+            self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] t = {info['t_s']:.4f} / "
+                              f"{info['duration_s']:.4g} s  {info['speed_hz']:8.1f} Hz  "
+                              f"{eta_txt}")
+            if done:
+                self.stream.write("\n")
+            self.stream.flush()
+        except OSError:  # the terminal went away (EIO): the run goes on, without a bar
+            self.min_interval = math.inf
 
 
 def _finite_or_none(v):
@@ -281,6 +285,14 @@ def _figures_from_file(path: Path, out_dir: Path, model=None, guard=None) -> lis
     return written
 
 
+def _say(text: str) -> None:
+    """A line on stderr; after SIGHUP the terminal may be gone (EIO): the files matter more."""
+    try:
+        print(text, file=sys.stderr, flush=True)
+    except OSError:
+        pass
+
+
 def _write_atomic(path: Path, text: str) -> None:
     """Write via a temporary file and a rename: a reader (or a kill) never sees half a file."""
     tmp = path.with_name(path.name + ".tmp")
@@ -315,7 +327,7 @@ def _run(args, guard) -> int:
                  modal_reduction=args.modal_reduction_hz,
                  eccentricity_limit=args.eccentricity_limit, progress=ProgressBar(),
                  out_path=out_dir / "runup.nc", keep_in_memory=False, interrupts=guard)
-    sys.stderr.write("\n")
+    _say("")
     res.dataset.close()
     summary = summarize_file(res.path, args.final_window_ms * 1e-3)
     summary["figures"] = ([] if args.no_figures or guard.received is not None
@@ -324,11 +336,11 @@ def _run(args, guard) -> int:
     if args.json:
         emit_json(summary)
     if res.status != "completed":
-        print(f"{res.status}: {res.message}", file=sys.stderr)
+        _say(f"{res.status}: {res.message}")
     sig = guard.received if guard.received is not None else res.interrupt_signal
     if sig is not None:
         if res.status != "interrupted":
-            print(f"{signal_name(sig)} after the run ended: summary written, figures may be "
-                  "missing", file=sys.stderr)
+            _say(f"{signal_name(sig)} after the run ended: summary written, figures may be "
+                 "missing")
         return 128 + int(sig)
     return {"completed": 0, "event": 0}.get(res.status, 3)

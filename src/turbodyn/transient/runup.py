@@ -397,6 +397,8 @@ def _integrate(it, system, model, prof, duration_s, base_attrs, out_path, spool_
             for tb, yb in it.blocks():
                 emit(tb, yb)
                 t_last = tb[-1]
+                if guard.received is not None and it.code == rb.CONTINUE:
+                    break  # safe point (and no progress output after SIGHUP closed the tty)
                 if progress is not None:
                     wall = time.perf_counter() - t_wall0
                     frac = it.t / duration_s
