@@ -175,55 +175,11 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
     return out
 
 
-def _figures(ds, out_dir: Path, model=None) -> list[str]:
-    """Run-up figures (PNG + SVG): ring speed and eccentricities, spectrum map, waterfall,
-    journal orbits. Figures are a convenience: a failure is logged, the results are kept."""
-    written: list[str] = []
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        from ..plot import save_figure
-        from ..plot.runup import plot_journal_orbits, plot_runup
-        from ..plot.waterfall import plot_spectrum_map, plot_waterfall
-        from ..post import subsynchronous_components, waterfall
-    except Exception as exc:  # pragma: no cover - plotting stack missing
-        log.warning("run-up figures not written: %s", exc)
-        return written
-
-    def _save(fig, name):
-        import matplotlib.pyplot as plt
-        for path in save_figure(fig, out_dir / name):
-            written.append(path.name)
-        plt.close(fig)
-
-    try:
-        _save(plot_runup(ds), "runup")
-    except Exception as exc:
-        log.warning("run-up figure not written: %s", exc)
-    try:
-        t = ds["time_s"].values
-        span = float(t[-1] - t[0]) if t.size else 0.0
-        wf = waterfall(ds, node=int(ds["bearing_node"].values[0]), direction="r",
-                       window_s=min(0.05, max(span / 8, 10.0 / ds.attrs["sample_rate_hz"])))
-        fmax = 1.25 * float(np.nanmax(ds["speed_hz"].values))
-        try:
-            tracks = subsynchronous_components(wf)
-        except Exception:  # too few slices for tracking: draw the map without tracks
-            tracks = None
-        _save(plot_spectrum_map(wf, tracks=tracks, max_frequency_hz=fmax), "spectrum_map")
-        _save(plot_waterfall(wf, max_frequency_hz=fmax), "waterfall")
-    except Exception as exc:
-        log.warning("waterfall figures not written: %s", exc)
-    try:
-        _save(plot_journal_orbits(ds, model=model), "orbits")
-    except Exception as exc:
-        log.warning("orbit figure not written: %s", exc)
-    return written
-
-
 def _figures_from_file(path: Path, out_dir: Path, model=None, guard=None) -> list[str]:
-    """The figures of `_figures`, from the streamed file in slices (runup_streamed: what is
-    read). Stops early (keeping what is written) when `guard` has received a signal."""
+    """Run-up figures (PNG + SVG): ring speed and eccentricities, spectrum map, waterfall,
+    journal orbits, from the streamed file in slices (runup_streamed: what is read). Figures
+    are a convenience: a failure is logged, the results are kept. Stops early (keeping what
+    is written) when `guard` has received a signal."""
     written: list[str] = []
     try:
         import matplotlib
