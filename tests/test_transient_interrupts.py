@@ -160,3 +160,28 @@ def test_keyboard_interrupt_from_progress_names_sigint(seed, tmp_path):
     t_msg = float(re.search(r"t = (\S+) s", res.message).group(1))
     assert "KeyboardInterrupt" in res.message
     assert t_msg == res.dataset.time_s.values[-1] <= calls[-1]
+
+
+def test_chunks_shrink_again_when_one_takes_longer_than_chunk_wall_s(seed, monkeypatch):
+    """The safe points come about every chunk_wall_s of wall time: chunks grow while fast
+    and halve (down to chunk_s) after one that took longer (a fake clock decides)."""
+    clock = {"now": 0.0, "tick": 0.001}
+
+    def perf_counter():
+        clock["now"] += clock["tick"]
+        return clock["now"]
+    ends = []
+
+    def progress(info):
+        ends.append(info["t_s"])
+        if len(ends) == 6:
+            clock["tick"] = 1.0  # from now on every chunk "takes" 1 s > chunk_wall_s
+
+    monkeypatch.setattr(time, "perf_counter", perf_counter)
+    res = run_up(seed, PROFILE, progress=progress, **(KW | {"chunk_wall_s": 0.2}))
+    assert res.status == "completed"
+    lengths = np.diff([0.0] + ends)
+    grown = lengths[:6].max()
+    assert grown >= 4 * KW["chunk_s"] * (1 - 1e-9)
+    # back to the smallest (a chunk ends on the first step end past its target)
+    assert lengths[-2] == pytest.approx(KW["chunk_s"], rel=0.1) and lengths[-2] < grown / 3

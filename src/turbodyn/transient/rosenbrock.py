@@ -544,6 +544,7 @@ class Integration:
         span = self.t_final - self.t0
         self.chunk_s = float(chunk_s) if chunk_s else max(span / 100.0, 50 * self.sample_dt)
         self.chunk_s = min(self.chunk_s, span) if span > 0 else 1.0
+        self.chunk_s_min = self.chunk_s
         self.h_max = float(h_max) if h_max else self.chunk_s
         self.h_max = min(self.h_max, self.chunk_s)
         # chunks grow (doubling) while one takes less than half of chunk_wall_s of wall time,
@@ -620,6 +621,11 @@ class Integration:
                     and self.chunk_s < self.chunk_s_max):
                 self.chunk_s = min(2.0 * self.chunk_s, self.chunk_s_max)
                 self._alloc_output()
+            elif (self.chunk_wall_s and wall > self.chunk_wall_s
+                  and self.chunk_s > self.chunk_s_min):
+                # the steps got smaller: shorter chunks again, so that the consumer (signals,
+                # progress) is reached about every chunk_wall_s (the output buffer can stay)
+                self.chunk_s = max(0.5 * self.chunk_s, self.chunk_s_min)
 
 
 def solve(rhs, jac, y0, t0, t_final, **kw):
