@@ -284,8 +284,9 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
     interrupts : DeferredInterrupts, optional
         Signals that stop the run at the next safe point (between chunks, with the samples so
         far in memory and in the file): status 'interrupted', `.interrupt_signal` set. Default:
-        SIGINT only (Ctrl-C), installed for the duration of the call in the main thread; a
-        SIGINT that arrives after the last chunk is re-delivered on return. The `turbodyn
+        SIGINT only (Ctrl-C), installed around the chunk loop in the main thread (a Ctrl-C
+        during the set-up raises KeyboardInterrupt as usual); a SIGINT that arrives after the
+        last chunk is re-delivered on return. The `turbodyn
         runup` command passes its own, entered before the model is loaded, for SIGINT, SIGTERM
         and SIGHUP. A KeyboardInterrupt raised by `progress` also stops the run (SIGINT).
 
