@@ -7,6 +7,7 @@ import json
 import logging
 import contextlib
 import math
+import signal
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -353,9 +354,8 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
                          progress, guard)
     if own_guard and guard.received is not None and out[-1] is None:
         # the signal came after the last chunk: the run is complete; deliver it as usual
-        import signal as _signal
         log.info("%s after the last chunk: delivered on return", guard.name)
-        _signal.raise_signal(guard.received)
+        signal.raise_signal(guard.received)
     ds, status, message, stats, wall, path, sig = out
     res = RunUpResult(ds, status, message, stats, wall, system, it.y.copy(), float(it.t))
     res.path = path
@@ -415,8 +415,7 @@ def _integrate(it, system, model, prof, duration_s, base_attrs, out_path, spool_
         else:
             status, message = it.status, it.message
     except KeyboardInterrupt:  # raised by `progress` (after the chunk's samples are stored)
-        import signal as _signal
-        stop_signal = int(_signal.SIGINT)
+        stop_signal = int(signal.SIGINT)
         status, message = "interrupted", _interrupt_message("KeyboardInterrupt", t_last)
     except Exception as exc:  # keep what was computed; report the failure as data
         status = "failed"
