@@ -185,3 +185,21 @@ def test_chunks_shrink_again_when_one_takes_longer_than_chunk_wall_s(seed, monke
     assert grown >= 4 * KW["chunk_s"] * (1 - 1e-9)
     # back to the smallest (a chunk ends on the first step end past its target)
     assert lengths[-2] == pytest.approx(KW["chunk_s"], rel=0.1) and lengths[-2] < grown / 3
+
+
+def test_run_up_defers_sigint_by_default(seed, tmp_path):
+    """Without `interrupts`, run_up defers SIGINT itself: a real Ctrl-C (here sent by the
+    progress callback at its 2nd call) stops the run at the safe point after it."""
+    calls = []
+
+    def progress(info):
+        calls.append(info["t_s"])
+        if len(calls) == 2:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    before = signal.getsignal(signal.SIGINT)
+    res = run_up(seed, PROFILE, progress=progress, out_path=tmp_path / "d.nc", **KW)
+    assert signal.getsignal(signal.SIGINT) == before
+    assert res.status == "interrupted" and res.interrupt_signal == signal.SIGINT
+    assert len(calls) == 2 and "SIGINT" in res.message
+    assert res.dataset.time_s.values[-1] <= calls[-1] == res.final_time_s
