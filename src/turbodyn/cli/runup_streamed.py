@@ -159,12 +159,8 @@ def batched_waterfall(run: StreamedRun, node=None, direction: str = "x", *,
         batch = max(2, int(BATCH_BYTES // per_slice))
     if not ok or starts.size <= batch:  # small: the plain function on the whole (uniform) run
         return waterfall(run.load(0, run.n, names, nodes), max_order=max_order, **kw)
-    parts = []
-    for i0 in range(0, starts.size, batch):
-        st = starts[i0:i0 + batch]
-        sub = run.load(int(st[0]), int(st[-1]) + n_win, names, nodes)
-        parts.append(waterfall(sub, max_order=None, **kw))
-    kind = parts[0].attrs["spectrum"]
+    kind = ("onesided" if direction in ("x", "y")
+            else "full" if extra.get("full_spectrum") else "r")  # as waterfall decides
     probe = np.zeros(n_win, dtype=float if kind == "onesided" else complex)
     freq, _ = amplitude_spectrum(probe, fs, kind=kind, window=window, zero_pad=zero_pad,
                                  detrend=detrend)  # the frequency axis at the run's rate
@@ -172,9 +168,16 @@ def batched_waterfall(run: StreamedRun, node=None, direction: str = "x", *,
     if max_order is not None:
         f_keep = max_order * float(np.max(np.abs(run.speed_hz[:n])))
         keep = np.abs(freq) <= f_keep + 2 * (freq[1] - freq[0])
-    fa = parts[0]["frequency_hz"].attrs
-    parts = [p.isel(frequency_hz=keep).assign_coords(frequency_hz=("frequency_hz", freq[keep], fa))
-             for p in parts]
+    parts = []
+    for i0 in range(0, starts.size, batch):
+        st = starts[i0:i0 + batch]
+        sub = run.load(int(st[0]), int(st[-1]) + n_win, names, nodes)
+        part = waterfall(sub, max_order=None, **kw)
+        if part.attrs["spectrum"] != kind or part.sizes["frequency_hz"] != freq.size:
+            raise RuntimeError("batched_waterfall: a batch's frequency axis differs")
+        fa = part["frequency_hz"].attrs
+        parts.append(part.isel(frequency_hz=keep).assign_coords(
+            frequency_hz=("frequency_hz", freq[keep], fa)))  # trimmed at once: less memory
     wf = xr.concat(parts, dim="slice", data_vars="minimal", coords="minimal",
                    compat="override", join="override", combine_attrs="override")
     wf = wf.assign_coords(slice=("slice", np.arange(wf.sizes["slice"])))
