@@ -151,7 +151,7 @@ def test_command_memory_does_not_grow_with_the_run(tmp_path):
     memory costs at least two (the blocks and the concatenated arrays; the issue measured
     ~3). Streaming holds 16 bytes a sample (time and speed axes), the last 20 % of one
     signal for the dominant sub-synchronous FFT and the waterfall figure's slices (1/8 of the
-    run each): about half a copy here, bounded for long runs (docs/benchmarks.md)."""
+    run each): +6 MB measured, bounded for long runs (docs/benchmarks.md)."""
     short, long_ = tmp_path / "short", tmp_path / "long"
     rss_short = _peak_rss_bytes(short, 0.004, 2e6)
     rss_long = _peak_rss_bytes(long_, 0.04, 2e6)
