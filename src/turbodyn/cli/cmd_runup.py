@@ -3,7 +3,11 @@
 Writes DIR/runup.nc (schema: docs/runup.md), DIR/summary.json and figures (waterfall, ring
 speed ratio / eccentricities); a progress bar goes to stderr. Exit status 0 for a completed run
 or a stop at the eccentricity limit (an outcome, reported in the summary), 3 for a failed
-integration, 130 when interrupted (the partial results are written in every case).
+integration, 128 + signal number when SIGINT (130), SIGTERM (143) or SIGHUP (129) stopped it
+at the next chunk boundary (the partial results and summary.json are written in every case;
+docs/runup.md "Signals, faults and memory"). The samples are streamed to runup.nc and the
+summary and figures read it back in slices (`runup_streamed`): memory does not grow with the
+run.
 """
 from __future__ import annotations
 
@@ -71,11 +75,15 @@ class ProgressBar:
         n = int(round(self.width * min(max(info["fraction"], 0.0), 1.0)))
         eta = info.get("eta_s", float("nan"))
         eta_txt = f"{eta:6.0f} s left" if math.isfinite(eta) else "   ... left"
-        self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] t = {info['t_s']:.4f} / "
-                          f"{info['duration_s']:.4g} s  {info['speed_hz']:8.1f} Hz  {eta_txt}")
-        if done:
-            self.stream.write("\n")
-        self.stream.flush()
+        try:
+            self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] t = {info['t_s']:.4f} / "
+                              f"{info['duration_s']:.4g} s  {info['speed_hz']:8.1f} Hz  "
+                              f"{eta_txt}")
+            if done:
+                self.stream.write("\n")
+            self.stream.flush()
+        except OSError:  # the terminal went away (EIO): the run goes on, without a bar
+            self.min_interval = math.inf
 
 
 def _finite_or_none(v):
@@ -171,9 +179,11 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
     return out
 
 
-def _figures(ds, out_dir: Path, model=None) -> list[str]:
+def _figures_from_file(path: Path, out_dir: Path, model=None, guard=None) -> list[str]:
     """Run-up figures (PNG + SVG): ring speed and eccentricities, spectrum map, waterfall,
-    journal orbits. Figures are a convenience: a failure is logged, the results are kept."""
+    journal orbits, from the streamed file in slices (runup_streamed: what is read). Figures
+    are a convenience: a failure is logged, the results are kept. Stops early (keeping what
+    is written) when `guard` has received a signal."""
     written: list[str] = []
     try:
         import matplotlib
@@ -181,37 +191,55 @@ def _figures(ds, out_dir: Path, model=None) -> list[str]:
         from ..plot import save_figure
         from ..plot.runup import plot_journal_orbits, plot_runup
         from ..plot.waterfall import plot_spectrum_map, plot_waterfall
-        from ..post import subsynchronous_components, waterfall
+        from ..post import subsynchronous_components
+        from . import runup_streamed as rs
+        run = rs.StreamedRun(path)
     except Exception as exc:  # pragma: no cover - plotting stack missing
         log.warning("run-up figures not written: %s", exc)
         return written
 
+    def stop() -> bool:
+        if guard is not None and guard.received is not None:
+            log.warning("%s: remaining figures skipped", guard.name)
+            return True
+        return False
+
     def _save(fig, name):
         import matplotlib.pyplot as plt
-        for path in save_figure(fig, out_dir / name):
-            written.append(path.name)
+        for p in save_figure(fig, out_dir / name):
+            written.append(p.name)
         plt.close(fig)
 
     try:
-        _save(plot_runup(ds), "runup")
+        _save(plot_runup(rs.runup_figure_data(run)), "runup")
     except Exception as exc:
         log.warning("run-up figure not written: %s", exc)
+    if stop():
+        return written
     try:
-        t = ds["time_s"].values
+        t = run.t
         span = float(t[-1] - t[0]) if t.size else 0.0
-        wf = waterfall(ds, node=int(ds["bearing_node"].values[0]), direction="r",
-                       window_s=min(0.05, max(span / 8, 10.0 / ds.attrs["sample_rate_hz"])))
-        fmax = 1.25 * float(np.nanmax(ds["speed_hz"].values))
+        wf = rs.batched_waterfall(run, node=int(run.fixed["bearing_node"][0]), direction="r",
+                                  window_s=min(0.05, max(span / 8,
+                                                         10.0 / run.attrs["sample_rate_hz"])))
+        fmax = 1.25 * float(np.nanmax(run.speed_hz))
         try:
             tracks = subsynchronous_components(wf)
         except Exception:  # too few slices for tracking: draw the map without tracks
             tracks = None
-        _save(plot_spectrum_map(wf, tracks=tracks, max_frequency_hz=fmax), "spectrum_map")
+        wf_map, tracks_map = rs.map_view(wf, tracks)
+        _save(plot_spectrum_map(wf_map, tracks=tracks_map, max_frequency_hz=fmax),
+              "spectrum_map")
+        if stop():
+            return written
         _save(plot_waterfall(wf, max_frequency_hz=fmax), "waterfall")
     except Exception as exc:
         log.warning("waterfall figures not written: %s", exc)
+    if stop():
+        return written
     try:
-        _save(plot_journal_orbits(ds, model=model), "orbits")
+        sub, wins = rs.orbit_figure_data(run)
+        _save(plot_journal_orbits(sub, model=model, windows=wins), "orbits")
     except Exception as exc:
         log.warning("orbit figure not written: %s", exc)
     return written
@@ -249,26 +277,59 @@ def check_options(args) -> None:
             f"{args.sample_rate_hz:g} Hz = {samples:.3g} samples)")
 
 
+def _say(text: str) -> None:
+    """A line on stderr; after SIGHUP the terminal may be gone (EIO): the files matter more."""
+    try:
+        print(text, file=sys.stderr, flush=True)
+    except OSError:
+        pass
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    """Write via a temporary file and a rename: a reader (or a kill) never sees half a file."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
 def run(args) -> int:
+    from ..transient.interrupts import TERMINATING, DeferredInterrupts
+    # SIGINT, SIGTERM, SIGHUP: an orderly stop (status 'interrupted', summary written, exit
+    # status 128 + signal) at the next safe point, from here to the end of the command
+    with DeferredInterrupts(TERMINATING) as guard:
+        return _run(args, guard)
+
+
+def _run(args, guard) -> int:
     from ..transient import LinearProfile, run_up
+    from ..transient.interrupts import signal_name
+    from .runup_streamed import summarize_file
     check_options(args)
     model = load_model_from_args(args)  # also creates the --out folder (or exit 2)
     out_dir = Path(args.out)
     e = None if args.unbalance_offset_um is None else args.unbalance_offset_um * 1e-6
+    # streamed, nothing kept in memory: the summary and the figures read the file in slices
     res = run_up(model, LinearProfile(args.from_hz, args.to_hz, args.duration_s),
                  duration_s=args.duration_s, sample_rate_hz=args.sample_rate_hz,
                  rtol=args.rtol, atol=args.atol, unbalance_offset_m=e,
                  modal_reduction=args.modal_reduction_hz,
                  eccentricity_limit=args.eccentricity_limit, progress=ProgressBar(),
-                 out_path=out_dir / "runup.nc",
+                 out_path=out_dir / "runup.nc", keep_in_memory=False, interrupts=guard,
                  angular_acceleration_term=not args.no_angular_acceleration_term)
-    sys.stderr.write("\n")
-    ds = res.dataset
-    summary = summarize(ds, args.final_window_ms * 1e-3)
-    summary["figures"] = [] if args.no_figures else _figures(ds, out_dir, model)
-    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    _say("")
+    res.dataset.close()
+    summary = summarize_file(res.path, args.final_window_ms * 1e-3)
+    summary["figures"] = ([] if args.no_figures or guard.received is not None
+                          else _figures_from_file(res.path, out_dir, model, guard))
+    _write_atomic(out_dir / "summary.json", json.dumps(summary, indent=2, default=str) + "\n")
     if args.json:
         emit_json(summary)
     if res.status != "completed":
-        print(f"{res.status}: {res.message}", file=sys.stderr)
-    return {"completed": 0, "event": 0, "interrupted": 130}.get(res.status, 3)
+        _say(f"{res.status}: {res.message}")
+    sig = guard.received if guard.received is not None else res.interrupt_signal
+    if sig is not None:
+        if res.status != "interrupted":
+            _say(f"{signal_name(sig)} after the run ended: summary written, figures may be "
+                 "missing")
+        return 128 + int(sig)
+    return {"completed": 0, "event": 0}.get(res.status, 3)

@@ -2,7 +2,7 @@
 
 Each subcommand lives in `cli/cmd_<name>.py` and provides `register(subparsers)`, which adds
 its parser and sets `func=run`; `run(args) -> int` returns the exit status.
-Exit status: 0 ok, 2 invalid input (model or arguments), 3 analysis failed, 130 interrupted,
+Exit status: 0 ok, 2 invalid input (model or arguments), 3 analysis failed, 128 + signal interrupted (130 Ctrl-C, 143 SIGTERM, 129 SIGHUP),
 141 (128 + SIGPIPE, as a Unix tool killed by SIGPIPE) when stdout was closed early
 (``turbodyn modes seed | head``): the command then stops quietly.
 
