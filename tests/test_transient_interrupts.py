@@ -183,8 +183,10 @@ def test_chunks_shrink_again_when_one_takes_longer_than_chunk_wall_s(seed, monke
     lengths = np.diff([0.0] + ends)
     grown = lengths[:6].max()
     assert grown >= 4 * KW["chunk_s"] * (1 - 1e-9)
-    # back to the smallest (a chunk ends on the first step end past its target)
-    assert lengths[-2] == pytest.approx(KW["chunk_s"], rel=0.1) and lengths[-2] < grown / 3
+    # back to the smallest: a chunk ends on the first step end past its target, and a step
+    # here is at most ~0.5 rad of the rotor (80 us at 1000 Hz) < 0.5 chunk_s
+    assert KW["chunk_s"] * (1 - 1e-9) <= lengths[-2] <= 1.5 * KW["chunk_s"]
+    assert lengths[-2] < grown / 2
 
 
 def test_run_up_defers_sigint_by_default(seed, tmp_path):
