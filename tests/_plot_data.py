@@ -33,7 +33,7 @@ def campbell_dataset(n_speed: int = 121, max_rpm: float = 150e3) -> xr.Dataset:
     whirl[rpm < 12e3, 0] = "mixed"
     whirl[rpm < 12e3, 1] = "mixed"
     speed_hz = rpm / 60.0
-    crit_s, crit_f, harm, crit_m = [], [], [], []
+    crit_s, crit_f, harm, crit_m, crit_w = [], [], [], [], []
     for n in (1.0,):
         for m in range(4):
             d = freq[:, m] - n * speed_hz
@@ -45,6 +45,7 @@ def campbell_dataset(n_speed: int = 121, max_rpm: float = 150e3) -> xr.Dataset:
                 crit_f.append(n * s / 60.0)
                 harm.append(n)
                 crit_m.append(m + 1)
+                crit_w.append(whirl[i, m])
     onset = float(np.interp(0.0, -ld[:, 1], rpm))
     ds = xr.Dataset(
         {
@@ -57,6 +58,7 @@ def campbell_dataset(n_speed: int = 121, max_rpm: float = 150e3) -> xr.Dataset:
             "critical_frequency_hz": (("critical",), np.asarray(crit_f), {"units": "Hz"}),
             "harmonic": (("critical",), np.asarray(harm)),
             "critical_mode": (("critical",), np.asarray(crit_m)),
+            "critical_whirl": (("critical",), np.asarray(crit_w, dtype=str)),
         },
         coords={"speed": ("speed", w, {"units": "rad/s"}),
                 "speed_rpm": ("speed", rpm, {"units": "rpm"}),

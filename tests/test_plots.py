@@ -248,8 +248,50 @@ def test_campbell_end_labels_inside_axes_and_apart(make):
     assert all(_text_extent(t, renderer).x0 > x_end_px for t in _end_labels(ax))
 
 
+def test_campbell_log_decrement_symlog_keeps_every_value_and_the_band_near_zero():
+    """Default: a symlog axis, linear within +-1 (the stability band), logarithmic beyond: the
+    log dec 10 stretches and the unstable mode are all in view, and +-1 takes a fixed share of
+    the panel however large the heavily damped values are (issue: autoscaling to 1625 flattened
+    the band near zero)."""
+    ds = _crowded_campbell()
+    fig = tp.plot_campbell(ds)
+    axl = fig.axes[1]
+    assert axl.get_yscale() == "symlog"
+    lo, hi = axl.get_ylim()
+    ld = ds["log_decrement"].values
+    assert lo < ld.min() and hi > ld.max()  # nothing clipped, no note
+    assert axl.get_title(loc="right") == ""
+    tf = axl.yaxis.get_transform()
+    t = tf.transform(np.array([lo, -1.0, 1.0, hi]))
+    assert (t[2] - t[1]) / (t[3] - t[0]) > 0.3  # the band +-1 keeps a third of the panel
+    ds2 = ds.copy()
+    ds2["log_decrement"] = ds2["log_decrement"] * 100.0  # 1000 instead of 10
+    t2 = tp.plot_campbell(ds2).axes[1].yaxis.get_transform().transform(np.array([-1.0, 1.0]))
+    assert t2[1] - t2[0] == pytest.approx(t[2] - t[1])  # the band's scale does not depend on it
+    labels = [tk.get_text() for tk in axl.get_yticklabels()]
+    assert "0" in labels and "1" in labels and "10" in labels  # plain numbers, no 10^k
+
+
+def test_campbell_backward_crossings_are_drawn_apart_from_criticals():
+    ds = data.campbell_dataset()
+    whirl = ds["critical_whirl"].values.astype(str)
+    assert "backward" in whirl and "mixed" in whirl
+    fig = tp.plot_campbell(ds, harmonics=(1, 0.5))
+    legend = " ".join(legend_texts(fig))
+    assert "critical speed (forward or mixed whirl)" in legend
+    assert "backward whirl crossing" in legend
+    ax = fig.axes[0]
+    squares = [ln for ln in ax.lines if ln.get_marker() == "s"]
+    circles = [ln for ln in ax.lines if ln.get_marker() == "o"]
+    cs = ds["critical_speeds_rpm"].values / 1e3
+    n_back = int(np.sum((whirl == "backward") & np.isin(ds["harmonic"].values, [1, 0.5])))
+    assert sum(len(ln.get_xdata()) for ln in squares) == n_back
+    assert set(np.round(np.concatenate([ln.get_xdata() for ln in squares + circles]), 6)) <= \
+        set(np.round(cs, 6))
+
+
 def test_campbell_log_decrement_view_is_robust():
-    fig = tp.plot_campbell(_crowded_campbell())
+    fig = tp.plot_campbell(_crowded_campbell(), log_decrement_scale="linear")
     axl = fig.axes[1]
     lo, hi = axl.get_ylim()
     assert hi < 4.0 and lo < -3.5  # the log dec 10 stretches clipped, the unstable mode kept

@@ -55,6 +55,10 @@ NOTE_COLOR = "#555555"
 #: marker style of critical speeds
 CRITICAL_STYLE = dict(marker="o", markerfacecolor="white", markeredgecolor="black",
                       markersize=6.5, markeredgewidth=1.3, linestyle="none")
+#: a backward-whirl crossing of an nX line: not excited by unbalance (square, backward colour)
+BACKWARD_CRITICAL_STYLE = dict(marker="s", markerfacecolor="white",
+                               markeredgecolor=OKABE_ITO["vermillion"], markersize=6.0,
+                               markeredgewidth=1.3, linestyle="none")
 HARMONIC_COLOR = "#555555"
 UNSTABLE_FILL = OKABE_ITO["vermillion"]  # shading of log dec < 0
 ONSET_COLOR = OKABE_ITO["black"]

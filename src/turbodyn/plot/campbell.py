@@ -14,8 +14,9 @@ import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
-from ._style import (CRITICAL_STYLE, HARMONIC_COLOR, NOTE_COLOR, ONSET_COLOR,
+from ._style import (BACKWARD_CRITICAL_STYLE, CRITICAL_STYLE, HARMONIC_COLOR, NOTE_COLOR, ONSET_COLOR,
                      UNSTABLE_BAND_STYLE, UNSTABLE_FILL, fmt_speed, new_figure, speed_rpm_of,
                      speed_scale, styled, whirl_color, whirl_handles)
 
@@ -89,6 +90,10 @@ HARMONIC_HEADROOM = 1.25
 #: heavily damped stretches), down to the lowest value but not below -LOG_DECREMENT_CLIP
 LOG_DECREMENT_PERCENTILE = 98.0
 LOG_DECREMENT_CLIP = 5.0
+#: symlog log-decrement axis: linear within +-this (the stability band), logarithmic beyond
+LOG_DECREMENT_LINTHRESH = 1.0
+#: mode labels by default up to this many branches (the end labels trim where they crowd)
+MAX_LABELLED_MODES = 24
 MODE_LABEL_FONT_PT = 10.0
 
 
@@ -147,6 +152,23 @@ def default_log_decrement_limits(logdec, percentile: float = LOG_DECREMENT_PERCE
     return (lo - pad, hi + pad), note
 
 
+def symlog_log_decrement_limits(logdec) -> tuple[float, float]:
+    """Limits of a symlog log-decrement axis: the whole finite range, at least +-1 (the linear
+    band), with a margin of 1/20 of the drawn span at each end."""
+    v = np.asarray(logdec, float)
+    v = v[np.isfinite(v)]
+    lo = min(float(v.min()) if v.size else 0.0, -LOG_DECREMENT_LINTHRESH)
+    hi = max(float(v.max()) if v.size else 0.0, LOG_DECREMENT_LINTHRESH)
+
+    def t(x):  # symlog transform with linthresh 1
+        return np.sign(x) * np.log10(1.0 + np.abs(x))
+
+    def ti(y):
+        return np.sign(y) * (10.0 ** np.abs(y) - 1.0)
+    pad = 0.05 * (t(hi) - t(lo))
+    return float(ti(t(lo) - pad)), float(ti(t(hi) + pad))
+
+
 def _fmt_hz(f: float) -> str:
     return f"{f / 1e3:.1f} kHz" if f >= 1e3 else f"{f:.0f} Hz"
 
@@ -167,6 +189,7 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
                   log_decrement: bool = True, speed_unit: str = "auto",
                   max_frequency_hz: float | None = None,
                   log_decrement_limits: tuple[float, float] | None = None,
+                  log_decrement_scale: str = "symlog",
                   label_modes: bool | None = None, label_criticals: bool = True,
                   title: str | None = None, figsize: tuple[float, float] | None = None) -> Figure:
     """Campbell diagram of a campbell dataset; returns the Figure.
@@ -183,11 +206,14 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
     max_frequency_hz: top of the frequency axis; default `default_max_frequency_hz`
         (1.25 x the highest harmonic line at the top speed). Modes entirely above it are named
         in a note above the panel (their log decrement is still drawn).
-    log_decrement_limits: default `default_log_decrement_limits` (top at most 1.15 x the 98th
-        percentile, bottom not below -5; a note above the panel when clipped).
+    log_decrement_scale: 'symlog' (default: linear within +-1, logarithmic beyond, every value
+        in view, limits from `symlog_log_decrement_limits`) or 'linear' (limits from
+        `default_log_decrement_limits`: top at most 1.15 x the 98th percentile, bottom not below
+        -5; a note above the panel when clipped).
+    log_decrement_limits: explicit limits (linear unless the scale is 'symlog').
     label_modes: write the mode number (in its whirl colour) and the nX of each harmonic line
         at the right end of every line that ends in view, in a strip right of the data inside
-        the axes, spread apart with leader lines (default: <= 12 modes). In the log-decrement
+        the axes, spread apart with leader lines (default: up to `MAX_LABELLED_MODES`). In the log-decrement
         panel, where the ends crowd, the least damped modes (lowest log dec over the sweep)
         are labelled first and a label that would land far from its line's end is left out.
     """
@@ -208,7 +234,7 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
     else:
         unstable = np.zeros(freq.shape, bool)
     if label_modes is None:
-        label_modes = len(sel) <= 12
+        label_modes = len(sel) <= MAX_LABELLED_MODES
     two = bool(log_decrement and have_ld)
 
     if figsize is None:
@@ -269,11 +295,21 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
         cf = np.where(np.isfinite(cf), cf, ch * cs / 60.0)
         keep = (np.isfinite(cs) & np.isin(ch, np.asarray(harmonics, float)) & (cf <= ytop)
                 & (cs / div >= xlo) & (cs / div <= xhi))
-        if keep.any():
-            ax.plot(cs[keep] / div, cf[keep], zorder=5, **CRITICAL_STYLE)
-            crit_handle.append(Line2D([], [], label="critical speed", **CRITICAL_STYLE))
-            if label_criticals:
-                pending = (cs[keep] / div, cf[keep], [fmt_speed(v, div) for v in cs[keep]])
+        cw = (np.atleast_1d(ds["critical_whirl"].values).astype(str) if "critical_whirl" in ds
+              else np.full(cs.shape, "forward"))
+        back = keep & (cw == "backward")
+        fwd = keep & ~back
+        if fwd.any():  # forward (and mixed) whirl crossings: the ones unbalance excites
+            ax.plot(cs[fwd] / div, cf[fwd], zorder=5, **CRITICAL_STYLE)
+            kinds = "forward or mixed" if np.any(cw[fwd] == "mixed") else "forward"
+            crit_handle.append(Line2D([], [], label=f"critical speed ({kinds} whirl)",
+                                      **CRITICAL_STYLE))
+        if back.any():  # backward whirl crossings: excited by asymmetry, not by unbalance
+            ax.plot(cs[back] / div, cf[back], zorder=5, **BACKWARD_CRITICAL_STYLE)
+            crit_handle.append(Line2D([], [], label="backward whirl crossing",
+                                      **BACKWARD_CRITICAL_STYLE))
+        if keep.any() and label_criticals:
+            pending = (cs[keep] / div, cf[keep], [fmt_speed(v, div) for v in cs[keep]])
 
     onset = instability_onset_rpm(ds)
     onset_handle = []
@@ -297,7 +333,18 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
                      fontsize=9, color=NOTE_COLOR)
     if axl is not None:
         axl.axhline(0.0, color="black", lw=0.8, zorder=1)
-        if log_decrement_limits is None:
+        if log_decrement_limits is None and log_decrement_scale == "symlog":
+            # linear within +-1 (the stability band, where the decisions are made), logarithmic
+            # beyond: every value in view, the band near zero never flattened
+            axl.set_yscale("symlog", linthresh=LOG_DECREMENT_LINTHRESH, linscale=1.5)
+            log_decrement_limits = symlog_log_decrement_limits(logdec[:, sel])
+            lo_l, hi_l = log_decrement_limits
+            ticks = [v for v in (-1000, -100, -10, -1, -0.5, 0, 0.5, 1, 10, 100, 1000, 1e4)
+                     if lo_l <= v <= hi_l]
+            axl.yaxis.set_major_locator(FixedLocator(ticks))
+            axl.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}".replace("-", "\u2212")))
+            axl.yaxis.set_minor_locator(NullLocator())
+        elif log_decrement_limits is None:
             log_decrement_limits, ld_note = default_log_decrement_limits(logdec[:, sel])
             if ld_note:
                 axl.set_title(ld_note, loc="right", fontsize=9, color=NOTE_COLOR)
@@ -360,6 +407,11 @@ def label_curve_ends(fig, panels, x_end: float, xlim: tuple[float, float],
         out = []
         for a, entries, trim in panels:
             lo, hi = a.get_ylim()
+            tf = a.yaxis.get_transform()  # linear or symlog: fractions in the drawn scale
+
+            def frac(y, lo=lo, hi=hi, tf=tf):
+                t0, t1, ty = (float(v) for v in tf.transform(np.array([lo, hi, y])))
+                return (ty - t0) / (t1 - t0)
             h_ax = a.get_window_extent(renderer).height / scale
             entries = [e for e in entries if lo <= e[1] <= hi]
             sizes = {}
@@ -378,7 +430,7 @@ def label_curve_ends(fig, panels, x_end: float, xlim: tuple[float, float],
                 kept: list = []
                 for e in sorted(entries, key=lambda e: e[3]):
                     trial = kept + [e]
-                    y0 = np.array([(t[1] - lo) / (hi - lo) for t in trial])
+                    y0 = np.array([frac(t[1]) for t in trial])
                     if (len(trial) - 1) * sep <= hi_b - lo_b and np.all(
                             np.abs(spread(y0, sep, lo_b, hi_b) - y0) * h_ax
                             <= max_shift * h_lab):
@@ -386,7 +438,7 @@ def label_curve_ends(fig, panels, x_end: float, xlim: tuple[float, float],
                 entries = kept
             if (len(entries) - 1) * sep > hi_b - lo_b:  # squeeze
                 sep = (hi_b - lo_b) / max(len(entries) - 1, 1)
-            y0 = np.array([(e[1] - lo) / (hi - lo) for e in entries])
+            y0 = np.array([frac(e[1]) for e in entries])
             yf = spread(y0, sep, lo_b, hi_b)
             moved = np.abs(yf - y0) * h_ax > 2.5
             out.append((a, entries, yf, moved, max(sizes[e[0]][0] for e in entries)))

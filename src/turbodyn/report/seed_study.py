@@ -294,6 +294,7 @@ def _natural_frequency_table(am: AllModes, path: Path) -> Path:
 
 
 ALL_MODES_NOTE = "(grey dots: every oscillating mode, including those the branches do not track)"
+ALL_MODES_COLOR = "#7A7A7A"
 
 
 def _with_all_modes(fig, am: AllModes, max_points: int = 120):
@@ -309,8 +310,10 @@ def _with_all_modes(fig, am: AllModes, max_points: int = 120):
     div = 1e3 if np.nanmax(rpm) > 20_000 else 1.0
     x = np.repeat(rpm[::step, None], am.frequency_hz.shape[1], axis=1) / div
     with mpl.rc_context(RC):
-        ax.scatter(x.ravel(), am.frequency_hz[::step].ravel(), s=4, color="#9A9A9A", lw=0,
-                   zorder=1.5)
+        # above the grid and the unstable band, below the branches: where no branch runs
+        # (modes the tracking does not follow) the dots stand alone
+        ax.scatter(x.ravel(), am.frequency_hz[::step].ravel(), s=10, color=ALL_MODES_COLOR,
+                   lw=0, zorder=1.8)
     return fig
 
 
