@@ -146,8 +146,9 @@ def test_bash_lines_run_or_are_run_by_ci(rel, line, text, argv, workdir, capsys)
     out = capsys.readouterr()
     assert code == 0, f"{rel}:{line}: `{text}` exited {code}\n{out.err[-2000:]}"
     if "--out" in argv:
-        out_dir = Path(argv[argv.index("--out") + 1])
-        assert out_dir.is_dir() and any(out_dir.iterdir()), f"{text}: nothing written"
+        out = Path(argv[argv.index("--out") + 1])  # a folder, or a file (`draw`)
+        written = (out.is_dir() and any(out.iterdir())) or (out.is_file() and out.stat().st_size)
+        assert written, f"{text}: nothing written"
     if "--json" in argv:
         import json
         json.loads(out.out)  # valid JSON on stdout
