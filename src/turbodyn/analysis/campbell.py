@@ -47,7 +47,8 @@ from scipy.optimize import brentq, linear_sum_assignment
 from ..errors import AnalysisInputError
 from ..fe.assemble import RotorMatrices, assemble_rotor
 from ..model.components import Model
-from .modal import (RPM_PER_RAD_S, STABILITY_RTOL, _base_attrs, check_film_speeds,
+from ..units import RPM_PER_RAD_S
+from .modal import (STABILITY_RTOL, _base_attrs, check_film_speeds,
                     check_n_modes, check_speeds, eigen_stack, linear_systems, modal_quantities,
                     oscillating, rigid_body, select_modes, stable_mask, translation_indices)
 from .whirl import mode_whirl_sense, sense_to_label

@@ -32,7 +32,8 @@ from scipy.linalg import eigh
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor
 from ..model.components import Model
-from .modal import RPM_PER_RAD_S, _base_attrs, check_n_modes
+from ..units import RPM_PER_RAD_S
+from .modal import _base_attrs, check_n_modes
 
 WHIRLS = ("forward", "backward")
 

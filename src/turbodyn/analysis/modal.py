@@ -47,12 +47,12 @@ import xarray as xr
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, DofMap, RotorMatrices, assemble_rotor
 from ..model.components import FloatingRingBearing, LinearBearing, Model, PlainJournalBearing
+from ..units import RPM_PER_RAD_S
 from .linear_system import BearingCoefficients, dof_map, needs_film_coefficients
 from .whirl import mode_whirl_sense, orbit_ellipse, sense_to_label, whirl_sense
 
 log = logging.getLogger(__name__)
 
-RPM_PER_RAD_S = 60.0 / (2.0 * np.pi)
 DIRECTIONS = ("x", "y")
 ROTATIONS = ("alpha", "beta")
 #: an eigenvalue counts as unstable when Re > STABILITY_RTOL |lambda| (undamped noise is ~1e-13)

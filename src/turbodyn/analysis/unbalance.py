@@ -32,7 +32,8 @@ from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor
 from ..model.components import LinearBearing, Model, Unbalance
 from .linear_system import dof_map
-from .modal import (DIRECTIONS, RPM_PER_RAD_S, _base_attrs, batched, check_film_speeds,
+from ..units import RPM_PER_RAD_S
+from .modal import (DIRECTIONS, _base_attrs, batched, check_film_speeds,
                     check_speeds, linear_systems, translation_indices)
 from .whirl import BACKWARD, FORWARD, orbit_ellipse
 

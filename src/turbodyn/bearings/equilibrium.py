@@ -52,6 +52,7 @@ from scipy.linalg import cho_factor, cho_solve
 from ..errors import AnalysisInputError, EquilibriumError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load
 from ..model.components import FloatingRingBearing, LinearBearing, Model, PlainJournalBearing
+from ..units import RPM_PER_RAD_S
 from . import _kernels as _k
 from .film import FilmOptions, bearing_films
 from .ring import petroff_ring_speed_ratio
@@ -61,7 +62,6 @@ __all__ = ["FilmState", "BearingState", "Equilibrium", "EquilibriumSweep", "stat
 
 log = logging.getLogger(__name__)
 
-RPM_PER_RAD_S = 30.0 / math.pi
 DEFAULT_TOL = 1e-10
 DEFAULT_MAX_ECCENTRICITY = 0.99
 _EPS_CAP = 1.0 - 1e-7  # hard cap of the Newton line search

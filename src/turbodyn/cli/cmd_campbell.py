@@ -7,9 +7,10 @@ import argparse
 import numpy as np
 
 from ..errors import AnalysisInputError
-from .cmd_modes import RAD_S_PER_RPM, json_ready, positive_int, write_outputs
-from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     parse_speeds_rpm, require_turning_speed)
+from ..units import rpm as rad_s_of_rpm
+from .common import (add_model_arguments, add_output_arguments, emit_json, json_ready,
+                     load_model_from_args, parse_speeds_rpm, positive_int, require_turning_speed,
+                     write_outputs)
 
 
 def register(subparsers) -> None:
@@ -78,12 +79,12 @@ def run(args: argparse.Namespace) -> int:
     harmonics = parse_harmonics(args.harmonics)
     model = load_model_from_args(args)
     require_turning_speed(model, rpm, "--speeds-rpm", args.speeds_rpm)
-    ds = campbell(model, rpm * RAD_S_PER_RPM, n_modes, harmonics)
+    ds = campbell(model, rad_s_of_rpm(rpm), n_modes, harmonics)
     if args.out:
         write_outputs(args.out, "campbell", ds, model,
                       {"analysis": "campbell", "speeds_rpm": args.speeds_rpm, "n_modes": n_modes,
                        "harmonics": list(harmonics)},
-                      [("campbell", "campbell", "plot_campbell", {"harmonics": harmonics})],
+                      [("campbell", "plot_campbell", {"harmonics": harmonics})],
                       primary=("speed", "mode"))
     doc = summary(ds)
     if args.json:

@@ -13,10 +13,10 @@ import argparse
 import numpy as np
 
 from ..errors import AnalysisInputError
-from .cmd_equilibrium import parse_speed_rpm
-from .cmd_modes import RAD_S_PER_RPM, json_ready, write_outputs
-from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     parse_speeds_rpm)
+from ..units import rpm as rad_s_of_rpm
+from .common import (add_model_arguments, add_output_arguments, emit_json, json_ready,
+                     load_model_from_args, parse_speed_rpm, parse_speeds_rpm,
+                     write_outputs)
 
 
 def register(subparsers) -> None:
@@ -114,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
         raise AnalysisInputError(f"model {model.name}: no film bearing (floating_ring or plain) "
                                  f"to linearise; linear bearings have their coefficients in the "
                                  f"model file")
-    ds = film_coefficients(model, rpm * RAD_S_PER_RPM)
+    ds = film_coefficients(model, rad_s_of_rpm(rpm))
     ds = ds.assign_coords(speed_rpm=("speed", rpm, {"units": "rpm"}))  # as typed, not round-tripped
     if args.out:
         write_outputs(args.out, "coefficients", ds, model,

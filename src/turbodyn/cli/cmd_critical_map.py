@@ -7,9 +7,8 @@ import argparse
 import numpy as np
 
 from ..errors import AnalysisInputError
-from .cmd_modes import json_ready, positive_int, write_outputs
 from .common import (MAX_SPEEDS, add_model_arguments, add_output_arguments, emit_json,
-                     load_model_from_args)
+                     json_ready, load_model_from_args, positive_int, write_outputs)
 
 
 def register(subparsers) -> None:
@@ -80,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
         write_outputs(args.out, "critical_map", ds, model,
                       {"analysis": "critical_map", "stiffness_n_m": args.stiffness_n_m,
                        "n_modes": n_modes},
-                      [("critical_map", "critical_map", "plot_critical_map", {})],
+                      [("critical_map", "plot_critical_map", {})],
                       primary=("stiffness", "mode"))
     if args.json:
         emit_json(summary(ds))

@@ -10,14 +10,11 @@ the speed; `turbodyn.cli.main` prints it and exits with status 3. A bad speed ex
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from typing import Any
 
-from ..errors import AnalysisInputError
-from .common import add_model_arguments, emit_json, load_model_from_args
-
-RAD_S_PER_RPM = math.pi / 30.0
+from ..units import rpm as rad_s_of_rpm
+from .common import add_model_arguments, emit_json, load_model_from_args, parse_speed_rpm
 
 
 def register(subparsers) -> None:
@@ -33,17 +30,6 @@ def register(subparsers) -> None:
                    help="rotor speed [rpm], > 0")
     p.add_argument("--json", action="store_true", help="write the result to stdout as JSON")
     p.set_defaults(func=run)
-
-
-def parse_speed_rpm(text: str) -> float:
-    """One rotor speed [rpm]: a finite number >= 0 (AnalysisInputError otherwise)."""
-    try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise AnalysisInputError(f"--speed-rpm: expected a number of rpm (got {text!r})") from None
-    if not math.isfinite(v) or v < 0:
-        raise AnalysisInputError(f"--speed-rpm: must be a finite speed >= 0 rpm (got {text!r})")
-    return v
 
 
 def _film(f) -> dict[str, float] | None:
@@ -114,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
 
     speed_rpm = parse_speed_rpm(args.speed_rpm)
     model = load_model_from_args(args)
-    eq = static_equilibrium(model, speed_rpm * RAD_S_PER_RPM)
+    eq = static_equilibrium(model, rad_s_of_rpm(speed_rpm))
     d = result_dict(model, eq, speed_rpm)
     if args.json:
         emit_json(d)

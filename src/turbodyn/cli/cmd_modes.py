@@ -1,122 +1,13 @@
 """`turbodyn modes MODEL --speed-rpm N [--modes K] [--json] [--out DIR]`: complex modes at one
-speed.
-
-Also holds the output helpers shared by the linear-analysis commands (`write_outputs`,
-`json_ready`, `single_speed_rpm`).
-"""
+speed."""
 from __future__ import annotations
 
 import argparse
-import importlib
-import logging
-import math
-from pathlib import Path
-from typing import Callable, Sequence
 
-import numpy as np
-
-from ..errors import AnalysisInputError
-from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     make_output_folder, parse_speeds_rpm, require_turning_speed)
-
-log = logging.getLogger(__name__)
-
-RAD_S_PER_RPM = math.pi / 30.0
-
-
-# --------------------------------------------------------------------------- shared helpers
-def single_speed_rpm(text: str, field: str) -> float:
-    """One rotor speed [rpm] from the command line (finite, >= 0)."""
-    speeds = parse_speeds_rpm(text, field)
-    if speeds.size != 1:
-        raise AnalysisInputError(f"{field}: expected one speed in rpm (got {text!r})")
-    return float(speeds[0])
-
-
-def positive_int(text: str, field: str) -> int:
-    try:
-        value = int(text)
-    except (TypeError, ValueError):
-        raise AnalysisInputError(f"{field}: expected an integer >= 1 (got {text!r})") from None
-    if value < 1:
-        raise AnalysisInputError(f"{field}: expected an integer >= 1 (got {text!r})")
-    return value
-
-
-def json_ready(obj):
-    """Nested lists/dicts with NaN -> None and numpy scalars -> Python (valid JSON)."""
-    if isinstance(obj, dict):
-        return {k: json_ready(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [json_ready(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return json_ready(obj.tolist())
-    if isinstance(obj, (np.bool_, bool)):
-        return bool(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        return None if not math.isfinite(float(obj)) else float(obj)
-    if isinstance(obj, np.str_):
-        return str(obj)
-    return obj
-
-
-def _plot_function(module: str, name: str) -> Callable | None:
-    try:
-        mod = importlib.import_module(f"turbodyn.plot.{module}")
-    except ImportError as exc:
-        log.warning("figures skipped: turbodyn.plot.%s is not available (%s)", module, exc)
-        return None
-    func = getattr(mod, name, None)
-    if func is None:
-        log.warning("figures skipped: turbodyn.plot.%s has no %s()", module, name)
-    return func
-
-
-def _save_figure_function() -> Callable | None:
-    try:
-        from ..plot import save_figure
-        return save_figure
-    except ImportError:
-        try:
-            from ..plot._style import save_figure
-            return save_figure
-        except ImportError as exc:
-            log.warning("figures skipped: no turbodyn.plot.save_figure (%s)", exc)
-            return None
-
-
-def write_outputs(out_dir: str | Path, stem: str, ds, model, settings: dict,
-                  figures: Sequence[tuple[str, str, str, dict]] = (),
-                  primary: tuple[str, ...] | None = None) -> list[Path]:
-    """Write CSV tables, the NetCDF dataset and figures for one analysis into `out_dir`.
-
-    figures: (file stem, plot module, function name, keyword arguments); each function takes
-    the dataset and returns a Figure. primary: the dimensions of the main CSV table
-    (``<stem>.csv``). Returns the paths written.
-    """
-    from ..results_io import dataset_to_csv, save_dataset
-
-    out = make_output_folder(out_dir)
-    written = list(dataset_to_csv(ds, out / f"{stem}.csv", primary))
-    written.append(save_dataset(ds, out / f"{stem}.nc", model=model, settings=settings))
-    if figures:
-        save = _save_figure_function()
-        for fig_stem, module, name, kwargs in figures:
-            func = _plot_function(module, name)
-            if save is None or func is None:
-                continue
-            fig = func(ds, **kwargs)
-            written += list(save(fig, out / fig_stem))
-            try:
-                import matplotlib.pyplot as plt
-                plt.close(fig)
-            except Exception:  # a Figure not managed by pyplot needs no closing
-                pass
-    for p in written:
-        log.info("wrote %s", p)
-    return written
+from ..units import rpm as rad_s_of_rpm
+from .common import (add_model_arguments, add_output_arguments, emit_json, json_ready,
+                     load_model_from_args, positive_int, require_turning_speed, single_speed_rpm,
+                     write_outputs)
 
 
 # --------------------------------------------------------------------------- command
@@ -152,12 +43,12 @@ def run(args: argparse.Namespace) -> int:
     n_modes = positive_int(args.modes, "--modes") if args.modes is not None else None
     model = load_model_from_args(args)
     require_turning_speed(model, rpm, "--speed-rpm", args.speed_rpm)
-    ds = modes(model, rpm * RAD_S_PER_RPM, n_modes)
+    ds = modes(model, rad_s_of_rpm(rpm), n_modes)
     if args.out:
         write_outputs(args.out, "modes", ds, model,
                       {"analysis": "modes", "speed_rpm": rpm, "n_modes": n_modes},
-                      [("modes_shapes", "modes", "plot_mode_shapes", {}),
-                       ("modes_orbits", "orbits", "plot_mode_orbits", {})], primary=("mode",))
+                      [("modes_shapes", "plot_mode_shapes", {}),
+                       ("modes_orbits", "plot_mode_orbits", {})], primary=("mode",))
     if args.json:
         emit_json(summary(ds))
     else:

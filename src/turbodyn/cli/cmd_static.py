@@ -6,9 +6,10 @@ import argparse
 
 import numpy as np
 
-from .cmd_modes import RAD_S_PER_RPM, json_ready, single_speed_rpm, write_outputs
-from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     require_turning_speed)
+from ..units import rpm as rad_s_of_rpm
+from .common import (add_model_arguments, add_output_arguments, emit_json, json_ready,
+                     load_model_from_args, require_turning_speed, single_speed_rpm,
+                     write_outputs)
 
 
 def register(subparsers) -> None:
@@ -53,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     rpm = single_speed_rpm(args.speed_rpm, "--speed-rpm")
     model = load_model_from_args(args)
     require_turning_speed(model, rpm, "--speed-rpm", args.speed_rpm)
-    ds = static_deflection(model, rpm * RAD_S_PER_RPM)
+    ds = static_deflection(model, rad_s_of_rpm(rpm))
     if args.out:
         write_outputs(args.out, "static", ds, model, {"analysis": "static", "speed_rpm": rpm},
                       primary=("node", "direction"))

@@ -6,9 +6,10 @@ import argparse
 
 import numpy as np
 
-from .cmd_modes import RAD_S_PER_RPM, json_ready, write_outputs
-from .common import (add_model_arguments, add_output_arguments, emit_json, load_model_from_args,
-                     parse_speeds_rpm, require_turning_speed)
+from ..units import rpm as rad_s_of_rpm
+from .common import (add_model_arguments, add_output_arguments, emit_json, json_ready,
+                     load_model_from_args, parse_speeds_rpm, require_turning_speed,
+                     write_outputs)
 
 
 def register(subparsers) -> None:
@@ -49,14 +50,14 @@ def run(args: argparse.Namespace) -> int:
     rpm = parse_speeds_rpm(args.speeds_rpm)
     model = load_model_from_args(args)
     require_turning_speed(model, rpm, "--speeds-rpm", args.speeds_rpm)
-    ds = unbalance_response(model, rpm * RAD_S_PER_RPM)
+    ds = unbalance_response(model, rad_s_of_rpm(rpm))
     doc = summary(ds)
     if args.out:
         peak = max(doc["nodes"], key=lambda n: n["peak_semi_major_m"] or 0.0)["peak_speed_rpm"]
         write_outputs(args.out, "unbalance", ds, model,
                       {"analysis": "unbalance", "speeds_rpm": args.speeds_rpm},
-                      [("unbalance_bode", "bode", "plot_bode", {}),
-                       ("unbalance_orbits", "orbits", "plot_response_orbits",
+                      [("unbalance_bode", "plot_bode", {}),
+                       ("unbalance_orbits", "plot_response_orbits",
                         {"speeds_rpm": [peak]})], primary=("speed", "node", "direction"))
     if args.json:
         emit_json(doc)

@@ -3,14 +3,18 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import math
 import os
 import sys
 from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 
 from ..errors import AnalysisInputError, ModelError
+
+log = logging.getLogger(__name__)
 
 MAX_SPEED_RPM = 1e7
 """Fastest rotor speed of any option [rpm] (10 million rpm, 166 667 Hz): several times the
@@ -152,6 +156,81 @@ def parse_speeds_rpm(text: str, field: str = "--speeds-rpm") -> np.ndarray:
         raise AnalysisInputError(f"{field}: speeds must be <= {MAX_SPEED_RPM:.0e} rpm (got "
                                  f"{text!r})")
     return speeds
+
+
+# --------------------------------------------------------------------------- outputs
+def parse_speed_rpm(text: str) -> float:
+    """One rotor speed [rpm]: a finite number >= 0 (AnalysisInputError otherwise)."""
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        raise AnalysisInputError(f"--speed-rpm: expected a number of rpm (got {text!r})") from None
+    if not math.isfinite(v) or v < 0:
+        raise AnalysisInputError(f"--speed-rpm: must be a finite speed >= 0 rpm (got {text!r})")
+    return v
+
+
+def single_speed_rpm(text: str, field: str) -> float:
+    """One rotor speed [rpm] from the command line (finite, >= 0)."""
+    speeds = parse_speeds_rpm(text, field)
+    if speeds.size != 1:
+        raise AnalysisInputError(f"{field}: expected one speed in rpm (got {text!r})")
+    return float(speeds[0])
+
+
+def positive_int(text: str, field: str) -> int:
+    """An integer >= 1 from the command line, else AnalysisInputError naming `field`."""
+    try:
+        value = int(text)
+    except (TypeError, ValueError):
+        raise AnalysisInputError(f"{field}: expected an integer >= 1 (got {text!r})") from None
+    if value < 1:
+        raise AnalysisInputError(f"{field}: expected an integer >= 1 (got {text!r})")
+    return value
+
+
+def json_ready(obj):
+    """Nested lists/dicts with NaN -> None and numpy scalars -> Python (valid JSON)."""
+    if isinstance(obj, dict):
+        return {k: json_ready(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_ready(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return json_ready(obj.tolist())
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return None if not math.isfinite(float(obj)) else float(obj)
+    if isinstance(obj, np.str_):
+        return str(obj)
+    return obj
+
+
+def write_outputs(out_dir: str | os.PathLike, stem: str, ds, model, settings: dict,
+                  figures: Sequence[tuple[str, str, dict]] = (),
+                  primary: tuple[str, ...] | None = None) -> list[Path]:
+    """Write CSV tables, the NetCDF dataset and figures for one analysis into `out_dir`.
+
+    figures: (file stem, name of a `turbodyn.plot` function, keyword arguments); each function
+    takes the dataset and returns a Figure. primary: the dimensions of the main CSV table
+    (``<stem>.csv``). Returns the paths written.
+    """
+    from ..results_io import dataset_to_csv, save_dataset
+
+    out = make_output_folder(out_dir)
+    written = list(dataset_to_csv(ds, out / f"{stem}.csv", primary))
+    written.append(save_dataset(ds, out / f"{stem}.nc", model=model, settings=settings))
+    if figures:
+        from .. import plot
+
+        for fig_stem, name, kwargs in figures:
+            fig = getattr(plot, name)(ds, **kwargs)
+            written += list(plot.save_figure(fig, out / fig_stem))
+    for p in written:
+        log.info("wrote %s", p)
+    return written
 
 
 def emit_json(obj) -> None:

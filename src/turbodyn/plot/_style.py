@@ -18,6 +18,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from ..units import RPM_PER_HZ, RPM_PER_RAD_S
+
 # Okabe & Ito (2008) colour-blind-safe palette.
 OKABE_ITO = {
     "black": "#000000",
@@ -148,16 +150,14 @@ def whirl_handles(whirls: Iterable[str], suffix: str = " whirl") -> list[Line2D]
 
 # ---- unit helpers (presentation only) --------------------------------------------------------
 
-RAD_S_TO_RPM = 60.0 / (2.0 * np.pi)
-
 
 def speed_rpm_of(obj, dim: str | None = None) -> np.ndarray:
     """Rotor speed [rpm] along a dataset's speed dimension, from whichever coordinate exists.
 
     Looks for `speed_rpm`, then `speed_hz` (x 60), then `speed` or `speed_rad_s` (rad/s).
     """
-    for name, factor in (("speed_rpm", 1.0), ("speed_hz", 60.0), ("speed", RAD_S_TO_RPM),
-                         ("speed_rad_s", RAD_S_TO_RPM)):
+    for name, factor in (("speed_rpm", 1.0), ("speed_hz", RPM_PER_HZ), ("speed", RPM_PER_RAD_S),
+                         ("speed_rad_s", RPM_PER_RAD_S)):
         if name in obj.coords or name in getattr(obj, "data_vars", {}):
             return np.asarray(obj[name].values, dtype=float) * factor
     raise KeyError("dataset has no rotor speed coordinate (speed_rpm, speed_hz, speed [rad/s])")
@@ -181,7 +181,7 @@ def fmt_speed(rpm: float, divisor: float) -> str:
     if divisor == 1e3:
         return f"{rpm / 1e3:.1f} krpm"
     if divisor == 60.0:
-        return f"{rpm / 60.0:.1f} Hz"
+        return f"{rpm / RPM_PER_HZ:.1f} Hz"
     return f"{rpm:,.0f} rpm".replace(",", "\u2009")
 
 

@@ -10,7 +10,8 @@ Input: a dataset with dims (speed, bearing), a speed coordinate (`speed_rpm`, `s
     inner_min_film_thickness_m, outer_min_film_thickness_m  [m] (optional)
 
 or a `turbodyn.bearings.equilibrium.EquilibriumSweep`, which is rearranged into that dataset
-(`equilibrium_dataset`; speeds that did not converge become NaN).
+(`turbodyn.analysis.equilibrium.equilibrium_dataset`; speeds that did not converge become
+NaN).
 """
 from __future__ import annotations
 
@@ -19,39 +20,10 @@ import xarray as xr
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ._style import (RAD_S_TO_RPM, new_figure, series_colors, speed_rpm_of, speed_scale,
-                     styled)
+from ..analysis.equilibrium import equilibrium_dataset
+from ._style import new_figure, series_colors, speed_rpm_of, speed_scale, styled
 
 FILM_LS = {"inner": "-", "outer": (0, (5, 2.5))}
-
-
-def equilibrium_dataset(sweep) -> xr.Dataset:
-    """An `EquilibriumSweep` as a (speed, bearing) dataset (a rearrangement, no computation)."""
-    ok = np.asarray(sweep.converged, bool)[:, None]
-
-    def cut(a):
-        a = np.asarray(a, float)
-        return np.where(ok.reshape(ok.shape + (1,) * (a.ndim - 2)), a, np.nan)
-
-    ecc = cut(sweep.eccentricity_ratio)
-    pw = cut(sweep.power_loss_w)
-    hmin = cut(sweep.min_film_thickness_m)
-    dims = ("speed", "bearing")
-    v = {
-        "inner_eccentricity_ratio": (dims, ecc[..., 0], {"units": "1"}),
-        "outer_eccentricity_ratio": (dims, ecc[..., 1], {"units": "1"}),
-        "ring_speed_ratio": (dims, cut(sweep.ring_speed_ratio), {"units": "1"}),
-        "power_loss_w": (dims, cut(sweep.bearing_power_loss_w), {"units": "W"}),
-        "inner_power_loss_w": (dims, pw[..., 0], {"units": "W"}),
-        "outer_power_loss_w": (dims, pw[..., 1], {"units": "W"}),
-        "inner_min_film_thickness_m": (dims, hmin[..., 0], {"units": "m"}),
-        "outer_min_film_thickness_m": (dims, hmin[..., 1], {"units": "m"}),
-    }
-    s = np.asarray(sweep.speeds_rad_s, float)
-    return xr.Dataset(v, coords={"speed": ("speed", s, {"units": "rad/s"}),
-                                 "speed_rpm": ("speed", s * RAD_S_TO_RPM, {"units": "rpm"}),
-                                 "bearing": list(sweep.names)},
-                      attrs={"model_name": getattr(sweep, "model_name", "")})
 
 
 def _as_dataset(obj) -> xr.Dataset:

@@ -22,6 +22,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+from ..units import RPM_PER_HZ, RPM_PER_RAD_S
 from ._style import OKABE_ITO, length_scale, new_figure, speed_scale, styled
 
 FILM_STYLE = {
@@ -49,7 +50,7 @@ def _spectra(wf, variable: str, sel: Mapping | None):
 def _speed_axis(wf, sdim: str, speed_unit: str):
     """(values, label, rpm or None) for the slices: rotor speed when it changes, else time."""
     rpm = None
-    for name, factor in (("speed_rpm", 1.0), ("speed_hz", 60.0), ("speed", 60 / (2 * np.pi))):
+    for name, factor in (("speed_rpm", 1.0), ("speed_hz", RPM_PER_HZ), ("speed", RPM_PER_RAD_S)):
         if name in wf.coords or name in wf.data_vars:
             v = np.asarray(wf[name].values, float)
             if v.ndim == 1 and v.size == wf.sizes[sdim]:

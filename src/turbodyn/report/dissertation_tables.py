@@ -18,6 +18,12 @@ from dataclasses import dataclass
 SOURCE = ("A. Singh (2015), M.Tech. dissertation, MNIT Jaipur, ch. 4, Tables 4-1..4-4 "
           "(natural frequencies; rotor speed and unbalance not stated)")
 
+#: the tabled rows by kind: rows 1-3 film dominated (0.4-65 Hz), rows 4-8 rotor modes
+#: (conical and bending, 151-3055 Hz)
+FILM_ROWS = slice(0, 3)
+ROTOR_ROWS = slice(3, 8)
+ROW_GROUPS = {"film rows": FILM_ROWS, "rotor rows": ROTOR_ROWS}
+
 
 @dataclass(frozen=True)
 class DissertationTable:

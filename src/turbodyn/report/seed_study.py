@@ -18,7 +18,6 @@ that the ring polar inertia does not enter the linear analysis, and writes the s
 from __future__ import annotations
 
 import logging
-import math
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -32,12 +31,12 @@ import xarray as xr
 from .. import __version__
 from ..model.components import Model
 from ..model.io import load_model
+from ..units import RAD_S_PER_RPM, RPM_PER_RAD_S
 from .compare import TableMatch, match_table
-from .dissertation_tables import TABLES, DissertationTable
+from .dissertation_tables import ROW_GROUPS, TABLES, DissertationTable
 
 log = logging.getLogger(__name__)
 
-RAD_S_PER_RPM = math.pi / 30.0
 DEFAULT_SPEEDS_RPM = np.linspace(1000.0, 200000.0, 200)
 QUICK_SPEEDS_RPM = np.linspace(4000.0, 200000.0, 15)
 DEFAULT_DETAIL_SPEEDS_RPM = (30000.0, 100000.0, 160000.0)
@@ -55,11 +54,6 @@ FIGURE_MODES = 8
 #: with --quick: one detail speed, four modes per figure
 QUICK_DETAIL_SPEEDS_RPM = (100000.0,)
 QUICK_FIGURE_MODES = 4
-#: the tabled rows by kind: rows 1-3 film dominated (0.4-65 Hz), rows 4-8 rotor modes
-#: (conical and bending, 151-3055 Hz)
-FILM_ROWS = slice(0, 3)
-ROTOR_ROWS = slice(3, 8)
-ROW_GROUPS = {"film rows": FILM_ROWS, "rotor rows": ROTOR_ROWS}
 
 
 @dataclass(frozen=True)
@@ -123,12 +117,12 @@ class StudyResult:
 def equilibrium_dataset(model: Model, speeds_rad_s: np.ndarray) -> xr.Dataset:
     """Static equilibrium over the speed grid as a (speed, bearing) dataset.
 
-    The variables of `turbodyn.plot.equilibrium.equilibrium_dataset` (eccentricity ratios, ring
+    The variables of `turbodyn.analysis.equilibrium.equilibrium_dataset` (eccentricity ratios, ring
     speed ratio, power losses, minimum film thickness) plus the attitude angles and loads of
     both films and the bearing load. Speeds without equilibrium are NaN.
     """
     from ..bearings.equilibrium import equilibrium_sweep
-    from ..plot.equilibrium import equilibrium_dataset as _rearranged
+    from ..analysis.equilibrium import equilibrium_dataset as _rearranged
 
     sw = equilibrium_sweep(model, speeds_rad_s, on_error="nan")
     ds = _rearranged(sw)
@@ -218,7 +212,7 @@ def all_modes(model: Model, speeds_rad_s: np.ndarray) -> AllModes:
     xy = vec[:, idx, :]  # (S, points, 2, n)
     sense = mode_whirl_sense(np.moveaxis(xy[:, :, 0, :], -1, 1), np.moveaxis(xy[:, :, 1, :], -1, 1))
     whirl = np.where(osc, sense_to_label(sense), "")
-    return AllModes(w / RAD_S_PER_RPM, q["frequency_hz"], q["natural_frequency_hz"],
+    return AllModes(w * RPM_PER_RAD_S, q["frequency_hz"], q["natural_frequency_hz"],
                     q["log_decrement"], whirl)
 
 
@@ -230,7 +224,7 @@ def run_case(case: Case, out_dir: str | os.PathLike, speeds_rpm: Sequence[float]
     from ..analysis.campbell import campbell
     from ..analysis.modal import modes
     from ..analysis.unbalance import unbalance_response
-    from ..cli.cmd_check import summary as model_summary
+    from ..model.summary import summary as model_summary
 
     t0 = time.perf_counter()
     cdir = Path(out_dir) / case.name

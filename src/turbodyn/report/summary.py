@@ -14,8 +14,7 @@ import numpy as np
 
 from .. import __version__
 from . import markdown as md
-from .dissertation_tables import SOURCE, TEXT_DIFFERENCES
-from .seed_study import FILM_ROWS, ROTOR_ROWS
+from .dissertation_tables import FILM_ROWS, ROTOR_ROWS, SOURCE, TEXT_DIFFERENCES
 
 #: a table 'reproduced' when the median |relative difference| at the best speed is below this
 GOOD_MATCH = 0.05
