@@ -26,11 +26,11 @@ from matplotlib.patches import Circle, Rectangle  # noqa: E402
 import _plot_data as data  # noqa: E402
 from turbodyn import plot as tp  # noqa: E402
 from turbodyn.plot import _style  # noqa: E402
-from turbodyn.plot.bode import wrapped_phase  # noqa: E402
-from turbodyn.plot.campbell import (HARMONIC_HEADROOM, default_log_decrement_limits,  # noqa: E402
+from turbodyn.plot._bode import wrapped_phase  # noqa: E402
+from turbodyn.plot._campbell import (HARMONIC_HEADROOM, default_log_decrement_limits,  # noqa: E402
                                     default_max_frequency_hz, spread, whirl_segments)
-from turbodyn.plot.rotor import equivalent_disk  # noqa: E402
-from turbodyn.plot.runup import envelope  # noqa: E402
+from turbodyn.plot._rotor import equivalent_disk  # noqa: E402
+from turbodyn.plot._runup import envelope  # noqa: E402
 
 UNIT = re.compile(r"\[[^\]]+\]")  # a label carries its unit in brackets: "Frequency [Hz]"
 

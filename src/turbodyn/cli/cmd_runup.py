@@ -179,8 +179,7 @@ def _figures(ds, out_dir: Path, model=None) -> list[str]:
         import matplotlib
         matplotlib.use("Agg")
         from ..plot import save_figure
-        from ..plot.runup import plot_journal_orbits, plot_runup
-        from ..plot.waterfall import plot_spectrum_map, plot_waterfall
+        from ..plot import plot_journal_orbits, plot_runup, plot_spectrum_map, plot_waterfall
         from ..post import subsynchronous_components, waterfall
     except Exception as exc:  # pragma: no cover - plotting stack missing
         log.warning("run-up figures not written: %s", exc)

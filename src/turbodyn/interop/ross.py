@@ -30,10 +30,10 @@ ROSS is an optional extra (`pip install 'turbodyn[ross]'`); this module imports 
 
 Example (with ROSS installed)::
 
-    from turbodyn.model.io import load_model
+    import turbodyn as td
     from turbodyn.interop.ross import to_ross
-    rotor = to_ross(load_model("seed"), np.linspace(1e3, 2e5, 50) * np.pi / 30)
-    modal = rotor.run_modal(speed=100e3 * np.pi / 30)
+    rotor = to_ross(td.load_model("seed"), td.rpm(np.linspace(1e3, 2e5, 50)))
+    modal = rotor.run_modal(speed=td.rpm(100e3))
 """
 from __future__ import annotations
 

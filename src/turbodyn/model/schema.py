@@ -81,6 +81,7 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from ..errors import ModelError, Problem
+from ..units import RAD_S_PER_RPM, RPM_PER_RAD_S
 from ._messages import Problems as _Problems
 from ._messages import format_value, join_path, limit as _limit, num as _num, quote_key
 from .checks import check_layout, plausibility
@@ -112,7 +113,7 @@ UNITS: dict[str, Unit] = {
     "um": Unit("um", lambda v: v / 1e6, lambda s: s * 1e6),
     "gpa": Unit("gpa", lambda v: v * 1e9, lambda s: s / 1e9),
     "g_mm": Unit("g_mm", lambda v: v / 1e6, lambda s: s * 1e6),
-    "rpm": Unit("rpm", lambda v: v * (math.pi / 30.0), lambda s: s * (30.0 / math.pi)),
+    "rpm": Unit("rpm", lambda v: v * RAD_S_PER_RPM, lambda s: s * RPM_PER_RAD_S),
     "deg": Unit("deg", lambda v: v * (math.pi / 180.0), lambda s: s * (180.0 / math.pi)),
 }
 _MM, _UM, _GPA, _G_MM, _RPM, _DEG = (UNITS[k].to_si for k in ("mm", "um", "gpa", "g_mm", "rpm",

@@ -309,11 +309,8 @@ def _with_all_modes(fig, am: AllModes, max_points: int = 120):
 
 
 def _case_figures(res: CaseResult, n_modes: int = 8) -> dict[str, list[Path]]:
-    from ..plot.bode import plot_bode
-    from ..plot.campbell import plot_campbell
-    from ..plot.modes import plot_mode_shapes
-    from ..plot.orbits import plot_mode_orbits, plot_response_orbits
-    from ..plot.equilibrium import plot_equilibrium
+    from ..plot import (plot_bode, plot_campbell, plot_equilibrium, plot_mode_orbits,
+                        plot_mode_shapes, plot_response_orbits)
 
     c, d = res.case, res.out_dir
     out: dict[str, list[Path]] = {}

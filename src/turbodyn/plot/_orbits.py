@@ -12,7 +12,7 @@ from matplotlib.patches import FancyArrowPatch
 
 from ._style import (fmt_speed, length_scale, new_figure, series_colors, speed_rpm_of,
                      speed_scale, styled, whirl_color, whirl_handles)
-from .modes import (N_ORBIT, axial_unit, mode_label, node_positions_m, node_whirls,
+from ._modes import (N_ORBIT, axial_unit, mode_label, node_positions_m, node_whirls,
                     normalised_shape,
                     select_modes)
 
