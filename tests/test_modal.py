@@ -12,7 +12,8 @@ import pytest
 
 from turbodyn.analysis.linear_system import (BearingCoefficients, FilmCoefficients,
                                              linear_system)
-from turbodyn.analysis.modal import linear_systems, modes
+from turbodyn.analysis.linear_system import linear_systems
+from turbodyn.analysis.modal import modes
 from turbodyn.analysis.whirl import mode_whirl, orbit_ellipse, whirl_sense
 from turbodyn.errors import AnalysisInputError
 from turbodyn.model.components import (Disk, Film, FloatingRingBearing, LinearBearing,
@@ -165,7 +166,7 @@ def test_floating_ring_model_has_ring_shapes():
 
 def test_batched_per_speed_solves_equal_the_single_call(monkeypatch, caplog):
     """The per-speed problems split over threads give what one batched call gives."""
-    from turbodyn.analysis.modal import batched, worker_threads
+    from turbodyn.analysis.threads import batched, worker_threads
     rng = np.random.default_rng(1)
     A = rng.standard_normal((100, 12, 12))
     b = rng.standard_normal((100, 12, 1))

@@ -3,7 +3,7 @@
 Method
 ------
 1. The rotor is assembled once; the system matrices at all speeds are stacked
-   (`modal.linear_systems`; film bearings through `bearing_coefficients_sweep`) and all
+   (`linear_system.linear_systems`; film bearings through `bearing_coefficients_sweep`) and all
    eigenproblems are solved in one batched `numpy.linalg.eig` call.
 2. Tracking: at each speed the lowest ``2 n_modes + 2`` oscillating modes are candidates. The
    branches start as the candidates at the first speed and are continued from speed to speed by
@@ -48,9 +48,10 @@ from ..errors import AnalysisInputError
 from ..fe.assemble import RotorMatrices, assemble_rotor
 from ..model.components import Model
 from ..units import RPM_PER_RAD_S
-from .modal import (STABILITY_RTOL, _base_attrs, check_film_speeds,
-                    check_n_modes, check_speeds, eigen_stack, linear_systems, modal_quantities,
-                    oscillating, rigid_body, select_modes, stable_mask, translation_indices)
+from .linear_system import linear_systems
+from .modal import (STABILITY_RTOL, _base_attrs, check_film_speeds, check_n_modes, check_speeds,
+                    eigen_stack, modal_quantities, oscillating, rigid_body, select_modes,
+                    stable_mask, translation_indices)
 from .whirl import mode_whirl_sense, sense_to_label
 
 log = logging.getLogger(__name__)

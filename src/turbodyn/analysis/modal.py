@@ -20,35 +20,24 @@ body (2 translations, 2 tilts: 4 zero eigenvalues). They are neither modes nor o
 motions; `modes` counts them (attribute `n_rigid_body_eigenvalues`), `campbell` per speed, and
 they count as marginally stable.
 
-The module also holds the batched machinery used by `campbell` and `unbalance`: the system
-matrices at many speeds (`linear_systems`, stacked, with the rotor assembled once) and a
-batched eigen solve.
-
-Threads: the batched dense problems (one small eigenproblem or solve per speed) are split into
-chunks of speeds solved concurrently on a few threads (`batched`; numpy's LAPACK calls release
-the GIL): parallel over speeds, where BLAS threading inside a 40 x 40 problem only costs. The
-number of threads is the environment variable TURBODYN_NUM_THREADS if set, else the number of
-CPUs available to the process (at most 8), and 1 inside a multiprocessing worker (the process
-pool is then the parallelism). Results do not depend on it (each speed is solved alone).
+The module also holds the batched eigen solve used by `campbell` (`eigen_stack`, on the stacked
+system matrices of `turbodyn.analysis.linear_system.linear_systems`; the per-speed problems are
+spread over threads by `turbodyn.analysis.threads.batched`) and the input checks and mode
+classification shared by the linear analyses.
 """
 from __future__ import annotations
 
 import logging
-import multiprocessing
-import os
-import threading
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
-from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import xarray as xr
 
 from ..errors import AnalysisInputError
-from ..fe.assemble import DOFS_PER_NODE, DofMap, RotorMatrices, assemble_rotor
-from ..model.components import FloatingRingBearing, LinearBearing, Model, PlainJournalBearing
+from ..fe.assemble import DOFS_PER_NODE, DofMap
+from ..model.components import Model
 from ..units import RPM_PER_RAD_S
-from .linear_system import BearingCoefficients, dof_map, needs_film_coefficients
+from .linear_system import linear_systems, needs_film_coefficients
+from .threads import batched
 from .whirl import mode_whirl_sense, orbit_ellipse, sense_to_label, whirl_sense
 
 log = logging.getLogger(__name__)
@@ -87,65 +76,6 @@ def overdamped(lam: np.ndarray) -> np.ndarray:
     """True for the real (overdamped) eigenvalues, numerically split double roots included
     (last axis: a whole spectrum; zero eigenvalues excluded)."""
     return (np.abs(lam.imag) <= OSCILLATION_RTOL * np.abs(lam)) & ~rigid_body(lam)
-
-
-# --------------------------------------------------------------------------- threads
-#: fewest speeds per thread worth a chunk of their own
-MIN_CHUNK = 24
-_POOL: ThreadPoolExecutor | None = None
-_POOL_LOCK = threading.Lock()
-
-
-def _forget_pool() -> None:  # a forked child has none of the parent's threads
-    global _POOL, _POOL_LOCK
-    _POOL, _POOL_LOCK = None, threading.Lock()
-
-
-if hasattr(os, "register_at_fork"):
-    os.register_at_fork(after_in_child=_forget_pool)
-
-
-def worker_threads() -> int:
-    """Threads for the batched per-speed solves (see the module docstring)."""
-    env = os.environ.get("TURBODYN_NUM_THREADS", "").strip()
-    if env:
-        try:
-            return max(1, int(env))
-        except ValueError:
-            log.warning("TURBODYN_NUM_THREADS=%r is not an integer: using 1 thread", env)
-            return 1
-    if multiprocessing.parent_process() is not None:
-        return 1
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):  # pragma: no cover - not on Linux
-        cpus = os.cpu_count() or 1
-    return max(1, min(cpus, 8))
-
-
-def batched(fn: Callable, *arrays: np.ndarray, threads: int | None = None):
-    """fn(*arrays) for stacks along axis 0, in chunks of speeds on several threads.
-
-    `fn` must treat the leading axis as independent problems (numpy.linalg's gufuncs do) and
-    return an array or a tuple of arrays with that leading axis; the chunks are concatenated
-    back in order, so the result equals fn(*arrays).
-    """
-    global _POOL
-    size = arrays[0].shape[0]
-    k = min(threads if threads is not None else worker_threads(), size // MIN_CHUNK)
-    if k <= 1:
-        return fn(*arrays)
-    with _POOL_LOCK:
-        if _POOL is None or _POOL._max_workers < k:  # noqa: SLF001 - grow on demand
-            _POOL = ThreadPoolExecutor(max_workers=k, thread_name_prefix="turbodyn")
-        pool = _POOL
-    bounds = np.linspace(0, size, k + 1).astype(int)
-    futures = [pool.submit(fn, *(a[lo:hi] for a in arrays))
-               for lo, hi in zip(bounds[:-1], bounds[1:])]
-    parts = [f.result() for f in futures]
-    if isinstance(parts[0], tuple):
-        return tuple(np.concatenate(p, axis=0) for p in zip(*parts))
-    return np.concatenate(parts, axis=0)
 
 
 # --------------------------------------------------------------------------- input checks
@@ -189,134 +119,6 @@ def check_film_speeds(model: Model, speeds: np.ndarray, name: str) -> None:
         raise AnalysisInputError(
             f"{name}: model {model.name!r} has film bearings, which need a rotor speed > 0 "
             f"rad/s to be linearised (got {float(np.min(speeds))!r})")
-
-
-# --------------------------------------------------------------------------- stacked systems
-@dataclass(frozen=True)
-class StackedSystems:
-    """System matrices at S speeds: M (n, n) speed-independent, C and K of shape (S, n, n)."""
-
-    M: np.ndarray
-    C: np.ndarray
-    K: np.ndarray
-    dofs: DofMap
-    speeds_rad_s: np.ndarray
-
-
-FilmArrays = Mapping[str, Mapping[str, tuple[np.ndarray, np.ndarray]]]
-"""name -> film ('inner' | 'outer') -> (K, C), each of shape (S, 2, 2)."""
-
-
-def film_coefficients(model: Model, speeds: np.ndarray) -> FilmArrays:
-    """Film bearing coefficients at every speed, as arrays over the speeds.
-
-    One compiled pass of the equilibrium and linearisation, each equilibrium continued from the
-    previous speed (the lean path of `turbodyn.bearings.linearize.bearing_coefficients_sweep`:
-    no equilibrium result objects). An EquilibriumError (no equilibrium at some speed)
-    propagates.
-    """
-    from ..bearings.linearize import coefficient_arrays  # film physics, only when needed
-
-    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
-    names, K, Cd = coefficient_arrays(model, speeds)
-    out = {}
-    for b, name in enumerate(names):
-        bearing = model.bearings[b]
-        if isinstance(bearing, LinearBearing):
-            continue
-        films = ("inner", "outer") if isinstance(bearing, FloatingRingBearing) else ("inner",)
-        out[name] = {f: (K[:, b, i], Cd[:, b, i]) for i, f in enumerate(films)}
-    return out
-
-
-def per_speed_to_arrays(model: Model, coefs: Sequence[Mapping[str, BearingCoefficients]]
-                        ) -> FilmArrays:
-    """A sequence (one per speed) of name -> BearingCoefficients, stacked into FilmArrays."""
-    out = {}
-    for b in model.bearings:
-        if isinstance(b, LinearBearing):
-            continue
-        films = ("inner", "outer") if isinstance(b, FloatingRingBearing) else ("inner",)
-        out[b.name] = {f: (
-            np.stack([np.asarray(getattr(c[b.name], f).stiffness_n_m, dtype=float) for c in coefs]),
-            np.stack([np.asarray(getattr(c[b.name], f).damping_n_s_m, dtype=float) for c in coefs]))
-            for f in films}
-    return out
-
-
-def _tabulated(b: LinearBearing, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(K, C) of a linear bearing at every speed, each (S, 2, 2)."""
-    S = speeds.size
-    if b.speeds_rad_s is None:
-        k = np.broadcast_to(np.asarray(b.stiffness_n_m, dtype=float), (S, 2, 2))
-        c = np.broadcast_to(np.asarray(b.damping_n_s_m, dtype=float), (S, 2, 2))
-        return k, c
-    tab = np.asarray(b.speeds_rad_s, dtype=float)
-    kt = np.asarray(b.stiffness_n_m, dtype=float).reshape(-1, 4)
-    ct = np.asarray(b.damping_n_s_m, dtype=float).reshape(-1, 4)
-    k = np.stack([np.interp(speeds, tab, kt[:, i]) for i in range(4)], axis=-1)
-    c = np.stack([np.interp(speeds, tab, ct[:, i]) for i in range(4)], axis=-1)
-    return k.reshape(S, 2, 2), c.reshape(S, 2, 2)
-
-
-def linear_systems(model: Model, speeds_rad_s, *, rotor: RotorMatrices | None = None,
-                   coefficients: FilmArrays | Sequence[Mapping[str, BearingCoefficients]]
-                   | None = None) -> StackedSystems:
-    """M, C(Omega), K(Omega) at many speeds, vectorised over the speeds.
-
-    Same assembly as `turbodyn.analysis.linear_system.linear_system` (tested equal), but the
-    rotor is assembled once and the bearing blocks are added to all speeds at once.
-
-    Parameters
-    ----------
-    model : Model
-    speeds_rad_s : array_like, shape (S,)
-    rotor : RotorMatrices, optional
-        From `assemble_rotor(model)`; assembled here when not given.
-    coefficients : FilmArrays or sequence of mappings, optional
-        Film bearing coefficients: arrays over the speeds (as `film_coefficients` returns), or
-        one mapping name -> BearingCoefficients per speed; computed with `film_coefficients`
-        when the model has film bearings and none are given.
-    """
-    speeds = np.atleast_1d(np.asarray(speeds_rad_s, dtype=float))
-    rotor = rotor if rotor is not None else assemble_rotor(model)
-    dofs = dof_map(model)
-    S, n, nr = speeds.size, dofs.n_dof, dofs.n_rotor
-    M = np.zeros((n, n))
-    M[:nr, :nr] = rotor.M
-    K = np.zeros((S, n, n))
-    C = np.zeros((S, n, n))
-    K[:, :nr, :nr] = rotor.K
-    C[:, :nr, :nr] = speeds[:, None, None] * rotor.G
-    if needs_film_coefficients(model):
-        if coefficients is None:
-            coefficients = film_coefficients(model, speeds)
-        elif not isinstance(coefficients, Mapping):
-            coefficients = per_speed_to_arrays(model, coefficients)
-    for b in model.bearings:
-        j = slice(DOFS_PER_NODE * (b.node - 1), DOFS_PER_NODE * (b.node - 1) + 2)
-        if isinstance(b, LinearBearing):
-            kb, cb = _tabulated(b, speeds)
-            K[:, j, j] += kb
-            C[:, j, j] += cb
-        elif isinstance(b, PlainJournalBearing):
-            kb, cb = coefficients[b.name]["inner"]
-            K[:, j, j] += kb
-            C[:, j, j] += cb
-        elif isinstance(b, FloatingRingBearing):
-            r0 = dofs.ring_dof(b.name, "x")
-            r = slice(r0, r0 + 2)
-            M[r, r] += b.ring_mass_kg * np.eye(2)
-            ki, ci = coefficients[b.name]["inner"]
-            ko, co = coefficients[b.name]["outer"]
-            for mat, fi, fo in ((K, ki, ko), (C, ci, co)):
-                mat[:, j, j] += fi
-                mat[:, j, r] -= fi
-                mat[:, r, j] -= fi
-                mat[:, r, r] += fi + fo
-        else:  # pragma: no cover - the schema admits no other type
-            raise TypeError(f"unknown bearing type {type(b).__name__}")
-    return StackedSystems(M, C, K, dofs, speeds)
 
 
 # --------------------------------------------------------------------------- eigen solve

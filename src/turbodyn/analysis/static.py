@@ -16,8 +16,8 @@ import xarray as xr
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load, rotor_mass_properties
 from ..model.components import FloatingRingBearing, LinearBearing, Model
-from .linear_system import linear_system, needs_film_coefficients
 from ..units import RPM_PER_RAD_S
+from .linear_system import linear_system, needs_film_coefficients
 from .modal import DIRECTIONS, ROTATIONS, _base_attrs, check_speed
 
 FILMS = ("inner", "outer")

@@ -31,10 +31,10 @@ import xarray as xr
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor
 from ..model.components import LinearBearing, Model, Unbalance
-from .linear_system import dof_map
 from ..units import RPM_PER_RAD_S
-from .modal import (DIRECTIONS, _base_attrs, batched, check_film_speeds,
-                    check_speeds, linear_systems, translation_indices)
+from .linear_system import dof_map, linear_systems
+from .modal import DIRECTIONS, _base_attrs, check_film_speeds, check_speeds, translation_indices
+from .threads import batched
 from .whirl import BACKWARD, FORWARD, orbit_ellipse
 
 

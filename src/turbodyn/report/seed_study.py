@@ -192,7 +192,8 @@ class AllModes:
 
 def all_modes(model: Model, speeds_rad_s: np.ndarray) -> AllModes:
     """Eigenvalues and whirl of all oscillating modes at every speed (batched)."""
-    from ..analysis.modal import eigen_stack, linear_systems, modal_quantities, translation_indices
+    from ..analysis.linear_system import linear_systems
+    from ..analysis.modal import eigen_stack, modal_quantities, translation_indices
     from ..analysis.whirl import mode_whirl_sense, sense_to_label
 
     w = np.asarray(speeds_rad_s, dtype=float)
