@@ -6,7 +6,7 @@ psi = Psi cos(k z), k = n pi / L, the two Timoshenko equations give
     (kappa G A k^2 - rho A w^2) (E I k^2 + kappa G A - rho I w^2) - (kappa G A k)^2 = 0,
 
 a quadratic in w^2 whose smaller root is the n-th bending frequency. Without shear deformation
-(shear_coefficient = 0, i.e. phi = 0: a Rayleigh beam) it reduces to
+(shear_coefficient = "none", i.e. phi = 0: a Rayleigh beam) it reduces to
 w^2 = E I k^4 / (rho A + rho I k^2).
 
 Expected rates (Rayleigh-Ritz: the eigenvalue error is of the order of the squared energy-norm
@@ -65,7 +65,7 @@ def observed_orders(errors: np.ndarray) -> np.ndarray:
 
 def test_rayleigh_beam_converges_at_fourth_order():
     exact = np.array([exact_rayleigh(n) for n in (1, 2, 3)])
-    err = np.array([np.abs(fe_frequencies(ne, 0.0) - exact) / exact for ne in MESHES])
+    err = np.array([np.abs(fe_frequencies(ne, "none") - exact) / exact for ne in MESHES])
     assert np.all(np.diff(err, axis=0) < 0)
     orders = observed_orders(err)
     np.testing.assert_allclose(orders[-1], 4.0, atol=0.05)  # 16 -> 32 elements

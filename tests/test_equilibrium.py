@@ -285,8 +285,13 @@ def test_load_the_film_cannot_carry_raises():
 
 
 def test_unsupported_rotor_and_bad_input_are_rejected():
+    from turbodyn.errors import ModelError
+    from turbodyn.model.components import trusted_construction
     m = _plain_model()
-    one = replace(m, bearings=(m.bearings[0],))
+    with pytest.raises(ModelError, match="bearings: must support the rotor at two or more"):
+        replace(m, bearings=(m.bearings[0],))  # invalid as a model (as its file would be)
+    with trusted_construction():  # past the model's validation: the analysis guards itself
+        one = replace(m, bearings=(m.bearings[0],))
     with pytest.raises(AnalysisInputError, match="bearings at node 1 only.*two or more distinct"):
         static_equilibrium(one, 100.0)
     with pytest.raises(AnalysisInputError, match="has no bearings"):

@@ -156,8 +156,8 @@ FILES = [
     ("modulus overflow", seed_with(("youngs_modulus_gpa = 200.0", "youngs_modulus_gpa = 1e300")),
      ["materials.steel.youngs_modulus_gpa: must be > 0 and <= 1e15 GPa (got 1e+300)"]),
     ("shear form factor", seed_with(('shear_coefficient = "cowper"', "shear_coefficient = 1.11")),
-     ['model.shear_coefficient: must be "cowper" or a number > 0 and <= 1 (a shear coefficient '
-      'kappa, not the form factor 1/kappa) (got 1.11)']),
+     ['model.shear_coefficient: must be "cowper", "none" (no shear deformation) or a number > 0 '
+      'and <= 1 (a shear coefficient kappa, not the form factor 1/kappa) (got 1.11)']),
     ("huge unbalance", seed_with(("offset_um = 5.0", "offset_um = 1e300")),
      ["unbalances.compressor.offset_um: must be >= 0 um and <= 1000000 um (1 m) (got 1e+300)"]),
 ]
@@ -538,10 +538,15 @@ def test_a_folder_where_an_output_file_goes(tmp_path, capsys):
 def test_single_support_from_code_names_the_bearings():
     import dataclasses
     from turbodyn.analysis.modal import modes
-    from turbodyn.errors import AnalysisInputError
+    from turbodyn.errors import AnalysisInputError, ModelError
+    from turbodyn.model.components import trusted_construction
     m = load_model("seed")
-    m = dataclasses.replace(m, bearings=(m.bearings[0], dataclasses.replace(m.bearings[1],
-                                                                             node=2)))
+    both_at_2 = (m.bearings[0], dataclasses.replace(m.bearings[1], node=2))
+    with pytest.raises(ModelError) as info:  # a model built in code is validated like a file
+        dataclasses.replace(m, bearings=both_at_2)
+    assert [p.path for p in info.value.problems] == ["bearings.FRB2.node", "bearings"]
+    with trusted_construction():  # past the model's validation, the analysis guards itself
+        m = dataclasses.replace(m, bearings=both_at_2)
     with pytest.raises(AnalysisInputError, match=r"rests on bearings at node 2 only \(bearings "
                                                  r"FRB1, FRB2: set bearings.NAME.node"):
         modes(m, 5000.0)

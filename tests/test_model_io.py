@@ -133,11 +133,12 @@ CASES = [
                                 "(got 3)"),
     (edit("shaft.sections", []), "shaft.sections: must have at least one section (got [])"),
     (edit("model.shear_coefficient", "cooper"),
-     'model.shear_coefficient: must be "cowper" or a number > 0 and <= 1 (a shear coefficient '
-     'kappa, not the form factor 1/kappa) (got "cooper")'),
-    (edit("model.shear_coefficient", 0), 'model.shear_coefficient: must be "cowper" or a number '
-                                         '> 0 and <= 1 (a shear coefficient kappa, not the '
-                                         'form factor 1/kappa) (got 0)'),
+     'model.shear_coefficient: must be "cowper", "none" (no shear deformation) or a number > 0 '
+     'and <= 1 (a shear coefficient kappa, not the form factor 1/kappa) (got "cooper")'),
+    (edit("model.shear_coefficient", 0), 'model.shear_coefficient: must be "cowper", "none" (no '
+                                         'shear deformation) or a number > 0 and <= 1 (a shear '
+                                         'coefficient kappa, not the form factor 1/kappa) '
+                                         '(got 0)'),
     # ranges
     (edit("shaft.sections[0].length_mm", -1),
      "shaft.sections[0].length_mm: must be >= 0.001 mm (1 um) and <= 100000 mm (100 m) (got -1)"),
@@ -148,8 +149,8 @@ CASES = [
      "shaft.sections[1].inner_diameter_mm: must be >= 0 (got -2)"),
     (edit("shaft.sections[1].inner_diameter_mm", 12.0),
      "shaft.sections[1].inner_diameter_mm: must be smaller than outer_diameter_mm (got 12 >= 10)"),
-    (edit("materials.steel.density_kg_m3", 0),
-     "materials.steel.density_kg_m3: must be > 0 and <= 1e9 kg/m^3 (got 0)"),
+    (edit("materials.steel.density_kg_m3", -1),
+     "materials.steel.density_kg_m3: must be >= 0 kg/m^3 and <= 1e9 kg/m^3 (got -1)"),
     (edit("materials.steel.youngs_modulus_gpa", -200),
      "materials.steel.youngs_modulus_gpa: must be > 0 and <= 1e15 GPa (got -200)"),
     (edit("materials.steel.poisson_ratio", 0.5),

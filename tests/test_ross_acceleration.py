@@ -59,7 +59,7 @@ def test_euler_bernoulli_ga_is_minus_ross_ksdt():
     """Shear off in both: turbodyn Ga = -ROSS Ksdt to round-off (same structure, opposite
     sign), G equal; ROSS's Ksdt - Ksdt^T = -G, turbodyn's Ga - Ga^T = +G."""
     rotor = _ross_seed(shear=False)
-    model = peer_models.turbodyn_seed(shear_coefficient=0.0)
+    model = peer_models.turbodyn_seed(shear_coefficient="none")
     rm = assemble_rotor(model)
     ksdt = _lateral(rotor, rotor.Ksdt())
     g = _lateral(rotor, rotor.G())

@@ -61,7 +61,9 @@ def element_sections(model: Model) -> list[Section]:
     """One `Section` per finite element, from the model's shaft sections and mesh refinement."""
     out = []
     for s in model.sections:
-        if isinstance(model.shear_coefficient, str):
+        if model.shear_coefficient == "none":  # no shear deformation: phi = 0
+            kappa = 0.0
+        elif isinstance(model.shear_coefficient, str):
             kappa = cowper_shear_coefficient(s.material.poisson_ratio, s.outer_diameter_m,
                                              s.inner_diameter_m)
         else:

@@ -167,6 +167,8 @@ def _plausibility(warnings: Problems, sections: list, bearings: list,
                     *PLAUSIBLE_MODULUS_GPA, "Young's modulus", " GPa",
                     ("a value in TPa?", "a value in Pa or MPa typed into a _gpa field?"))
         rho = m.get("density_kg_m3")
+        if float(rho) == 0.0:  # a massless shaft: deliberate, not a unit mistake
+            continue
         _warn_range(warnings, join_path(path, "density_kg_m3"), rho, float(rho),
                     *PLAUSIBLE_DENSITY_KG_M3, "density", " kg/m^3",
                     ("a value in g/cm^3?", "a value in g/m^3 or a typo?"))

@@ -3,14 +3,46 @@
 Nodes are numbered from 1 (compressor end) to N along +z, as in the dissertation and
 Friswell et al.; DOFs per node are (x, y, alpha, beta): x horizontal, y vertical up,
 alpha = rotation about x (= -dy/dz), beta = rotation about y (= +dx/dz).
+
+A `Model` validates itself on construction (and so does every `dataclasses.replace` of one),
+with the very rules of the model files: it is written in the file format and read back by
+`turbodyn.model.schema` (`turbodyn.model.validation`), so an invalid model built in Python
+raises the same `~turbodyn.errors.ModelError`, naming each field by its file path
+(``bearings.FRB1.inner.clearance_um: must be >= 1 um ...``), and a valid one gets the
+plausibility warnings of a loaded file in `Model.warnings`. The validator is installed by the
+package (``turbodyn/model/__init__.py``) when ``turbodyn.model`` is first imported, so this
+module imports nothing of the reader; the reader builds its own models under
+`trusted_construction` (it has just validated them).
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Callable, Iterator, Literal
 
 import numpy as np
+
+_TRUSTED = contextvars.ContextVar("turbodyn_model_trusted", default=False)
+_VALIDATOR: Callable[["Model"], tuple] | None = None
+
+
+def install_validator(validate: Callable[["Model"], tuple]) -> None:
+    """Set the function that validates every `Model` built outside `trusted_construction`:
+    it raises ModelError or returns the model's plausibility warnings."""
+    global _VALIDATOR
+    _VALIDATOR = validate
+
+
+@contextlib.contextmanager
+def trusted_construction() -> Iterator[None]:
+    """Models built inside this block are not validated again (for the reader, which has)."""
+    token = _TRUSTED.set(True)
+    try:
+        yield
+    finally:
+        _TRUSTED.reset(token)
 
 
 @dataclass(frozen=True)
@@ -45,6 +77,32 @@ class Disk:
     mass_kg: float
     polar_inertia_kg_m2: float
     transverse_inertia_kg_m2: float
+
+
+def disk_from_geometry(name: str, node: int, width_m: float, outer_diameter_m: float,
+                       inner_diameter_m: float, density_kg_m3: float) -> Disk:
+    """A rigid disk from its geometry: a uniform annular cylinder.
+
+    Parameters
+    ----------
+    name, node
+        Disk name and the node it sits on.
+    width_m, outer_diameter_m, inner_diameter_m
+        Axial width w, outer diameter Do and bore Di [m].
+    density_kg_m3
+        Density rho of the disk material.
+
+    Returns
+    -------
+    Disk
+        With m = rho pi w (Do^2 - Di^2) / 4, Ip = m (Do^2 + Di^2) / 8 and
+        It = Ip / 2 + m w^2 / 12 (transverse inertia about a diameter through the centre).
+    """
+    do2, di2 = outer_diameter_m**2, inner_diameter_m**2
+    m = density_kg_m3 * math.pi * width_m * (do2 - di2) / 4.0
+    ip = m * (do2 + di2) / 8.0
+    it = ip / 2.0 + m * width_m**2 / 12.0
+    return Disk(name, node, m, ip, it)
 
 
 @dataclass(frozen=True)
@@ -148,7 +206,7 @@ class FloatingRingBearing:
 
     @property
     def geometric_ring_polar_inertia_kg_m2(self) -> float:
-        """m (Ri^2 + Ro^2) / 2 of a thick-walled ring (see PHYSICS_NOTES section 1)."""
+        """m (Ri^2 + Ro^2) / 2: a thick-walled cylinder (uniform annulus) about its axis."""
         return 0.5 * self.ring_mass_kg * (self.ring_inner_radius_m**2 + self.ring_outer_radius_m**2)
 
 
@@ -212,11 +270,18 @@ class Model:
     unbalances: tuple[Unbalance, ...] = ()
     gravity: Gravity = field(default_factory=Gravity)
     oil: Oil = field(default_factory=Oil)
-    shear_coefficient: Literal["cowper"] | float = "cowper"  # Cowper (1966) or a number
+    # Cowper (1966), "none" (no shear deformation: Euler-Bernoulli / Rayleigh), or 0 < kappa <= 1
+    shear_coefficient: Literal["cowper", "none"] | float = "cowper"
     description: str = ""
     source_text: str = field(default="", compare=False, repr=False)  # TOML text it came from
-    # plausibility warnings of the loader (turbodyn.errors.Problem): implausible, not impossible
+    # plausibility warnings (turbodyn.errors.Problem): implausible, not impossible; set by the
+    # loader, or by the validation of a model built in Python
     warnings: tuple = field(default=(), compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if _VALIDATOR is None or _TRUSTED.get():
+            return
+        object.__setattr__(self, "warnings", tuple(_VALIDATOR(self)))
 
     @property
     def n_nodes(self) -> int:

@@ -27,7 +27,8 @@ from typing import Any, Callable, Iterable
 import numpy as np
 
 from ..errors import MODEL_WARNING, ModelError, Problem
-from .components import (FloatingRingBearing, LinearBearing, Material, Model, PlainJournalBearing)
+from .components import (FloatingRingBearing, LinearBearing, Material, Model, PlainJournalBearing,
+                         trusted_construction)
 from .overrides import apply_overrides
 from .schema import UNITS, model_from_dict as _model_from_dict, quote_key
 
@@ -202,7 +203,8 @@ def model_from_dict(data: dict[str, Any], overrides: Iterable[str] = ()) -> Mode
 
 
 def _replace_source(model: Model, text: str) -> Model:
-    return dataclasses.replace(model, source_text=text)
+    with trusted_construction():  # the same, validated model with its text
+        return dataclasses.replace(model, source_text=text)
 
 
 # ---- dumping ---------------------------------------------------------------------------------

@@ -13,8 +13,9 @@ Every field name carries its unit (``length_mm``, ``clearance_um``, ``youngs_mod
 Tables and fields
 -----------------
 ``[model]``
-    ``name`` (required), ``description`` (default ""), ``shear_coefficient`` ("cowper" or a
-    number > 0; default "cowper").
+    ``name`` (required), ``description`` (default ""), ``shear_coefficient`` ("cowper", "none"
+    for no shear deformation (Euler-Bernoulli / Rayleigh elements) or a number 0 < kappa <= 1;
+    default "cowper").
 ``[materials.NAME]``
     ``density_kg_m3``, ``youngs_modulus_gpa`` and exactly one of ``shear_modulus_gpa`` or
     ``poisson_ratio`` (then G = E / (2 (1 + nu))).
@@ -86,7 +87,8 @@ from ._messages import Problems as _Problems
 from ._messages import format_value, join_path, limit as _limit, num as _num, quote_key
 from .checks import check_layout, plausibility
 from .components import (Disk, Film, FloatingRingBearing, Gravity, LinearBearing, Material, Model,
-                         Oil, PlainJournalBearing, PointMass, ShaftSection, Unbalance)
+                         Oil, PlainJournalBearing, PointMass, ShaftSection, Unbalance,
+                         disk_from_geometry, trusted_construction)
 from .limits import (MAX_CLEARANCE_UM, MAX_COEFFICIENT, MAX_DENSITY_KG_M3, MAX_ELEMENTS,
                      MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM, MAX_TABLE,
                      MAX_UNBALANCE_G_MM, MAX_VISCOSITY_PA_S, MIN_CLEARANCE_UM, MIN_SIZE_MM)
@@ -351,32 +353,6 @@ def _number_list(problems: _Problems, path: str, v: Any,
 
 
 # ---- geometry helpers ------------------------------------------------------------------------
-def disk_from_geometry(name: str, node: int, width_m: float, outer_diameter_m: float,
-                       inner_diameter_m: float, density_kg_m3: float) -> Disk:
-    """A rigid disk from its geometry: a uniform annular cylinder.
-
-    Parameters
-    ----------
-    name, node
-        Disk name and the node it sits on.
-    width_m, outer_diameter_m, inner_diameter_m
-        Axial width w, outer diameter Do and bore Di [m].
-    density_kg_m3
-        Density rho of the disk material.
-
-    Returns
-    -------
-    Disk
-        With m = rho pi w (Do^2 - Di^2) / 4, Ip = m (Do^2 + Di^2) / 8 and
-        It = Ip / 2 + m w^2 / 12 (transverse inertia about a diameter through the centre).
-    """
-    do2, di2 = outer_diameter_m**2, inner_diameter_m**2
-    m = density_kg_m3 * math.pi * width_m * (do2 - di2) / 4.0
-    ip = m * (do2 + di2) / 8.0
-    it = ip / 2.0 + m * width_m**2 / 12.0
-    return Disk(name, node, m, ip, it)
-
-
 def _node_of(tbl: _Table, n_nodes: int | None, z_nodes: np.ndarray | None,
              allow_position: bool) -> int | None:
     """The node of a disk, point mass or bearing: ``node`` or (if allowed) ``position_mm``."""
@@ -459,7 +435,9 @@ def _material_ref(tbl: _Table, key: str,
 
 # ---- the tables ------------------------------------------------------------------------------
 def _material(tbl: _Table, name: str) -> Material | None:
-    rho = tbl.number("density_kg_m3", check=_positive_at_most(MAX_DENSITY_KG_M3, "kg/m^3"))
+    # 0 is a massless shaft (the textbook idealisation of Friswell et al. 2010, ch. 5: all the
+    # mass in the disks); no plausibility warning then
+    rho = tbl.number("density_kg_m3", check=_between(0.0, MAX_DENSITY_KG_M3, "kg/m^3"))
     e_gpa = tbl.number("youngs_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
     has_g, has_nu = tbl.has("shear_modulus_gpa"), tbl.has("poisson_ratio")
     g = None
@@ -775,13 +753,13 @@ def _oil(tbl: _Table) -> tuple[Oil | None, float | None]:
 
 def _shear_coefficient(tbl: _Table) -> str | float | None:
     v = tbl.data.get("shear_coefficient", "cowper")
-    if v == "cowper":
-        return "cowper"
+    if v in ("cowper", "none"):
+        return v
     if _is_number(v) and math.isfinite(v) and 0 < v <= 1:
         return float(v)
     tbl.problems.rule(tbl.at("shear_coefficient"),
-                      'must be "cowper" or a number > 0 and <= 1 (a shear coefficient kappa, not '
-                      'the form factor 1/kappa)', v)
+                      'must be "cowper", "none" (no shear deformation) or a number > 0 and <= 1 '
+                      '(a shear coefficient kappa, not the form factor 1/kappa)', v)
     return None
 
 
@@ -861,7 +839,8 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
         sections.append(None)  # no mesh: node checks below are skipped
     mesh: tuple = (None, None)  # (number of nodes, node positions [m]) once the shaft is valid
     if sections and all(s is not None for s in sections):
-        probe = Model("probe", tuple(sections))
+        with trusted_construction():  # a mesh only; the model is judged below
+            probe = Model("probe", tuple(sections))
         mesh = (probe.n_nodes, probe.node_positions_m)
 
     disks: list[Disk | None] = []
@@ -887,7 +866,8 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
         plausibility(warnings, data, sections, bearings, raw_bearings, raw_materials)
     if problems:
         raise ModelError(list(problems), source)
-    return Model(name=name, sections=tuple(sections), disks=tuple(disks),
-                 point_masses=tuple(point_masses), bearings=tuple(bearings),
-                 unbalances=tuple(unbalances), gravity=gravity, oil=oil, shear_coefficient=shear,
-                 description=description, warnings=tuple(warnings))
+    with trusted_construction():  # validated above
+        return Model(name=name, sections=tuple(sections), disks=tuple(disks),
+                     point_masses=tuple(point_masses), bearings=tuple(bearings),
+                     unbalances=tuple(unbalances), gravity=gravity, oil=oil,
+                     shear_coefficient=shear, description=description, warnings=tuple(warnings))
