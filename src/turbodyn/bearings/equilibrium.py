@@ -41,7 +41,6 @@ the ring for the outer film):
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Mapping, Sequence

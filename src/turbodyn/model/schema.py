@@ -70,6 +70,12 @@ film bearing per node, and film bearings need supports at two or more nodes. Imp
 than `JOURNAL_RADIUS_TOLERANCE` above the shaft radius, a rotor shorter than
 `MIN_PLAUSIBLE_ROTOR_LENGTH_MM`) are not errors: they become ``Model.warnings`` (Problems with
 path, rule and value), which `turbodyn.model.io` logs and the CLI prints (``--strict``: errors).
+
+Layout of this module (about 700 lines, kept whole on purpose: it is the file format, one
+concept, read table by table): the format above, the known keys of each table, the rules of
+single fields, one reader per table, `model_from_dict`. The generic reader (typed getters that
+collect problems, range rules) is `turbodyn.model._reader`, messages `turbodyn.model._messages`.
+Models built in Python are checked by the same code (`turbodyn.model.validation`).
 """
 from __future__ import annotations
 
@@ -89,8 +95,19 @@ from .checks import check_layout, plausibility
 from .components import (Disk, Film, FloatingRingBearing, Gravity, LinearBearing, Material, Model,
                          Oil, PlainJournalBearing, PointMass, ShaftSection, Unbalance,
                          disk_from_geometry, trusted_construction)
+from ._reader import MISSING as _MISSING
+from ._reader import MISSING_FIELD
+from ._reader import Table as _Table
+from ._reader import between as _between
+from ._reader import check_number as _check_number
+from ._reader import ge as _ge
+from ._reader import half_open as _half_open
+from ._reader import is_number as _is_number
+from ._reader import number_list as _number_list
+from ._reader import open_interval as _open
+from ._reader import positive_at_most as _positive_at_most
 from .limits import (MAX_CLEARANCE_UM, MAX_COEFFICIENT, MAX_DENSITY_KG_M3, MAX_ELEMENTS,
-                     MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM, MAX_TABLE,
+                     MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM,
                      MAX_UNBALANCE_G_MM, MAX_VISCOSITY_PA_S, MIN_CLEARANCE_UM, MIN_SIZE_MM)
 
 __all__ = ["POSITION_TOLERANCE_M", "UNITS", "BUILTIN_TYPES", "MAX_ELEMENTS", "MIN_SIZE_MM",
@@ -148,52 +165,11 @@ UNBALANCE_KEYS = ("disk", "offset_um", "magnitude_g_mm", "phase_deg")
 GRAVITY_KEYS = ("enabled", "acceleration_m_s2", "direction")
 OIL_KEYS = ("name", "viscosity_pa_s", "density_kg_m3")
 
-# ---- messages ---------------------------------------------------------------------------------
-MISSING_FIELD = "required field is missing"
-MISSING_TABLE = "required table is missing"
-
-def _unknown(key: str, known: Sequence[str]) -> str:
-    close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
-    if close:
-        return f'unknown field (did you mean "{close[0]}"?)'
-    return "unknown field (known fields: " + ", ".join(known) + ")"
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-# ---- range checks: each returns the rule it broke, or None -----------------------------------
-def _gt(bound: float) -> Callable[[float], str | None]:
-    return lambda x: None if x > bound else f"must be > {format_value(bound)}"
-
-
-def _ge(bound: float) -> Callable[[float], str | None]:
-    return lambda x: None if x >= bound else f"must be >= {format_value(bound)}"
-
-
-def _half_open(lo: float, hi: float) -> Callable[[float], str | None]:
-    return lambda x: (None if lo <= x < hi
-                      else f"must be >= {format_value(lo)} and < {format_value(hi)}")
-
-
-def _between(lo: float, hi: float, unit: str = "", note: str = ""
-             ) -> Callable[[float], str | None]:
-    """lo <= x <= hi, the rule stated with the unit and a note: 'must be >= 0.001 mm (1 um) ...'."""
-    u = f" {unit}" if unit else ""
-    lo_note, hi_note = (note.split("|") + [""])[:2] if note else ("", "")
-    rule = f"must be >= {_limit(lo)}{u}{lo_note} and <= {_limit(hi)}{u}{hi_note}"
-    return lambda x: None if lo <= x <= hi else rule
-
-
+# ---- rules of this file's fields -------------------------------------------------------------
 _SIZE = _between(MIN_SIZE_MM, MAX_SIZE_MM, "mm", " (1 um)| (100 m)")
 _CLEARANCE = _between(MIN_CLEARANCE_UM, MAX_CLEARANCE_UM, "um", "| (100 mm)")
 _MASS = _between(0.0, MAX_MASS_KG, "kg")
 _INERTIA = _between(0.0, MAX_MASS_KG, "kg m^2")
-
-
-def _positive_at_most(hi: float, unit: str) -> Callable[[float], str | None]:
-    return lambda x: None if 0 < x <= hi else f"must be > 0 and <= {_limit(hi)} {unit}"
 
 
 _VISCOSITY = _positive_at_most(MAX_VISCOSITY_PA_S, "Pa s")
@@ -203,153 +179,6 @@ def _coefficient_rule(x: float) -> str | None:
     if abs(x) <= MAX_COEFFICIENT:
         return None
     return f"must be within +-{_limit(MAX_COEFFICIENT)}"
-
-
-def _open(lo: float, hi: float) -> Callable[[float], str | None]:
-    return lambda x: (None if lo < x < hi
-                      else f"must be in the open interval ({format_value(lo)}, {format_value(hi)})")
-
-
-_MISSING = object()
-
-
-class _Table:
-    """One TOML table being read: typed getters that record problems and return None."""
-
-    def __init__(self, problems: _Problems, path: str, data: Mapping[str, Any],
-                 known: Sequence[str]):
-        self.problems = problems
-        self.path = path
-        self.data = data
-        for key in data:
-            if key not in known:
-                problems.add(join_path(path, key), _unknown(key, known))
-
-    def at(self, key: str | int) -> str:
-        return join_path(self.path, key)
-
-    def has(self, key: str) -> bool:
-        return key in self.data
-
-    def raw(self, key: str) -> Any:
-        return self.data.get(key)
-
-    def _get(self, key: str, default: Any) -> Any:
-        v = self.data.get(key, _MISSING)
-        if v is _MISSING and default is _MISSING:
-            self.problems.add(self.at(key), MISSING_FIELD)
-        return v
-
-    def number(self, key: str, *, default: Any = _MISSING,
-               check: Callable[[float], str | None] | None = None) -> float | None:
-        """A float (ints accepted, booleans not), finite and passing `check`."""
-        v = self._get(key, default)
-        if v is _MISSING:
-            return None if default is _MISSING else default
-        return _check_number(self.problems, self.at(key), v, check)
-
-    def integer(self, key: str, *, default: Any = _MISSING,
-                check: Callable[[int], str | None] | None = None) -> int | None:
-        v = self._get(key, default)
-        if v is _MISSING:
-            return None if default is _MISSING else default
-        if not isinstance(v, int) or isinstance(v, bool):
-            self.problems.add(self.at(key), f"must be an integer (got {format_value(v)})")
-            return None
-        msg = check(v) if check else None
-        if msg:
-            self.problems.rule(self.at(key), msg, v)
-            return None
-        return v
-
-    def string(self, key: str, *, default: Any = _MISSING,
-               choices: Sequence[str] | None = None) -> str | None:
-        v = self._get(key, default)
-        if v is _MISSING:
-            return None if default is _MISSING else default
-        if not isinstance(v, str):
-            self.problems.add(self.at(key), f"must be a string (got {format_value(v)})")
-            return None
-        if choices is not None and v not in choices:
-            opts = ", ".join(f'"{c}"' for c in choices)
-            self.problems.add(self.at(key), f"must be one of {opts} (got {format_value(v)})")
-            return None
-        return v
-
-    def boolean(self, key: str, *, default: Any = _MISSING) -> bool | None:
-        v = self._get(key, default)
-        if v is _MISSING:
-            return None if default is _MISSING else default
-        if not isinstance(v, bool):
-            self.problems.add(self.at(key), f"must be true or false (got {format_value(v)})")
-            return None
-        return v
-
-    def table(self, key: str, known: Sequence[str], *, required: bool = True) -> _Table | None:
-        v = self.data.get(key, _MISSING)
-        if v is _MISSING:
-            if required:
-                self.problems.add(self.at(key), MISSING_TABLE)
-                return None
-            v = {}
-        if not isinstance(v, dict):
-            self.problems.add(self.at(key), f"must be a table (got {format_value(v)})")
-            return None
-        return _Table(self.problems, self.at(key), v, known)
-
-    def named(self, key: str) -> list[tuple[str, Mapping[str, Any]]]:
-        """Entries of a table of named tables (``[disks.NAME]``), in file order."""
-        v = self.data.get(key, _MISSING)
-        if v is _MISSING:
-            return []
-        if not isinstance(v, dict):
-            self.problems.add(self.at(key),
-                              f"must be a table of named tables (got {format_value(v)})")
-            return []
-        out = []
-        for name, entry in v.items():
-            if not isinstance(entry, dict):
-                self.problems.add(join_path(self.at(key), name),
-                                  f"must be a table (got {format_value(entry)})")
-                continue
-            out.append((name, entry))
-        return out
-
-
-def _check_number(problems: _Problems, path: str, v: Any,
-                  check: Callable[[float], str | None] | None) -> float | None:
-    if not _is_number(v):
-        problems.rule(path, "must be a number", v)
-        return None
-    try:
-        x = float(v)
-    except OverflowError:  # an integer beyond the float range
-        x = math.inf
-    if not math.isfinite(x):
-        problems.rule(path, "must be a finite number", v)
-        return None
-    msg = check(x) if check else None
-    if msg:
-        problems.rule(path, msg, v)
-        return None
-    return x
-
-
-def _number_list(problems: _Problems, path: str, v: Any,
-                 check: Callable[[float], str | None] | None = None) -> list[float] | None:
-    """A non-empty array of finite numbers (every bad entry reported)."""
-    if not isinstance(v, list):
-        problems.add(path, f"must be an array of numbers (got {format_value(v)})")
-        return None
-    if not v:
-        problems.add(path, "must have at least one value (got [])")
-        return None
-    if len(v) > MAX_TABLE:
-        problems.add(path, f"must have at most {MAX_TABLE} values (got {len(v)} values)",
-                     f"must have at most {MAX_TABLE} values", len(v))
-        return None
-    out = [_check_number(problems, join_path(path, i), x, check) for i, x in enumerate(v)]
-    return None if any(x is None for x in out) else out
 
 
 # ---- geometry helpers ------------------------------------------------------------------------

@@ -386,8 +386,8 @@ def _case_section(r, root: Path) -> str:
         "Campbell diagram: branches coloured by whirl (forward / backward / mixed), unstable "
         "points crossed, 1X line, critical speeds and instability onset; log decrement below.")
     fig("fig_campbell_low", f"Campbell low {c.name}",
-        f"The same below 400 Hz, where the film-dominated modes are (log decrement clipped "
-        f"to ±4).")
+        "The same below 400 Hz, where the film-dominated modes are (log decrement clipped "
+        "to ±4).")
     # natural frequencies at the detail speeds
     rows = []
     speeds = list(r.modes)
@@ -485,10 +485,10 @@ def write_summary(study) -> Path:
         f"full-floating ring bearings, model `{st['source']}`"
         + (f" with {', '.join(f'`{o}`' for o in st['extra_overrides'])}" if st["extra_overrides"]
            else "") + ". "
-        f"Four cases (FRB1 / FRB2 viscosity, both films of a bearing alike): "
+        "Four cases (FRB1 / FRB2 viscosity, both films of a bearing alike): "
         + ", ".join(r.case.label for r in study.cases) + ". "
         f"Speed grid {sp[0]:.0f}–{sp[-1]:.0f} rpm, {sp.size} speeds"
-        + (" (quick grid)" if st.get("quick") else "") + f"; mode shapes and orbits at "
+        + (" (quick grid)" if st.get("quick") else "") + "; mode shapes and orbits at "
         + ", ".join(f"{s / 1e3:g}" for s in st["detail_speeds_rpm"]) + " krpm. "
         f"turbodyn {__version__}, {when}, {study.runtime_s:.0f} s.\n",
         "Contents: [key findings](#key-findings) · "
