@@ -398,7 +398,7 @@ def test_seed_values_in_si():
     assert b.outer.length_m == pytest.approx(9e-3, rel=1e-12)
     assert b.inner.viscosity_pa_s == 6.4e-3 and b.ring_mass_kg == 7.2e-3
     assert b.ring_inner_radius_m == pytest.approx(5.534e-3, rel=1e-12)
-    # PHYSICS_NOTES 1: 0.5 * 7.2e-3 * (5.534e-3**2 + 8e-3**2) = 3.4065e-7, not 33.641e-6
+    # a uniform annulus: 0.5 * 7.2e-3 * (5.534e-3**2 + 8e-3**2) = 3.4065e-7, not 33.641e-6
     assert b.ring_polar_inertia_kg_m2 == pytest.approx(3.41e-7, rel=5e-3)
     assert b.ring_polar_inertia_kg_m2 == b.geometric_ring_polar_inertia_kg_m2
     assert [x.name for x in m.bearings] == ["FRB1", "FRB2"]

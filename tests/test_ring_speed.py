@@ -29,7 +29,7 @@ def _petroff(ri):
 def test_petroff_limit_of_the_seed():
     b = _frb()
     assert petroff_ring_speed_ratio(b) == pytest.approx(_petroff(5.5e-3), rel=1e-12)
-    assert round(petroff_ring_speed_ratio(b), 3) == 0.338  # PHYSICS_NOTES 2.2
+    assert round(petroff_ring_speed_ratio(b), 3) == 0.338  # docs/film_model.md section 2
     wj = 2 * np.pi * 100000 / 60
     # concentric films through the film kernels' torques: same limit, for both Couette arcs
     for arc in CouetteArc:

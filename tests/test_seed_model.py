@@ -7,7 +7,7 @@ from turbodyn.model.io import load_model
 
 def hand_built_seed() -> Model:
     """Tables 3-1..3-3 in SI (E = 200 GPa, nu = 0.3 assumed, rho = 7860 kg/m^3; d = 11 mm;
-    elements 33/39/33 mm; ring polar inertia: the geometric value, PHYSICS_NOTES section 1)."""
+    elements 33/39/33 mm; ring polar inertia: the geometric value m (Ri^2 + Ro^2) / 2)."""
     steel = Material("steel", 7860.0, 200e9, 200e9 / 2.6)
     sections = tuple(ShaftSection(l * 1e-3, 11e-3, 0.0, steel, 1) for l in (33.0, 39.0, 33.0))
     disks = (Disk("compressor", 1, 0.118, 44e-6, 32.7e-6), Disk("turbine", 4, 0.326, 81e-6, 77e-6))

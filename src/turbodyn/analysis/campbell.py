@@ -26,7 +26,8 @@ Method
    at the first speed first, in frequency order): at every speed the ``n_modes`` lowest modes
    lie on reported branches, and there can be more than ``n_modes`` branches.
 3. Critical speeds: for every branch and harmonic h, sign changes of Im(lambda) - h Omega on the
-   grid, located by linear interpolation and refined (`refine=True`) with Brent's method: at each
+   grid, located by linear interpolation and refined (`refine=True`) by the Illinois method
+   (modified regula falsi; Dowell & Jarratt 1971): at each
    trial speed the system is rebuilt and the branch's eigenpair is continued from the nearer grid
    speed by Newton's method on (A - lambda I) x = 0 (no full eigen decomposition, no mode swap).
 4. Instability onset: the lowest grid speed at which any eigenvalue (ALL of them, not only the
@@ -295,7 +296,7 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
     harmonics : sequence of float
         Excitation orders h of the lines f = h Omega / 2 pi whose crossings are critical speeds.
     refine : bool
-        Refine critical speeds by Brent's method with modes recomputed between grid speeds
+        Refine critical speeds by the Illinois method with modes recomputed between grid speeds
         (otherwise linear interpolation on the grid). The instability onset is always refined.
 
     Returns

@@ -1,7 +1,7 @@
 """Natural frequencies of the seed dissertation, Tables 4-1..4-4, with their viscosity cases.
 
 Source: A. Singh (2015), M.Tech. dissertation, MNIT Jaipur, chapter 4 ("Results and
-Discussions"), section 4.3, Tables 4-1..4-4 (``shared/seed/000_96f9c51617c77da5.txt``). Each
+Discussions"), section 4.3, Tables 4-1..4-4. Each
 table lists eight natural frequencies [Hz] of the turbocharger on two floating ring bearings for
 one pair of oil viscosities (FRB1 = compressor-side bearing at node 2, FRB2 = turbine-side
 bearing at node 3; both films of a bearing take the bearing's viscosity). The dissertation states

@@ -334,7 +334,7 @@ def _reasons(study) -> str:
         "static load (about 0.2 N against 5.3 N on FRB2), so its films run nearly concentric; "
         "a design formula with an assumed load gives very different film stiffness and damping.",
         "- **Printed film equations.** Its pressure equations (3.6a, b) lack the angular factors "
-        "and its squeeze terms (3.3c, d) have a sign slip (PHYSICS_NOTES section 1), and its "
+        "and its squeeze terms (3.3c, d) have a sign slip (docs/film_model.md, section 1), and its "
         "chain-rule stiffness and damping expressions (3.12–3.15) carry further sign slips; "
         "coefficients derived from them cannot be reproduced. We use the closed-form "
         "short-bearing film (Capone; half-Sommerfeld) linearised as K = −∂F/∂q, "
