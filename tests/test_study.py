@@ -35,6 +35,7 @@ def test_cases_are_the_dissertations():
     assert TABLES[1].frequencies_hz[1] == 35.2844  # Table 4-2, row 2 (spot check)
 
 
+@pytest.mark.slow  # the quick study: ~45 s on 2 cores (.ci/run runs -m slow)
 def test_files_of_every_case(study_dir):
     assert (study_dir / "summary.md").is_file()
     for name in ("campbell_overlay", "equilibrium_overlay", "table_match"):
@@ -54,6 +55,7 @@ def test_files_of_every_case(study_dir):
         assert any("amplitude_m" in h and "phase_deg" in h for h in heads), heads
 
 
+@pytest.mark.slow  # the quick study: ~45 s on 2 cores (.ci/run runs -m slow)
 def test_summary_page(study_dir):
     text = (study_dir / "summary.md").read_text()
     assert text.count("best-matching speed") >= 4
@@ -70,6 +72,7 @@ def test_summary_page(study_dir):
     assert len(m) == 4
 
 
+@pytest.mark.slow  # the quick study: ~45 s on 2 cores (.ci/run runs -m slow)
 def test_provenance_viscosities_differ(study_dir):
     seen = set()
     for case, (mu1, mu2) in VISCOSITIES.items():
@@ -88,6 +91,7 @@ def test_provenance_viscosities_differ(study_dir):
     assert len(seen) == 4
 
 
+@pytest.mark.slow  # the quick study: ~45 s on 2 cores (.ci/run runs -m slow)
 def test_cases_differ_in_results(study_dir):
     """The viscosity moves the film-dominated results: equilibrium and low modes differ."""
     ecc = {c: load_dataset(study_dir / c / "equilibrium.nc")["inner_eccentricity_ratio"].values

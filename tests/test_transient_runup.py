@@ -184,7 +184,11 @@ def test_jacobian_matches_finite_differences(seed):
         rotor_rhs(0.0, ym, s.pf, s.pi, 0, fm)
         Jfd[:, j] = (fp - fm) / (2 * d)
     scale = np.abs(Jfd).max(axis=1, keepdims=True) + 1e-300
-    assert np.abs(J - Jfd).max() / 1 < np.inf
+    # a physical bound, not only "no NaN": the fastest motion of the state (spectral radius of
+    # the Jacobian, 3.2e5 1/s measured: a ~50 kHz film/ring motion) lies above the rotor's
+    # highest tabled mode (about 3 kHz, dissertation Tables 4-1..4-4) and below 1 MHz
+    fastest = np.abs(np.linalg.eigvals(J)).max()
+    assert 2 * np.pi * 3e3 < fastest < 2 * np.pi * 1e6
     assert (np.abs(J - Jfd) / scale).max() < 1e-5
 
 
