@@ -79,6 +79,16 @@ class Table:
     def has(self, key: str) -> bool:
         return key in self.data
 
+    def one_of(self, a: str, b: str) -> str | None:
+        """The one of keys `a`, `b` that the table gives; None (a problem recorded) if it gives
+        both or neither."""
+        has_a, has_b = self.has(a), self.has(b)
+        if has_a != has_b:
+            return a if has_a else b
+        self.problems.add(self.path, f"must give exactly one of {a} or {b} "
+                                     f"(got {'both' if has_a else 'neither'})")
+        return None
+
     def raw(self, key: str) -> Any:
         return self.data.get(key)
 

@@ -268,16 +268,13 @@ def _material(tbl: _Table, name: str) -> Material | None:
     # mass in the disks); no plausibility warning then
     rho = tbl.number("density_kg_m3", check=_between(0.0, MAX_DENSITY_KG_M3, "kg/m^3"))
     e_gpa = tbl.number("youngs_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
-    has_g, has_nu = tbl.has("shear_modulus_gpa"), tbl.has("poisson_ratio")
+    given = tbl.one_of("shear_modulus_gpa", "poisson_ratio")
     g = None
-    if has_g == has_nu:
-        tbl.problems.add(tbl.path, "must give exactly one of shear_modulus_gpa or poisson_ratio "
-                                   f"(got {'both' if has_g else 'neither'})")
-    elif has_nu:
+    if given == "poisson_ratio":
         nu = tbl.number("poisson_ratio", check=_open(0.0, 0.5))
         if nu is not None and e_gpa is not None:
             g = _GPA(e_gpa) / (2.0 * (1.0 + nu))
-    else:
+    elif given == "shear_modulus_gpa":
         g_gpa = tbl.number("shear_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
         if g_gpa is not None and e_gpa is not None:
             g = _GPA(g_gpa)
@@ -530,16 +527,13 @@ def _unbalance(tbl: _Table, name: str, disk_names: Sequence[str],
                                          f"{', '.join(disk_names) or 'none'}){hint} "
                                          f"(got {format_value(disk)})")
         disk = None
-    has_e, has_u = tbl.has("offset_um"), tbl.has("magnitude_g_mm")
+    given = tbl.one_of("offset_um", "magnitude_g_mm")
     magnitude = None
-    if has_e == has_u:
-        tbl.problems.add(tbl.path, "must give exactly one of offset_um or magnitude_g_mm "
-                                   f"(got {'both' if has_e else 'neither'})")
-    elif has_u:
+    if given == "magnitude_g_mm":
         u = tbl.number("magnitude_g_mm", check=_between(0, MAX_UNBALANCE_G_MM, "g mm",
                                                               "| (1 kg m)"))
         magnitude = None if u is None else _G_MM(u)
-    else:
+    elif given == "offset_um":
         e = tbl.number("offset_um", check=_between(0, MAX_OFFSET_UM, "um", "| (1 m)"))
         if e is not None and disk in disks:
             magnitude = disks[disk].mass_kg * _UM(e)

@@ -15,6 +15,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from ..units import RPM_PER_HZ
 from ._style import (CRITICAL_STYLE, HARMONIC_COLOR, NOTE_COLOR, ONSET_COLOR,
                      UNSTABLE_BAND_STYLE, UNSTABLE_FILL, fmt_speed, new_figure, speed_rpm_of,
                      speed_scale, styled, whirl_color, whirl_handles)
@@ -109,7 +110,7 @@ def default_max_frequency_hz(freq_hz, speed_rpm, harmonics: Sequence[float] = (1
     h = [float(n) for n in harmonics if np.isfinite(n) and n > 0]
     rpm = np.asarray(speed_rpm, float)
     if h and np.isfinite(rpm).any():
-        line = headroom * max(h) * float(np.nanmax(rpm)) / 60.0
+        line = headroom * max(h) * float(np.nanmax(rpm)) / RPM_PER_HZ
         per_mode = np.sort([freq[fin[:, k], k].max() for k in range(freq.shape[1])
                             if fin[:, k].any()])
         floor = 1.08 * float(per_mode[min(1, per_mode.size - 1)])
@@ -239,7 +240,7 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
     # nX lines (frequency = n * rotor speed in Hz)
     harm_handles, harm_texts, harm_ends = [], [], []
     for n in harmonics:
-        fy = n * rpm / 60.0
+        fy = n * rpm / RPM_PER_HZ
         ax.plot(xs, fy, color=HARMONIC_COLOR, lw=1.0, ls=(0, (5, 3)), zorder=1)
         if fy[-1] <= ytop and label_modes:  # labelled with the modes, right of the line's end
             harm_ends.append((f"{n:g}X", float(fy[-1]), HARMONIC_COLOR, -np.inf))
@@ -266,7 +267,7 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
               if "critical_frequency_hz" in ds else np.nan * cs)
         hname = next((n for n in ("critical_harmonic", "harmonic") if n in ds), None)
         ch = (np.atleast_1d(ds[hname].values).astype(float) if hname else np.ones_like(cs))
-        cf = np.where(np.isfinite(cf), cf, ch * cs / 60.0)
+        cf = np.where(np.isfinite(cf), cf, ch * cs / RPM_PER_HZ)
         keep = (np.isfinite(cs) & np.isin(ch, np.asarray(harmonics, float)) & (cf <= ytop)
                 & (cs / div >= xlo) & (cs / div <= xhi))
         if keep.any():
@@ -333,7 +334,7 @@ def plot_campbell(ds, *, harmonics: Sequence[float] = (1,), modes=None,
         end_texts = label_curve_ends(fig, panels, xs[-1], (xlo, xhi))
     if pending is not None:
         curves = [(xs, freq[:, k], 1.0) for k in sel]
-        curves += [(xs, n * rpm / 60.0, 3.0) for n in harmonics]
+        curves += [(xs, n * rpm / RPM_PER_HZ, 3.0) for n in harmonics]
         place_labels(fig, ax, *pending, curves,
                      obstacles=harm_texts + [t for t in end_texts if t.axes is ax])
     return fig

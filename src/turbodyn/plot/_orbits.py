@@ -11,7 +11,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import FancyArrowPatch
 
 from ._style import (fmt_speed, length_scale, new_figure, series_colors, speed_rpm_of,
-                     speed_scale, styled, whirl_color, whirl_handles)
+                     speed_scale, square_axes, styled, whirl_color, whirl_handles)
 from ._modes import (N_ORBIT, axial_unit, mode_label, node_positions_m, node_whirls,
                     normalised_shape,
                     select_modes)
@@ -44,15 +44,6 @@ def draw_orbit(ax, X: complex, Y: complex, color, *, scale: float = 1.0, lw: flo
                                      shrinkA=0, shrinkB=0))
 
 
-def _square(ax, lim: float) -> None:
-    ax.set_xlim(-lim, lim)
-    ax.set_ylim(-lim, lim)
-    ax.set_aspect("equal", adjustable="box")
-    ax.axhline(0.0, color="#999999", lw=0.6, zorder=0)
-    ax.axvline(0.0, color="#999999", lw=0.6, zorder=0)
-    ax.grid(False)
-
-
 @styled
 def plot_mode_orbits(ds, modes=None, nodes=None, *, length_unit: str = "auto",
                      title: str | None = None) -> Figure:
@@ -79,7 +70,7 @@ def plot_mode_orbits(ds, modes=None, nodes=None, *, length_unit: str = "auto",
             ax = axes[r, c]
             seen.add(nw[n])
             draw_orbit(ax, X[n], Y[n], whirl_color(nw[n]), min_arrow=0.15)
-            _square(ax, 1.2)
+            square_axes(ax, 1.2)
             ax.set_xticks([-1, 0, 1])
             ax.set_yticks([-1, 0, 1])
             if r == 0:
@@ -139,7 +130,7 @@ def plot_response_orbits(ds, speeds_rpm, nodes=None, *, unit: str = "um",
                 seen.add(whirl[i, n])
             col = whirl_color(whirl[i, n]) if whirl is not None else colors[n]
             draw_orbit(ax, A[i, n, ix], A[i, n, iy], col, scale=ldiv, min_arrow=0.15 * lim)
-            _square(ax, lim)
+            square_axes(ax, lim)
             ax.locator_params(nbins=3)
             if r == 0:
                 ax.set_title(f"node {nodes_lab[n]}", fontsize=10)

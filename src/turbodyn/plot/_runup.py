@@ -19,8 +19,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 
 from ..model.components import FloatingRingBearing, PlainJournalBearing
+from ..units import RPM_PER_HZ
 from ._style import (OKABE_ITO, fmt_speed, length_scale, new_figure, series_colors,
-                     speed_scale, styled)
+                     speed_scale, square_axes, styled)
 
 RAW_POINTS = 4000  # up to this many samples are drawn as lines, beyond as min-max bands
 N_BINS = 800
@@ -38,7 +39,7 @@ def _speed_hz(ds) -> np.ndarray | None:
     if "speed_hz" in ds.coords or "speed_hz" in ds:
         return np.asarray(ds["speed_hz"].values, float)
     if "speed_rpm" in ds.coords or "speed_rpm" in ds:
-        return np.asarray(ds["speed_rpm"].values, float) / 60.0
+        return np.asarray(ds["speed_rpm"].values, float) / RPM_PER_HZ
     return None
 
 
@@ -50,8 +51,8 @@ def _x_axis(ds, speed_unit: str, x: str):
                         and np.ptp(sp) > 1e-6 * max(np.nanmax(np.abs(sp)), 1.0)):
         if sp is None:
             raise KeyError("run-up dataset has no speed_hz coordinate")
-        div, label = speed_scale(np.nanmax(sp) * 60.0, speed_unit)
-        return sp * 60.0 / div, label, div
+        div, label = speed_scale(np.nanmax(sp) * RPM_PER_HZ, speed_unit)
+        return sp * RPM_PER_HZ / div, label, div
     return _time(ds), "Time [s]", None
 
 
@@ -121,7 +122,7 @@ def _event_note(ds, div):
             what += f" at ε = {float(e):.2f}"
     else:
         what = f"run {status}"
-    return sp * 60.0 / div, f"{what} ({fmt_speed(sp * 60.0, div)})"
+    return sp * RPM_PER_HZ / div, f"{what} ({fmt_speed(sp * RPM_PER_HZ, div)})"
 
 
 @styled
@@ -190,10 +191,10 @@ def _windows(ds, speeds_rpm, revolutions: float) -> list[tuple[int, int, float]]
         raise KeyError("run-up dataset has no speed_hz coordinate")
     if speeds_rpm is None:  # four windows over the run, the last one ending at its end
         lo, hi = float(np.nanmin(sp)), float(np.nanmax(sp))
-        speeds_rpm = [60.0 * (lo + f * (hi - lo)) for f in (0.25, 0.5, 0.75, 1.0)]
+        speeds_rpm = [RPM_PER_HZ * (lo + f * (hi - lo)) for f in (0.25, 0.5, 0.75, 1.0)]
     out = []
     for s in np.atleast_1d(speeds_rpm):
-        f = float(s) / 60.0
+        f = float(s) / RPM_PER_HZ
         hit = np.flatnonzero(sp >= f * (1 - 1e-9))
         i = int(hit[0]) if hit.size else t.size - 1
         half = 0.5 * revolutions / max(sp[i], 1e-9)
@@ -203,7 +204,7 @@ def _windows(ds, speeds_rpm, revolutions: float) -> list[tuple[int, int, float]]
         if t0 < t[0]:
             t0, t1 = t[0], t[0] + 2 * half
         a, b = int(np.searchsorted(t, t0)), int(np.searchsorted(t, t1, side="right"))
-        out.append((a, max(b, a + 2), 60.0 * float(np.mean(sp[a:b])) if b > a else float(s)))
+        out.append((a, max(b, a + 2), RPM_PER_HZ * float(np.mean(sp[a:b])) if b > a else float(s)))
     return out
 
 
@@ -224,7 +225,7 @@ def plot_journal_orbits(ds, speeds_rpm: Sequence[float] | None = None, *, bearin
     names = [str(b) for b in ds["bearing"].values]
     ldiv, lunit = length_scale(unit)
     sp_all = _speed_hz(ds)
-    div, _ = speed_scale(float(np.nanmax(sp_all)) * 60.0)
+    div, _ = speed_scale(float(np.nanmax(sp_all)) * RPM_PER_HZ)
     sig = {"inner": ("journal_rel_x_m", "journal_rel_y_m"), "outer": ("ring_x_m", "ring_y_m")}
     cell = 2.3
     fig = new_figure(cell * len(wins) + 1.0, cell * len(bsel) + 1.0)
@@ -259,12 +260,7 @@ def plot_journal_orbits(ds, speeds_rpm: Sequence[float] | None = None, *, bearin
                     any_clear = True
                     ax.add_patch(Circle((0, 0), clear[film] / ldiv, fill=False,
                                         ec=FILM_COLORS[film], ls=(0, (4, 2)), lw=0.9))
-            ax.set_xlim(-lim, lim)
-            ax.set_ylim(-lim, lim)
-            ax.set_aspect("equal", adjustable="box")
-            ax.axhline(0.0, color="#999999", lw=0.6, zorder=0)
-            ax.axvline(0.0, color="#999999", lw=0.6, zorder=0)
-            ax.grid(False)
+            square_axes(ax, lim)
             ax.locator_params(nbins=4)
             if r == 0:
                 ax.set_title(fmt_speed(srpm, div), fontsize=10)

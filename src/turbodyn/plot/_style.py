@@ -195,6 +195,16 @@ def length_scale(unit: str) -> tuple[float, str]:
     return LENGTH_UNITS[unit], ("µm" if unit == "um" else unit)
 
 
+def square_axes(ax, lim: float) -> None:
+    """An orbit panel: equal axes over [-lim, lim], thin zero lines, no grid."""
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal", adjustable="box")
+    ax.axhline(0.0, color="#999999", lw=0.6, zorder=0)
+    ax.axvline(0.0, color="#999999", lw=0.6, zorder=0)
+    ax.grid(False)
+
+
 def as_list(x) -> list:
     if x is None:
         return []

@@ -47,6 +47,19 @@ def _spectra(wf, variable: str, sel: Mapping | None):
     return da, sdim
 
 
+def _panel_data(wf, variable, sel, speed_unit, amplitude_unit, max_frequency_hz):
+    """Speeds (values, label, rpm, divisor), frequencies, amplitudes in `amplitude_unit`, its
+    label, and the frequency window (fmin, fmax) shared by both waterfall figures."""
+    da, sdim = _spectra(wf, variable, sel)
+    xs, xlabel, rpm, div = _speed_axis(wf, sdim, speed_unit)
+    f = np.asarray(wf["frequency_hz"].values, float)
+    ldiv, lunit = length_scale(amplitude_unit)
+    a = np.asarray(da.values, float) / ldiv
+    fmax = max_frequency_hz if max_frequency_hz is not None else float(np.nanmax(f))
+    fmin = -fmax if np.nanmin(f) < 0 else 0.0
+    return xs, xlabel, rpm, div, f, a, lunit, fmin, fmax
+
+
 def _speed_axis(wf, sdim: str, speed_unit: str):
     """(values, label, rpm or None) for the slices: rotor speed when it changes, else time."""
     rpm = None
@@ -81,13 +94,8 @@ def plot_spectrum_map(wf, *, variable: str = "amplitude_m", sel: Mapping | None 
     The order lines nX and (with `tracks`) the film-whirl frequencies are overlaid. The colour
     scale spans `dynamic_range_db` below the largest amplitude.
     """
-    da, sdim = _spectra(wf, variable, sel)
-    xs, xlabel, rpm, div = _speed_axis(wf, sdim, speed_unit)
-    f = np.asarray(wf["frequency_hz"].values, float)
-    ldiv, lunit = length_scale(amplitude_unit)
-    a = np.asarray(da.values, float) / ldiv
-    fmax = max_frequency_hz if max_frequency_hz is not None else float(np.nanmax(f))
-    fmin = -fmax if np.nanmin(f) < 0 else 0.0
+    xs, xlabel, rpm, div, f, a, lunit, fmin, fmax = _panel_data(
+        wf, variable, sel, speed_unit, amplitude_unit, max_frequency_hz)
     vmax = float(np.nanmax(a[:, (f >= fmin) & (f <= fmax)]))
     vmin = vmax * 10 ** (-dynamic_range_db / 20.0)
 
@@ -100,7 +108,7 @@ def plot_spectrum_map(wf, *, variable: str = "amplitude_m", sel: Mapping | None 
     cb.set_label(f"Amplitude [{lunit}]")
     handles = []
     if rpm is not None and div is not None:
-        sp_hz = rpm / 60.0
+        sp_hz = rpm / RPM_PER_HZ
         for n in orders:
             ax.plot(xs, n * sp_hz, color="white", lw=1.0, ls=(0, (5, 3)), alpha=0.9)
             if fmin < 0:
@@ -158,13 +166,8 @@ def plot_waterfall(wf, *, variable: str = "amplitude_m", sel: Mapping | None = N
     At most `max_slices` spectra are drawn (evenly picked); the order lines nX are drawn on the
     floor. Amplitude axis linear in `amplitude_unit`.
     """
-    da, sdim = _spectra(wf, variable, sel)
-    xs, xlabel, rpm, div = _speed_axis(wf, sdim, speed_unit)
-    f = np.asarray(wf["frequency_hz"].values, float)
-    ldiv, lunit = length_scale(amplitude_unit)
-    a = np.asarray(da.values, float) / ldiv
-    fmax = max_frequency_hz if max_frequency_hz is not None else float(np.nanmax(f))
-    fmin = -fmax if np.nanmin(f) < 0 else 0.0
+    xs, xlabel, rpm, div, f, a, lunit, fmin, fmax = _panel_data(
+        wf, variable, sel, speed_unit, amplitude_unit, max_frequency_hz)
     keep = (f >= fmin) & (f <= fmax)
     f, a = f[keep], a[:, keep]
     idx = np.unique(np.linspace(0, xs.size - 1, min(max_slices, xs.size)).round().astype(int))
@@ -181,7 +184,7 @@ def plot_waterfall(wf, *, variable: str = "amplitude_m", sel: Mapping | None = N
     pc = Poly3DCollection(polys, facecolors=(1, 1, 1, 0.85), edgecolors=cols, linewidths=0.9)
     ax.add_collection3d(pc)
     if rpm is not None and div is not None:
-        sp_hz = rpm / 60.0
+        sp_hz = rpm / RPM_PER_HZ
         for n in orders:
             for sgn in ((1, -1) if fmin < 0 else (1,)):
                 fx = sgn * n * sp_hz
