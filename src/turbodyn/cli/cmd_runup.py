@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AnalysisInputError
+from ..units import RPM_PER_HZ
 from .common import (MAX_SPEED_RPM, add_model_arguments, emit_json, finite_option,
                      load_model_from_args)
 
@@ -224,7 +225,7 @@ node, ring and film variables in runup.nc (1e7 samples: several GB; 500 s at 20 
 def check_options(args) -> None:
     """Every numeric option, checked before the model is loaded; errors name the option (not
     the library's parameter), the rule and the value."""
-    max_hz = round(MAX_SPEED_RPM / 60.0)
+    max_hz = round(MAX_SPEED_RPM / RPM_PER_HZ)
     finite_option(args.from_hz, "--from-hz", above=0, maximum=max_hz, unit="Hz",
                   why="the run starts from the static equilibrium of the films, which needs a "
                       "turning journal")
