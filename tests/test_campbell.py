@@ -280,7 +280,8 @@ def test_critical_map_needs_two_bearing_nodes():
 
 def test_floating_ring_seed_rotor_is_unstable_from_the_start():
     """Linearised, a floating-ring rotor is unstable over almost its whole speed range
-    (PHYSICS_NOTES 3); the film coefficients come from the equilibrium sweep."""
+    (oil whirl of the films; Tian, Wang & Peng 2011, Schweizer 2009); the film coefficients
+    come from the equilibrium sweep."""
     model = load_model("seed")
     speeds = np.linspace(20000, 200000, 31) * np.pi / 30
     ds = campbell(model, speeds, n_modes=6)

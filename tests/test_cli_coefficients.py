@@ -1,6 +1,6 @@
 """`turbodyn coefficients`: the film stiffness and damping through the CLI, checked against
 Friswell et al. (2010) Example 5.5.1 (printed digits) and the closed-form short-bearing
-coefficients (PHYSICS_NOTES 2.1); CSV and NetCDF outputs read back; every user error exits 2
+coefficients (docs/film_model.md section 4); CSV and NetCDF outputs read back; every user error exits 2
 with a message naming the option and the rule."""
 from __future__ import annotations
 

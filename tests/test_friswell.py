@@ -1,7 +1,7 @@
 """Friswell, Penny, Garvey & Lees (2010), "Dynamics of Rotating Machines", Examples 5.9.1, 5.9.2,
 5.9.5 and 5.9.9, at 0 and 4000 rpm, to the printed precision (2 decimals; rad/s, or Hz for 5.9.5).
 
-Printed values as tabulated in ROSS's tests (PHYSICS_NOTES 2.3). Two remarks on the tables:
+Printed values as tabulated in ROSS's tests (ross/tests/test_rotor_assembly.py). Two remarks on the tables:
 
 * The line 650.41 rad/s in 5.9.1 and 5.9.2 (and 103.52 Hz = 650.41 rad/s / 2 pi in 5.9.5 at
   4000 rpm) is not a lateral mode: it is the same at 0 and 4000 rpm, stays undamped in 5.9.5
@@ -11,7 +11,7 @@ Printed values as tabulated in ROSS's tests (PHYSICS_NOTES 2.3). Two remarks on 
 * The tables were computed with 6 elements in every example: ROSS's own 6-element model of 5.9.2
   gives 679.48903 rad/s (its test_rotor_assembly), which the table prints as 679.49; with 48
   elements the 5th lateral mode moves to 679.30. The built-in 5.9.2 therefore has 6 elements
-  (PHYSICS_NOTES 2.3 says 48); the 48-element mesh is checked separately, at 0 rpm only, by a
+  (it is also quoted with 48); the 48-element mesh is checked separately, at 0 rpm only, by a
   symmetric generalised eigen solve of (K, M) (undamped, no gyroscopics: real modes), which is
   cheap (the full complex eigen analysis of the 392 first-order states is not needed there).
 * 716.78 (5.9.1, 0 rpm) is a truncation of 716.786 (ROSS computes 716.78631, as we do); it is

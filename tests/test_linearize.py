@@ -133,7 +133,7 @@ def test_linear_eigenvalues_match_jacobian_of_nonlinear_equations(kind, rpm):
     for lam in lowest:
         nearest = lam_nl[np.argmin(np.abs(lam_nl - lam))]
         assert abs(nearest - lam) <= 1e-6 * abs(lam), (lam, nearest)
-    # the linearised FRB rotor is unstable over most of its speed range (PHYSICS_NOTES 3)
+    # the linearised FRB rotor is unstable over most of its speed range (oil whirl of the films)
     assert np.max(lam_lin.real) > 0
 
 
