@@ -13,13 +13,11 @@ import numpy as np
 
 from ._messages import Problems, format_value, join_path, limit, num, quote_key
 from .components import FloatingRingBearing, LinearBearing, PlainJournalBearing
+from .fields import DAMPING_KEYS, STIFFNESS_KEYS  # the order of [[xx, xy], [yx, yy]]
 from .limits import (JOURNAL_RADIUS_TOLERANCE, MIN_PLAUSIBLE_ROTOR_LENGTH_MM, MIN_SIZE_MM,
                      PLAUSIBLE_CLEARANCE_RATIO, PLAUSIBLE_DAMPING_N_S_M, PLAUSIBLE_DENSITY_KG_M3,
                      PLAUSIBLE_MODULUS_GPA, PLAUSIBLE_STIFFNESS_N_M, PLAUSIBLE_VISCOSITY_PA_S)
 
-# the order of LinearBearing's (2, 2) arrays [[xx, xy], [yx, yy]], as schema.STIFFNESS_KEYS
-STIFFNESS_KEYS = ("kxx_n_m", "kxy_n_m", "kyx_n_m", "kyy_n_m")
-DAMPING_KEYS = ("cxx_n_s_m", "cxy_n_s_m", "cyx_n_s_m", "cyy_n_s_m")
 
 
 def _mm(x: float) -> float:

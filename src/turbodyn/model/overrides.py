@@ -16,7 +16,10 @@ from dataclasses import dataclass
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
 from ..errors import Problem
-from .schema import (DISK_KEYS, FILM_KEYS, FLOATING_RING_KEYS, GRAVITY_KEYS, LINEAR_KEYS, MATERIAL_KEYS, MODEL_KEYS, OIL_KEYS, PLAIN_KEYS, POINT_MASS_KEYS, SECTION_KEYS, SHAFT_KEYS, TOP_KEYS, UNBALANCE_KEYS, format_value, join_path, quote_key)
+from ._messages import format_value, join_path, quote_key
+from .fields import (DISK_KEYS, FILM_KEYS, FLOATING_RING_KEYS, GRAVITY_KEYS, LINEAR_KEYS,
+                     MATERIAL_KEYS, MODEL_KEYS, OIL_KEYS, PLAIN_KEYS, POINT_MASS_KEYS,
+                     SECTION_KEYS, SHAFT_KEYS, TOP_KEYS, UNBALANCE_KEYS)
 
 @dataclass(frozen=True)
 class _Fixed:

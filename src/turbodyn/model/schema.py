@@ -106,6 +106,10 @@ from ._reader import is_number as _is_number
 from ._reader import number_list as _number_list
 from ._reader import open_interval as _open
 from ._reader import positive_at_most as _positive_at_most
+from .fields import (BUILTIN_TYPES, DAMPING_KEYS, DISK_GEOMETRY_KEYS, DISK_KEYS, DISK_MASS_KEYS,
+                     FILM_KEYS, FLOATING_RING_KEYS, GRAVITY_KEYS, LINEAR_KEYS, MATERIAL_KEYS,
+                     MODEL_KEYS, OIL_KEYS, PLAIN_KEYS, POINT_MASS_KEYS, RING_KINDS, SECTION_KEYS,
+                     SEMI_FLOATING_KEYS, SHAFT_KEYS, STIFFNESS_KEYS, TOP_KEYS, UNBALANCE_KEYS)
 from .limits import (MAX_CLEARANCE_UM, MAX_COEFFICIENT, MAX_DENSITY_KG_M3, MAX_ELEMENTS,
                      MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM,
                      MAX_UNBALANCE_G_MM, MAX_VISCOSITY_PA_S, MIN_CLEARANCE_UM, MIN_SIZE_MM)
@@ -137,33 +141,6 @@ UNITS: dict[str, Unit] = {
 }
 _MM, _UM, _GPA, _G_MM, _RPM, _DEG = (UNITS[k].to_si for k in ("mm", "um", "gpa", "g_mm", "rpm",
                                                               "deg"))
-
-BUILTIN_TYPES = ("linear", "floating_ring", "plain")
-RING_KINDS = ("full_floating", "semi_floating")
-
-# ---- known fields of each table (also the schema that overrides are checked against) ---------
-TOP_KEYS = ("model", "materials", "shaft", "disks", "point_masses", "bearings", "unbalances",
-            "gravity", "oil")
-MODEL_KEYS = ("name", "description", "shear_coefficient")
-MATERIAL_KEYS = ("density_kg_m3", "youngs_modulus_gpa", "shear_modulus_gpa", "poisson_ratio")
-SHAFT_KEYS = ("sections",)
-SECTION_KEYS = ("length_mm", "outer_diameter_mm", "inner_diameter_mm", "material", "elements")
-DISK_MASS_KEYS = ("mass_kg", "polar_inertia_kg_m2", "transverse_inertia_kg_m2")
-DISK_GEOMETRY_KEYS = ("width_mm", "outer_diameter_mm", "inner_diameter_mm", "material")
-DISK_KEYS = ("node", "position_mm") + DISK_MASS_KEYS + DISK_GEOMETRY_KEYS
-POINT_MASS_KEYS = ("node", "position_mm", "mass_kg")
-STIFFNESS_KEYS = ("kxx_n_m", "kxy_n_m", "kyx_n_m", "kyy_n_m")
-DAMPING_KEYS = ("cxx_n_s_m", "cxy_n_s_m", "cyx_n_s_m", "cyy_n_s_m")
-LINEAR_KEYS = ("type", "node", "speeds_rpm") + STIFFNESS_KEYS + DAMPING_KEYS
-FILM_KEYS = ("clearance_um", "length_mm", "viscosity_pa_s")
-FLOATING_RING_KEYS = ("type", "kind", "node", "journal_radius_mm", "ring_outer_radius_mm",
-                      "ring_mass_kg", "ring_polar_inertia_kg_m2", "outer_static_eccentricity_ratio",
-                      "outer_static_angle_deg", "inner", "outer")
-SEMI_FLOATING_KEYS = ("outer_static_eccentricity_ratio", "outer_static_angle_deg")
-PLAIN_KEYS = ("type", "node", "journal_radius_mm", "film")
-UNBALANCE_KEYS = ("disk", "offset_um", "magnitude_g_mm", "phase_deg")
-GRAVITY_KEYS = ("enabled", "acceleration_m_s2", "direction")
-OIL_KEYS = ("name", "viscosity_pa_s", "density_kg_m3")
 
 # ---- rules of this file's fields -------------------------------------------------------------
 _SIZE = _between(MIN_SIZE_MM, MAX_SIZE_MM, "mm", " (1 um)| (100 m)")
