@@ -81,3 +81,10 @@ def test_textbook_idealisations_are_valid_models():
     assert m.warnings == ()
     from turbodyn.fe.assemble import element_sections
     assert all(s.shear_parameter == 0.0 for s in element_sections(m))
+
+
+def test_validation_is_silent_about_values_without_a_short_file_value(caplog):
+    length = 0.02782435265017195  # no decimal in mm maps back onto it exactly
+    with caplog.at_level("WARNING"):
+        m = Model("code", (ShaftSection(length, 0.02, 0.0, STEEL, 2),))
+    assert m.sections[0].length_m == length and caplog.records == []

@@ -15,6 +15,7 @@ True
 """
 from __future__ import annotations
 
+import contextvars
 import dataclasses
 import logging
 import math
@@ -208,6 +209,19 @@ def _replace_source(model: Model, text: str) -> Model:
 
 
 # ---- dumping ---------------------------------------------------------------------------------
+_FOR_VALIDATION = contextvars.ContextVar("turbodyn_dump_for_validation", default=False)
+
+
+def dump_for_validation(model: Model) -> str:
+    """`dump_model`, silent about values without an exact file value (a model built in Python
+    is written only to be read back by the schema: `turbodyn.model.validation`)."""
+    token = _FOR_VALIDATION.set(True)
+    try:
+        return dump_model(model)
+    finally:
+        _FOR_VALIDATION.reset(token)
+
+
 def _exact(si: float, to_si: Callable[[float], float], guess: float) -> float:
     """The shortest decimal v near `guess` with ``to_si(v) == si`` exactly (else `guess`).
 
@@ -234,7 +248,8 @@ def _exact(si: float, to_si: Callable[[float], float], guess: float) -> float:
         exact += [v for v in near if to_si(v) == si]
         if exact:
             return min(exact, key=lambda v: (len(repr(v)), abs(v - guess)))
-    log.warning("no exact file value for %r; the round trip may change its last digit", si)
+    if not _FOR_VALIDATION.get():  # a validation needs the value, not its exact round trip
+        log.warning("no exact file value for %r; the round trip may change its last digit", si)
     return guess
 
 

@@ -16,7 +16,7 @@ import tomllib
 
 from ..errors import ModelError, Problem
 from .components import Model
-from .io import dump_model
+from .io import dump_for_validation
 from .schema import model_from_dict
 
 __all__ = ["validate"]
@@ -29,7 +29,7 @@ def _label(model: Model) -> str:
 def validate(model: Model) -> tuple[Problem, ...]:
     """Raise ModelError if `model` breaks a rule of the model files; else its warnings."""
     try:
-        text = dump_model(model)
+        text = dump_for_validation(model)
     except (TypeError, ValueError, AttributeError, KeyError, IndexError, OverflowError) as exc:
         raise ModelError([Problem("model", f"cannot be written as a model file: fields of the "
                                            f"wrong kind ({type(exc).__name__}: {exc})")],
