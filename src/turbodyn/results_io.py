@@ -28,6 +28,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
+from .model.io import dump_model
 
 log = logging.getLogger(__name__)
 
@@ -42,10 +43,6 @@ def model_toml_text(model) -> str:
     text = getattr(model, "source_text", "") or ""
     if text:
         return text
-    try:
-        from .model.io import dump_model
-    except ImportError:  # pragma: no cover - model.io is part of the package
-        return ""
     try:
         return dump_model(model)
     except Exception as exc:  # a model that cannot be written still gets its results saved
