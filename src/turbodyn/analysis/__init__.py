@@ -2,18 +2,21 @@
 
 | module          | entry point                                                        |
 |-----------------|--------------------------------------------------------------------|
-| `linear_system` | `linear_system(model, speed)` -> M, C, K; bearing coefficient types |
+| `linear_system` | `linear_systems(model, speeds)`, `linear_system(model, speed)` -> M, C, K |
 | `modal`         | `modes(model, speed)`: complex modes at one speed                   |
 | `campbell`      | `campbell(model, speeds)`: tracked modes, criticals, stability onset |
 | `unbalance`     | `unbalance_response(model, speeds)`: synchronous response           |
 | `static`        | `static_deflection(model, speed)`: deflection under gravity         |
 | `critical_map`  | `critical_speed_map(model)`: undamped criticals vs support stiffness |
+| `coefficients`  | `film_coefficients(model, speeds)`: K, C of every film              |
+| `equilibrium`   | `equilibrium_dataset(sweep)`: the bearings' equilibrium sweep        |
+| `threads`       | `batched(fn, *arrays)`: per-speed dense problems on a few threads    |
 
-The entry points whose names differ from their module's are re-exported here, imported on
-first use (PEP 562) so that ``import turbodyn.analysis`` (and every light submodule such as
+Users take these from the facade (``import turbodyn as td; td.campbell(...)``). The entry
+points whose names differ from their module's are also re-exported here, imported on first use
+(PEP 562) so that ``import turbodyn.analysis`` (and every light submodule such as
 `linear_system`) does not pull in xarray, scipy or numba. `campbell` and `linear_system` are not
-re-exported: ``turbodyn.analysis.campbell`` and ``turbodyn.analysis.linear_system`` are their
-modules (import the functions from there).
+re-exported here (``turbodyn.analysis.campbell`` is the module); ``td.campbell`` is the function.
 """
 from __future__ import annotations
 

@@ -99,6 +99,6 @@ def run(args: argparse.Namespace) -> int:
 
 def _whole_table_note(r) -> str:
     """'; no speed reproduces the whole table' when the film and rotor rows need different speeds."""
-    from ..report.summary import GOOD_MATCH, _joint
-    _, worst = _joint(r.match)
+    from ..report.summary import GOOD_MATCH, joint_match
+    _, worst = joint_match(r.match)
     return "; no single speed reproduces the whole table, see summary" if worst > GOOD_MATCH else ""

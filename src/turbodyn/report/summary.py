@@ -126,7 +126,7 @@ def _key_findings(study) -> str:
     lines.append(txt)
     spd = (f"{min(best) / 1e3:.0f} krpm" if max(best) - min(best) < 500
            else f"{min(best) / 1e3:.0f}–{max(best) / 1e3:.0f} krpm")
-    joint_bad = all(_joint(r.match)[1] > GOOD_MATCH for r in study.cases)
+    joint_bad = all(joint_match(r.match)[1] > GOOD_MATCH for r in study.cases)
     lines.append(
         f"- **Dissertation Tables 4-1..4-4.** Best-matching rotor speed {spd}: there our "
         f"rotor modes (rows 4–8) agree within a median {100 * max(rotor):.1f} %, but the "
@@ -212,7 +212,7 @@ def _group_median(m, rows: slice, i: int | None = None) -> float:
     return float(np.nanmedian(np.abs(m.rel_diff[i, rows])))
 
 
-def _joint(m) -> tuple[int, float]:
+def joint_match(m) -> tuple[int, float]:
     """Speed index minimising the worse of the film-row and rotor-row medians, and that value."""
     with np.errstate(invalid="ignore"):
         a = np.nanmedian(np.abs(m.rel_diff[:, FILM_ROWS]), axis=1)
@@ -235,7 +235,7 @@ def _match_statement(r) -> str:
          f"{100 * _group_median(m, FILM_ROWS):.0f} %. Rows 1–3 alone fit best at "
          f"{md.fmt_rpm(gf.best_speed_rpm)} (median {100 * gf.best_score:.0f} %), where rows 4–8 "
          f"are off by {100 * _group_median(m, ROTOR_ROWS, gf.best):.0f} %.")
-    j, worst = _joint(m)
+    j, worst = joint_match(m)
     if worst > GOOD_MATCH:
         s += (f" **No speed reproduces the whole table**: the best compromise "
               f"({md.fmt_rpm(m.speeds_rpm[j])}) still leaves a median {100 * worst:.0f} % in "
