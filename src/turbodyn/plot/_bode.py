@@ -66,6 +66,16 @@ def _mark_speeds(axes, speeds_rpm, div):
             a.axvline(float(s) / div, color=HARMONIC_COLOR, lw=0.9, ls=":", zorder=1)
 
 
+def _axes(ds, speed_unit, amplitude_unit, nodes):
+    """The speed divisor, axis values and label, the length scale and its label, the nodes
+    shown, their labels and colours: shared by both response figures."""
+    rpm = speed_rpm_of(ds)
+    div, xlabel = speed_scale(np.nanmax(rpm), speed_unit)
+    ldiv, lunit = length_scale(amplitude_unit)
+    sel, labels = _nodes(ds, nodes)
+    return div, rpm / div, xlabel, ldiv, lunit, sel, labels, series_colors(len(labels))
+
+
 @styled
 def plot_bode(ds, nodes=None, *, directions: Sequence[str] = ("x", "y"),
               speed_unit: str = "auto", amplitude_unit: str = "um", unwrap: bool = False,
@@ -79,12 +89,8 @@ def plot_bode(ds, nodes=None, *, directions: Sequence[str] = ("x", "y"),
     `decades` limits the magnitude axis to that many decades below the largest amplitude
     (None: all).
     """
-    rpm = speed_rpm_of(ds)
-    div, xlabel = speed_scale(np.nanmax(rpm), speed_unit)
-    xs = rpm / div
-    ldiv, lunit = length_scale(amplitude_unit)
-    sel, labels = _nodes(ds, nodes)
-    colors = series_colors(len(labels))
+    div, xs, xlabel, ldiv, lunit, sel, labels, colors = _axes(ds, speed_unit, amplitude_unit,
+                                                              nodes)
     amp = ds["amplitude_m"].transpose("speed", "node", "direction")
     ph = ds["phase_deg"].transpose("speed", "node", "direction")
     dirs = [str(d) for d in ds["direction"].values]
@@ -130,12 +136,7 @@ def plot_response_amplitude(ds, nodes=None, *, speed_unit: str = "auto", unit: s
                             title: str | None = None,
                             figsize: tuple[float, float] = (7.5, 4.6)) -> Figure:
     """Orbit semi-major axis of the unbalance response against speed, one line per node."""
-    rpm = speed_rpm_of(ds)
-    div, xlabel = speed_scale(np.nanmax(rpm), speed_unit)
-    xs = rpm / div
-    ldiv, lunit = length_scale(unit)
-    sel, labels = _nodes(ds, nodes)
-    colors = series_colors(len(labels))
+    div, xs, xlabel, ldiv, lunit, sel, labels, colors = _axes(ds, speed_unit, unit, nodes)
     smaj = ds["semi_major_m"].transpose("speed", "node").values
     fig = new_figure(*figsize)
     ax = fig.subplots()
