@@ -3,7 +3,7 @@
 Method
 ------
 1. The rotor is assembled once; the system matrices at all speeds are stacked
-   (`modal.linear_systems`; film bearings through `bearing_coefficients_sweep`) and all
+   (`linear_system.linear_systems`; film bearings through `bearing_coefficients_sweep`) and all
    eigenproblems are solved in one batched `numpy.linalg.eig` call.
 2. Tracking: at each speed the lowest ``2 n_modes + 2`` oscillating modes are candidates. The
    branches start as the candidates at the first speed and are continued from speed to speed by
@@ -26,7 +26,8 @@ Method
    at the first speed first, in frequency order): at every speed the ``n_modes`` lowest modes
    lie on reported branches, and there can be more than ``n_modes`` branches.
 3. Critical speeds: for every branch and harmonic h, sign changes of Im(lambda) - h Omega on the
-   grid, located by linear interpolation and refined (`refine=True`) with Brent's method: at each
+   grid, located by linear interpolation and refined (`refine=True`) by the Illinois method
+   (modified regula falsi; Dowell & Jarratt 1971): at each
    trial speed the system is rebuilt and the branch's eigenpair is continued from the nearer grid
    speed by Newton's method on (A - lambda I) x = 0 (no full eigen decomposition, no mode swap).
 4. Instability onset: the lowest grid speed at which any eigenvalue (ALL of them, not only the
@@ -47,9 +48,11 @@ from scipy.optimize import brentq, linear_sum_assignment
 from ..errors import AnalysisInputError
 from ..fe.assemble import RotorMatrices, assemble_rotor
 from ..model.components import Model
-from .modal import (RPM_PER_RAD_S, STABILITY_RTOL, _base_attrs, check_film_speeds,
-                    check_n_modes, check_speeds, eigen_stack, linear_systems, modal_quantities,
-                    oscillating, rigid_body, select_modes, stable_mask, translation_indices)
+from ..units import RPM_PER_RAD_S
+from .linear_system import linear_systems
+from .modal import (STABILITY_RTOL, _base_attrs, check_film_speeds, check_n_modes, check_speeds,
+                    eigen_stack, modal_quantities, oscillating, rigid_body, select_modes,
+                    stable_mask, translation_indices)
 from .whirl import mode_whirl_sense, sense_to_label
 
 log = logging.getLogger(__name__)
@@ -293,7 +296,7 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
     harmonics : sequence of float
         Excitation orders h of the lines f = h Omega / 2 pi whose crossings are critical speeds.
     refine : bool
-        Refine critical speeds by Brent's method with modes recomputed between grid speeds
+        Refine critical speeds by the Illinois method with modes recomputed between grid speeds
         (otherwise linear interpolation on the grid). The instability onset is always refined.
 
     Returns

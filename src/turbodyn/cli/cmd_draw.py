@@ -43,8 +43,7 @@ def output_file(text: str) -> Path:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..plot._style import save_figure
-    from ..plot.rotor import plot_rotor
+    from ..plot import plot_rotor, save_figure
 
     if not (args.dpi > 0 and args.dpi <= 1200):
         raise AnalysisInputError(f"--dpi: must lie in (0, 1200] (got {args.dpi:g})")

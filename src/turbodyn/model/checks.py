@@ -13,13 +13,11 @@ import numpy as np
 
 from ._messages import Problems, format_value, join_path, limit, num, quote_key
 from .components import FloatingRingBearing, LinearBearing, PlainJournalBearing
+from .fields import DAMPING_KEYS, STIFFNESS_KEYS  # the order of [[xx, xy], [yx, yy]]
 from .limits import (JOURNAL_RADIUS_TOLERANCE, MIN_PLAUSIBLE_ROTOR_LENGTH_MM, MIN_SIZE_MM,
                      PLAUSIBLE_CLEARANCE_RATIO, PLAUSIBLE_DAMPING_N_S_M, PLAUSIBLE_DENSITY_KG_M3,
                      PLAUSIBLE_MODULUS_GPA, PLAUSIBLE_STIFFNESS_N_M, PLAUSIBLE_VISCOSITY_PA_S)
 
-# the order of LinearBearing's (2, 2) arrays [[xx, xy], [yx, yy]], as schema.STIFFNESS_KEYS
-STIFFNESS_KEYS = ("kxx_n_m", "kxy_n_m", "kyx_n_m", "kyy_n_m")
-DAMPING_KEYS = ("cxx_n_s_m", "cxy_n_s_m", "cyx_n_s_m", "cyy_n_s_m")
 
 
 def _mm(x: float) -> float:
@@ -167,6 +165,8 @@ def _plausibility(warnings: Problems, sections: list, bearings: list,
                     *PLAUSIBLE_MODULUS_GPA, "Young's modulus", " GPa",
                     ("a value in TPa?", "a value in Pa or MPa typed into a _gpa field?"))
         rho = m.get("density_kg_m3")
+        if float(rho) == 0.0:  # a massless shaft: deliberate, not a unit mistake
+            continue
         _warn_range(warnings, join_path(path, "density_kg_m3"), rho, float(rho),
                     *PLAUSIBLE_DENSITY_KG_M3, "density", " kg/m^3",
                     ("a value in g/cm^3?", "a value in g/m^3 or a typo?"))

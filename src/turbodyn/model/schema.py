@@ -13,8 +13,9 @@ Every field name carries its unit (``length_mm``, ``clearance_um``, ``youngs_mod
 Tables and fields
 -----------------
 ``[model]``
-    ``name`` (required), ``description`` (default ""), ``shear_coefficient`` ("cowper" or a
-    number > 0; default "cowper").
+    ``name`` (required), ``description`` (default ""), ``shear_coefficient`` ("cowper", "none"
+    for no shear deformation (Euler-Bernoulli / Rayleigh elements) or a number 0 < kappa <= 1;
+    default "cowper").
 ``[materials.NAME]``
     ``density_kg_m3``, ``youngs_modulus_gpa`` and exactly one of ``shear_modulus_gpa`` or
     ``poisson_ratio`` (then G = E / (2 (1 + nu))).
@@ -69,6 +70,12 @@ film bearing per node, and film bearings need supports at two or more nodes. Imp
 than `JOURNAL_RADIUS_TOLERANCE` above the shaft radius, a rotor shorter than
 `MIN_PLAUSIBLE_ROTOR_LENGTH_MM`) are not errors: they become ``Model.warnings`` (Problems with
 path, rule and value), which `turbodyn.model.io` logs and the CLI prints (``--strict``: errors).
+
+Layout of this module (about 700 lines, kept whole on purpose: it is the file format, one
+concept, read table by table): the format above, the known keys of each table, the rules of
+single fields, one reader per table, `model_from_dict`. The generic reader (typed getters that
+collect problems, range rules) is `turbodyn.model._reader`, messages `turbodyn.model._messages`.
+Models built in Python are checked by the same code (`turbodyn.model.validation`).
 """
 from __future__ import annotations
 
@@ -81,13 +88,30 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from ..errors import ModelError, Problem
+from ..units import RAD_S_PER_RPM, RPM_PER_RAD_S
 from ._messages import Problems as _Problems
 from ._messages import format_value, join_path, limit as _limit, num as _num, quote_key
 from .checks import check_layout, plausibility
 from .components import (Disk, Film, FloatingRingBearing, Gravity, LinearBearing, Material, Model,
-                         Oil, PlainJournalBearing, PointMass, ShaftSection, Unbalance)
+                         Oil, PlainJournalBearing, PointMass, ShaftSection, Unbalance,
+                         disk_from_geometry, trusted_construction)
+from ._reader import MISSING as _MISSING
+from ._reader import MISSING_FIELD
+from ._reader import Table as _Table
+from ._reader import between as _between
+from ._reader import check_number as _check_number
+from ._reader import ge as _ge
+from ._reader import half_open as _half_open
+from ._reader import is_number as _is_number
+from ._reader import number_list as _number_list
+from ._reader import open_interval as _open
+from ._reader import positive_at_most as _positive_at_most
+from .fields import (BUILTIN_TYPES, DAMPING_KEYS, DISK_GEOMETRY_KEYS, DISK_KEYS, DISK_MASS_KEYS,
+                     FILM_KEYS, FLOATING_RING_KEYS, GRAVITY_KEYS, LINEAR_KEYS, MATERIAL_KEYS,
+                     MODEL_KEYS, OIL_KEYS, PLAIN_KEYS, POINT_MASS_KEYS, RING_KINDS, SECTION_KEYS,
+                     SEMI_FLOATING_KEYS, SHAFT_KEYS, STIFFNESS_KEYS, TOP_KEYS, UNBALANCE_KEYS)
 from .limits import (MAX_CLEARANCE_UM, MAX_COEFFICIENT, MAX_DENSITY_KG_M3, MAX_ELEMENTS,
-                     MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM, MAX_TABLE,
+                     MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM,
                      MAX_UNBALANCE_G_MM, MAX_VISCOSITY_PA_S, MIN_CLEARANCE_UM, MIN_SIZE_MM)
 
 __all__ = ["POSITION_TOLERANCE_M", "UNITS", "BUILTIN_TYPES", "MAX_ELEMENTS", "MIN_SIZE_MM",
@@ -112,85 +136,17 @@ UNITS: dict[str, Unit] = {
     "um": Unit("um", lambda v: v / 1e6, lambda s: s * 1e6),
     "gpa": Unit("gpa", lambda v: v * 1e9, lambda s: s / 1e9),
     "g_mm": Unit("g_mm", lambda v: v / 1e6, lambda s: s * 1e6),
-    "rpm": Unit("rpm", lambda v: v * (math.pi / 30.0), lambda s: s * (30.0 / math.pi)),
+    "rpm": Unit("rpm", lambda v: v * RAD_S_PER_RPM, lambda s: s * RPM_PER_RAD_S),
     "deg": Unit("deg", lambda v: v * (math.pi / 180.0), lambda s: s * (180.0 / math.pi)),
 }
 _MM, _UM, _GPA, _G_MM, _RPM, _DEG = (UNITS[k].to_si for k in ("mm", "um", "gpa", "g_mm", "rpm",
                                                               "deg"))
 
-BUILTIN_TYPES = ("linear", "floating_ring", "plain")
-RING_KINDS = ("full_floating", "semi_floating")
-
-# ---- known fields of each table (also the schema that overrides are checked against) ---------
-TOP_KEYS = ("model", "materials", "shaft", "disks", "point_masses", "bearings", "unbalances",
-            "gravity", "oil")
-MODEL_KEYS = ("name", "description", "shear_coefficient")
-MATERIAL_KEYS = ("density_kg_m3", "youngs_modulus_gpa", "shear_modulus_gpa", "poisson_ratio")
-SHAFT_KEYS = ("sections",)
-SECTION_KEYS = ("length_mm", "outer_diameter_mm", "inner_diameter_mm", "material", "elements")
-DISK_MASS_KEYS = ("mass_kg", "polar_inertia_kg_m2", "transverse_inertia_kg_m2")
-DISK_GEOMETRY_KEYS = ("width_mm", "outer_diameter_mm", "inner_diameter_mm", "material")
-DISK_KEYS = ("node", "position_mm") + DISK_MASS_KEYS + DISK_GEOMETRY_KEYS
-POINT_MASS_KEYS = ("node", "position_mm", "mass_kg")
-STIFFNESS_KEYS = ("kxx_n_m", "kxy_n_m", "kyx_n_m", "kyy_n_m")
-DAMPING_KEYS = ("cxx_n_s_m", "cxy_n_s_m", "cyx_n_s_m", "cyy_n_s_m")
-LINEAR_KEYS = ("type", "node", "speeds_rpm") + STIFFNESS_KEYS + DAMPING_KEYS
-FILM_KEYS = ("clearance_um", "length_mm", "viscosity_pa_s")
-FLOATING_RING_KEYS = ("type", "kind", "node", "journal_radius_mm", "ring_outer_radius_mm",
-                      "ring_mass_kg", "ring_polar_inertia_kg_m2", "outer_static_eccentricity_ratio",
-                      "outer_static_angle_deg", "inner", "outer")
-SEMI_FLOATING_KEYS = ("outer_static_eccentricity_ratio", "outer_static_angle_deg")
-PLAIN_KEYS = ("type", "node", "journal_radius_mm", "film")
-UNBALANCE_KEYS = ("disk", "offset_um", "magnitude_g_mm", "phase_deg")
-GRAVITY_KEYS = ("enabled", "acceleration_m_s2", "direction")
-OIL_KEYS = ("name", "viscosity_pa_s", "density_kg_m3")
-
-# ---- messages ---------------------------------------------------------------------------------
-MISSING_FIELD = "required field is missing"
-MISSING_TABLE = "required table is missing"
-
-def _unknown(key: str, known: Sequence[str]) -> str:
-    close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
-    if close:
-        return f'unknown field (did you mean "{close[0]}"?)'
-    return "unknown field (known fields: " + ", ".join(known) + ")"
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-# ---- range checks: each returns the rule it broke, or None -----------------------------------
-def _gt(bound: float) -> Callable[[float], str | None]:
-    return lambda x: None if x > bound else f"must be > {format_value(bound)}"
-
-
-def _ge(bound: float) -> Callable[[float], str | None]:
-    return lambda x: None if x >= bound else f"must be >= {format_value(bound)}"
-
-
-def _half_open(lo: float, hi: float) -> Callable[[float], str | None]:
-    return lambda x: (None if lo <= x < hi
-                      else f"must be >= {format_value(lo)} and < {format_value(hi)}")
-
-
-def _between(lo: float, hi: float, unit: str = "", note: str = ""
-             ) -> Callable[[float], str | None]:
-    """lo <= x <= hi, the rule stated with the unit and a note: 'must be >= 0.001 mm (1 um) ...'."""
-    u = f" {unit}" if unit else ""
-    lo_note, hi_note = (note.split("|") + [""])[:2] if note else ("", "")
-    rule = f"must be >= {_limit(lo)}{u}{lo_note} and <= {_limit(hi)}{u}{hi_note}"
-    return lambda x: None if lo <= x <= hi else rule
-
-
+# ---- rules of this file's fields -------------------------------------------------------------
 _SIZE = _between(MIN_SIZE_MM, MAX_SIZE_MM, "mm", " (1 um)| (100 m)")
 _CLEARANCE = _between(MIN_CLEARANCE_UM, MAX_CLEARANCE_UM, "um", "| (100 mm)")
 _MASS = _between(0.0, MAX_MASS_KG, "kg")
 _INERTIA = _between(0.0, MAX_MASS_KG, "kg m^2")
-
-
-def _positive_at_most(hi: float, unit: str) -> Callable[[float], str | None]:
-    return lambda x: None if 0 < x <= hi else f"must be > 0 and <= {_limit(hi)} {unit}"
 
 
 _VISCOSITY = _positive_at_most(MAX_VISCOSITY_PA_S, "Pa s")
@@ -202,180 +158,7 @@ def _coefficient_rule(x: float) -> str | None:
     return f"must be within +-{_limit(MAX_COEFFICIENT)}"
 
 
-def _open(lo: float, hi: float) -> Callable[[float], str | None]:
-    return lambda x: (None if lo < x < hi
-                      else f"must be in the open interval ({format_value(lo)}, {format_value(hi)})")
-
-
-_MISSING = object()
-
-
-class _Table:
-    """One TOML table being read: typed getters that record problems and return None."""
-
-    def __init__(self, problems: _Problems, path: str, data: Mapping[str, Any],
-                 known: Sequence[str]):
-        self.problems = problems
-        self.path = path
-        self.data = data
-        for key in data:
-            if key not in known:
-                problems.add(join_path(path, key), _unknown(key, known))
-
-    def at(self, key: str | int) -> str:
-        return join_path(self.path, key)
-
-    def has(self, key: str) -> bool:
-        return key in self.data
-
-    def raw(self, key: str) -> Any:
-        return self.data.get(key)
-
-    def _get(self, key: str, default: Any) -> Any:
-        v = self.data.get(key, _MISSING)
-        if v is _MISSING and default is _MISSING:
-            self.problems.add(self.at(key), MISSING_FIELD)
-        return v
-
-    def number(self, key: str, *, default: Any = _MISSING,
-               check: Callable[[float], str | None] | None = None) -> float | None:
-        """A float (ints accepted, booleans not), finite and passing `check`."""
-        v = self._get(key, default)
-        if v is _MISSING:
-            return None if default is _MISSING else default
-        return _check_number(self.problems, self.at(key), v, check)
-
-    def integer(self, key: str, *, default: Any = _MISSING,
-                check: Callable[[int], str | None] | None = None) -> int | None:
-        v = self._get(key, default)
-        if v is _MISSING:
-            return None if default is _MISSING else default
-        if not isinstance(v, int) or isinstance(v, bool):
-            self.problems.add(self.at(key), f"must be an integer (got {format_value(v)})")
-            return None
-        msg = check(v) if check else None
-        if msg:
-            self.problems.rule(self.at(key), msg, v)
-            return None
-        return v
-
-    def string(self, key: str, *, default: Any = _MISSING,
-               choices: Sequence[str] | None = None) -> str | None:
-        v = self._get(key, default)
-        if v is _MISSING:
-            return None if default is _MISSING else default
-        if not isinstance(v, str):
-            self.problems.add(self.at(key), f"must be a string (got {format_value(v)})")
-            return None
-        if choices is not None and v not in choices:
-            opts = ", ".join(f'"{c}"' for c in choices)
-            self.problems.add(self.at(key), f"must be one of {opts} (got {format_value(v)})")
-            return None
-        return v
-
-    def boolean(self, key: str, *, default: Any = _MISSING) -> bool | None:
-        v = self._get(key, default)
-        if v is _MISSING:
-            return None if default is _MISSING else default
-        if not isinstance(v, bool):
-            self.problems.add(self.at(key), f"must be true or false (got {format_value(v)})")
-            return None
-        return v
-
-    def table(self, key: str, known: Sequence[str], *, required: bool = True) -> _Table | None:
-        v = self.data.get(key, _MISSING)
-        if v is _MISSING:
-            if required:
-                self.problems.add(self.at(key), MISSING_TABLE)
-                return None
-            v = {}
-        if not isinstance(v, dict):
-            self.problems.add(self.at(key), f"must be a table (got {format_value(v)})")
-            return None
-        return _Table(self.problems, self.at(key), v, known)
-
-    def named(self, key: str) -> list[tuple[str, Mapping[str, Any]]]:
-        """Entries of a table of named tables (``[disks.NAME]``), in file order."""
-        v = self.data.get(key, _MISSING)
-        if v is _MISSING:
-            return []
-        if not isinstance(v, dict):
-            self.problems.add(self.at(key),
-                              f"must be a table of named tables (got {format_value(v)})")
-            return []
-        out = []
-        for name, entry in v.items():
-            if not isinstance(entry, dict):
-                self.problems.add(join_path(self.at(key), name),
-                                  f"must be a table (got {format_value(entry)})")
-                continue
-            out.append((name, entry))
-        return out
-
-
-def _check_number(problems: _Problems, path: str, v: Any,
-                  check: Callable[[float], str | None] | None) -> float | None:
-    if not _is_number(v):
-        problems.rule(path, "must be a number", v)
-        return None
-    try:
-        x = float(v)
-    except OverflowError:  # an integer beyond the float range
-        x = math.inf
-    if not math.isfinite(x):
-        problems.rule(path, "must be a finite number", v)
-        return None
-    msg = check(x) if check else None
-    if msg:
-        problems.rule(path, msg, v)
-        return None
-    return x
-
-
-def _number_list(problems: _Problems, path: str, v: Any,
-                 check: Callable[[float], str | None] | None = None) -> list[float] | None:
-    """A non-empty array of finite numbers (every bad entry reported)."""
-    if not isinstance(v, list):
-        problems.add(path, f"must be an array of numbers (got {format_value(v)})")
-        return None
-    if not v:
-        problems.add(path, "must have at least one value (got [])")
-        return None
-    if len(v) > MAX_TABLE:
-        problems.add(path, f"must have at most {MAX_TABLE} values (got {len(v)} values)",
-                     f"must have at most {MAX_TABLE} values", len(v))
-        return None
-    out = [_check_number(problems, join_path(path, i), x, check) for i, x in enumerate(v)]
-    return None if any(x is None for x in out) else out
-
-
 # ---- geometry helpers ------------------------------------------------------------------------
-def disk_from_geometry(name: str, node: int, width_m: float, outer_diameter_m: float,
-                       inner_diameter_m: float, density_kg_m3: float) -> Disk:
-    """A rigid disk from its geometry: a uniform annular cylinder.
-
-    Parameters
-    ----------
-    name, node
-        Disk name and the node it sits on.
-    width_m, outer_diameter_m, inner_diameter_m
-        Axial width w, outer diameter Do and bore Di [m].
-    density_kg_m3
-        Density rho of the disk material.
-
-    Returns
-    -------
-    Disk
-        With m = rho pi w (Do^2 - Di^2) / 4, Ip = m (Do^2 + Di^2) / 8 and
-        It = Ip / 2 + m w^2 / 12 (transverse inertia about a diameter through the centre).
-    """
-    do2, di2 = outer_diameter_m**2, inner_diameter_m**2
-    m = density_kg_m3 * math.pi * width_m * (do2 - di2) / 4.0
-    ip = m * (do2 + di2) / 8.0
-    it = ip / 2.0 + m * width_m**2 / 12.0
-    return Disk(name, node, m, ip, it)
-
-
 def _node_of(tbl: _Table, n_nodes: int | None, z_nodes: np.ndarray | None,
              allow_position: bool) -> int | None:
     """The node of a disk, point mass or bearing: ``node`` or (if allowed) ``position_mm``."""
@@ -458,18 +241,17 @@ def _material_ref(tbl: _Table, key: str,
 
 # ---- the tables ------------------------------------------------------------------------------
 def _material(tbl: _Table, name: str) -> Material | None:
-    rho = tbl.number("density_kg_m3", check=_positive_at_most(MAX_DENSITY_KG_M3, "kg/m^3"))
+    # 0 is a massless shaft (the textbook idealisation of Friswell et al. 2010, ch. 5: all the
+    # mass in the disks); no plausibility warning then
+    rho = tbl.number("density_kg_m3", check=_between(0.0, MAX_DENSITY_KG_M3, "kg/m^3"))
     e_gpa = tbl.number("youngs_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
-    has_g, has_nu = tbl.has("shear_modulus_gpa"), tbl.has("poisson_ratio")
+    given = tbl.one_of("shear_modulus_gpa", "poisson_ratio")
     g = None
-    if has_g == has_nu:
-        tbl.problems.add(tbl.path, "must give exactly one of shear_modulus_gpa or poisson_ratio "
-                                   f"(got {'both' if has_g else 'neither'})")
-    elif has_nu:
+    if given == "poisson_ratio":
         nu = tbl.number("poisson_ratio", check=_open(0.0, 0.5))
         if nu is not None and e_gpa is not None:
             g = _GPA(e_gpa) / (2.0 * (1.0 + nu))
-    else:
+    elif given == "shear_modulus_gpa":
         g_gpa = tbl.number("shear_modulus_gpa", check=_positive_at_most(MAX_MODULUS_GPA, "GPa"))
         if g_gpa is not None and e_gpa is not None:
             g = _GPA(g_gpa)
@@ -722,16 +504,13 @@ def _unbalance(tbl: _Table, name: str, disk_names: Sequence[str],
                                          f"{', '.join(disk_names) or 'none'}){hint} "
                                          f"(got {format_value(disk)})")
         disk = None
-    has_e, has_u = tbl.has("offset_um"), tbl.has("magnitude_g_mm")
+    given = tbl.one_of("offset_um", "magnitude_g_mm")
     magnitude = None
-    if has_e == has_u:
-        tbl.problems.add(tbl.path, "must give exactly one of offset_um or magnitude_g_mm "
-                                   f"(got {'both' if has_e else 'neither'})")
-    elif has_u:
+    if given == "magnitude_g_mm":
         u = tbl.number("magnitude_g_mm", check=_between(0, MAX_UNBALANCE_G_MM, "g mm",
                                                               "| (1 kg m)"))
         magnitude = None if u is None else _G_MM(u)
-    else:
+    elif given == "offset_um":
         e = tbl.number("offset_um", check=_between(0, MAX_OFFSET_UM, "um", "| (1 m)"))
         if e is not None and disk in disks:
             magnitude = disks[disk].mass_kg * _UM(e)
@@ -774,13 +553,13 @@ def _oil(tbl: _Table) -> tuple[Oil | None, float | None]:
 
 def _shear_coefficient(tbl: _Table) -> str | float | None:
     v = tbl.data.get("shear_coefficient", "cowper")
-    if v == "cowper":
-        return "cowper"
+    if v in ("cowper", "none"):
+        return v
     if _is_number(v) and math.isfinite(v) and 0 < v <= 1:
         return float(v)
     tbl.problems.rule(tbl.at("shear_coefficient"),
-                      'must be "cowper" or a number > 0 and <= 1 (a shear coefficient kappa, not '
-                      'the form factor 1/kappa)', v)
+                      'must be "cowper", "none" (no shear deformation) or a number > 0 and <= 1 '
+                      '(a shear coefficient kappa, not the form factor 1/kappa)', v)
     return None
 
 
@@ -860,7 +639,8 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
         sections.append(None)  # no mesh: node checks below are skipped
     mesh: tuple = (None, None)  # (number of nodes, node positions [m]) once the shaft is valid
     if sections and all(s is not None for s in sections):
-        probe = Model("probe", tuple(sections))
+        with trusted_construction():  # a mesh only; the model is judged below
+            probe = Model("probe", tuple(sections))
         mesh = (probe.n_nodes, probe.node_positions_m)
 
     disks: list[Disk | None] = []
@@ -886,7 +666,8 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
         plausibility(warnings, data, sections, bearings, raw_bearings, raw_materials)
     if problems:
         raise ModelError(list(problems), source)
-    return Model(name=name, sections=tuple(sections), disks=tuple(disks),
-                 point_masses=tuple(point_masses), bearings=tuple(bearings),
-                 unbalances=tuple(unbalances), gravity=gravity, oil=oil, shear_coefficient=shear,
-                 description=description, warnings=tuple(warnings))
+    with trusted_construction():  # validated above
+        return Model(name=name, sections=tuple(sections), disks=tuple(disks),
+                     point_masses=tuple(point_masses), bearings=tuple(bearings),
+                     unbalances=tuple(unbalances), gravity=gravity, oil=oil,
+                     shear_coefficient=shear, description=description, warnings=tuple(warnings))

@@ -14,8 +14,7 @@ import numpy as np
 
 from .. import __version__
 from . import markdown as md
-from .dissertation_tables import SOURCE, TEXT_DIFFERENCES
-from .seed_study import FILM_ROWS, ROTOR_ROWS
+from .dissertation_tables import FILM_ROWS, ROTOR_ROWS, SOURCE, TEXT_DIFFERENCES
 
 #: a table 'reproduced' when the median |relative difference| at the best speed is below this
 GOOD_MATCH = 0.05
@@ -127,7 +126,7 @@ def _key_findings(study) -> str:
     lines.append(txt)
     spd = (f"{min(best) / 1e3:.0f} krpm" if max(best) - min(best) < 500
            else f"{min(best) / 1e3:.0f}–{max(best) / 1e3:.0f} krpm")
-    joint_bad = all(_joint(r.match)[1] > GOOD_MATCH for r in study.cases)
+    joint_bad = all(joint_match(r.match)[1] > GOOD_MATCH for r in study.cases)
     lines.append(
         f"- **Dissertation Tables 4-1..4-4.** Best-matching rotor speed {spd}: there our "
         f"rotor modes (rows 4–8) agree within a median {100 * max(rotor):.1f} %, but the "
@@ -213,7 +212,7 @@ def _group_median(m, rows: slice, i: int | None = None) -> float:
     return float(np.nanmedian(np.abs(m.rel_diff[i, rows])))
 
 
-def _joint(m) -> tuple[int, float]:
+def joint_match(m) -> tuple[int, float]:
     """Speed index minimising the worse of the film-row and rotor-row medians, and that value."""
     with np.errstate(invalid="ignore"):
         a = np.nanmedian(np.abs(m.rel_diff[:, FILM_ROWS]), axis=1)
@@ -236,7 +235,7 @@ def _match_statement(r) -> str:
          f"{100 * _group_median(m, FILM_ROWS):.0f} %. Rows 1–3 alone fit best at "
          f"{md.fmt_rpm(gf.best_speed_rpm)} (median {100 * gf.best_score:.0f} %), where rows 4–8 "
          f"are off by {100 * _group_median(m, ROTOR_ROWS, gf.best):.0f} %.")
-    j, worst = _joint(m)
+    j, worst = joint_match(m)
     if worst > GOOD_MATCH:
         s += (f" **No speed reproduces the whole table**: the best compromise "
               f"({md.fmt_rpm(m.speeds_rpm[j])}) still leaves a median {100 * worst:.0f} % in "
@@ -335,7 +334,7 @@ def _reasons(study) -> str:
         "static load (about 0.2 N against 5.3 N on FRB2), so its films run nearly concentric; "
         "a design formula with an assumed load gives very different film stiffness and damping.",
         "- **Printed film equations.** Its pressure equations (3.6a, b) lack the angular factors "
-        "and its squeeze terms (3.3c, d) have a sign slip (PHYSICS_NOTES section 1), and its "
+        "and its squeeze terms (3.3c, d) have a sign slip (docs/film_model.md, section 1), and its "
         "chain-rule stiffness and damping expressions (3.12–3.15) carry further sign slips; "
         "coefficients derived from them cannot be reproduced. We use the closed-form "
         "short-bearing film (Capone; half-Sommerfeld) linearised as K = −∂F/∂q, "
@@ -387,8 +386,8 @@ def _case_section(r, root: Path) -> str:
         "Campbell diagram: branches coloured by whirl (forward / backward / mixed), unstable "
         "points crossed, 1X line, critical speeds and instability onset; log decrement below.")
     fig("fig_campbell_low", f"Campbell low {c.name}",
-        f"The same below 400 Hz, where the film-dominated modes are (log decrement clipped "
-        f"to ±4).")
+        "The same below 400 Hz, where the film-dominated modes are (log decrement clipped "
+        "to ±4).")
     # natural frequencies at the detail speeds
     rows = []
     speeds = list(r.modes)
@@ -486,10 +485,10 @@ def write_summary(study) -> Path:
         f"full-floating ring bearings, model `{st['source']}`"
         + (f" with {', '.join(f'`{o}`' for o in st['extra_overrides'])}" if st["extra_overrides"]
            else "") + ". "
-        f"Four cases (FRB1 / FRB2 viscosity, both films of a bearing alike): "
+        "Four cases (FRB1 / FRB2 viscosity, both films of a bearing alike): "
         + ", ".join(r.case.label for r in study.cases) + ". "
         f"Speed grid {sp[0]:.0f}–{sp[-1]:.0f} rpm, {sp.size} speeds"
-        + (" (quick grid)" if st.get("quick") else "") + f"; mode shapes and orbits at "
+        + (" (quick grid)" if st.get("quick") else "") + "; mode shapes and orbits at "
         + ", ".join(f"{s / 1e3:g}" for s in st["detail_speeds_rpm"]) + " krpm. "
         f"turbodyn {__version__}, {when}, {study.runtime_s:.0f} s.\n",
         "Contents: [key findings](#key-findings) · "
