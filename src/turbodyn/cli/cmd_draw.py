@@ -1,7 +1,7 @@
 """`turbodyn draw MODEL --out FILE.png|FILE.svg|FILE.pdf`: the to-scale rotor schematic.
 
 Shaft sections, disks (as equivalent uniform disks), bearings with their rings and housings,
-unbalances, node numbers, axial positions [mm] (`turbodyn.plot.rotor.plot_rotor`).
+unbalances, node numbers, axial positions [mm] (`turbodyn.plot.rotor`).
 """
 from __future__ import annotations
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import AnalysisInputError
 from ..units import RPM_PER_HZ
-from .common import (MAX_SPEED_RPM, add_model_arguments, emit_json, finite_option,
+from .common import (MAX_SPEED_RPM, add_model_arguments, emit_json, finite_option, finite_or_none,
                      load_model_from_args)
 
 log = logging.getLogger(__name__)
@@ -87,14 +87,6 @@ class ProgressBar:
             self.min_interval = math.inf
 
 
-def _finite_or_none(v):
-    try:
-        v = float(v)
-    except (TypeError, ValueError):
-        return None
-    return v if math.isfinite(v) else None
-
-
 def _own_dominant_subsync(ds, fraction: float = 0.2):
     """Fallback: FFT of the journal x of the first bearing over the last `fraction`."""
     t = ds["time_s"].values
@@ -135,17 +127,17 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
                 x = ds["x_m"].sel(node=node).values[m]
                 y = ds["y_m"].sel(node=node).values[m]
                 r = float(np.max(np.hypot(x - x.mean(), y - y.mean())))
-        radii[name] = {"node": node, "orbit_radius_um": _finite_or_none(r * 1e6 if r is not None else None)}
+        radii[name] = {"node": node, "orbit_radius_um": finite_or_none(r * 1e6 if r is not None else None)}
     out["orbit_radius_um"] = radii
     out["final_window_ms"] = final_window_s * 1e3
-    out["ring_speed_ratio_end"] = {n: _finite_or_none(ds["ring_speed_ratio"].values[-1, i])
+    out["ring_speed_ratio_end"] = {n: finite_or_none(ds["ring_speed_ratio"].values[-1, i])
                                    if t.size else None for i, n in enumerate(names)}
     try:
         from ..post import dominant_subsynchronous
         d = dominant_subsynchronous(ds, fraction_of_run=0.2, node=nodes[0])
-        dom = {"frequency_hz": _finite_or_none(d.get("frequency_hz")),
-               "fraction_of_speed": _finite_or_none(d.get("fraction_of_speed")),
-               "amplitude_um": _finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
+        dom = {"frequency_hz": finite_or_none(d.get("frequency_hz")),
+               "fraction_of_speed": finite_or_none(d.get("fraction_of_speed")),
+               "amplitude_um": finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
                "method": "turbodyn.post.dominant_subsynchronous (last 20 %)"}
     except ImportError:  # pragma: no cover
         dom = _own_dominant_subsync(ds) | {"method": "FFT of the first journal x (last 20 %)"}
@@ -155,16 +147,16 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
     out["dominant_subsynchronous"] = dom
     ecc = {}
     for i, n in enumerate(names):
-        ecc[n] = {"inner": _finite_or_none(np.nanmax(ds["inner_eccentricity_ratio"].values[:, i]))
+        ecc[n] = {"inner": finite_or_none(np.nanmax(ds["inner_eccentricity_ratio"].values[:, i]))
                   if np.isfinite(ds["inner_eccentricity_ratio"].values[:, i]).any() else None,
-                  "outer": _finite_or_none(np.nanmax(ds["outer_eccentricity_ratio"].values[:, i]))
+                  "outer": finite_or_none(np.nanmax(ds["outer_eccentricity_ratio"].values[:, i]))
                   if np.isfinite(ds["outer_eccentricity_ratio"].values[:, i]).any() else None}
     out["max_eccentricity"] = ecc
     onset = None
     try:
         from ..post import detect_total_instability
         ti = detect_total_instability(ds)
-        onset = _finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
+        onset = finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
     except ImportError:  # pragma: no cover
         pass
     except Exception as exc:

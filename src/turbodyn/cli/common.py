@@ -246,3 +246,12 @@ def _jsonable(o):
     if isinstance(o, np.bool_):
         return bool(o)
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def finite_or_none(v):
+    """`v` as a float, or None where it is missing, not a number or not finite (JSON null)."""
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None

@@ -31,6 +31,7 @@ import xarray as xr
 from ..errors import AnalysisInputError
 from ..post import _dataset as _d
 from ..transient.stream import RecordReader
+from .common import finite_or_none
 
 log = logging.getLogger(__name__)
 
@@ -226,7 +227,6 @@ class StreamedFilms:
 def summarize_file(path, final_window_s: float = 0.01) -> dict:
     """`cmd_runup.summarize` of the streamed run-up file `path`, computed in slices."""
     from ..post import detect_total_instability, dominant_subsynchronous, orbit_radius
-    from .cmd_runup import _finite_or_none
     run = StreamedRun(path)
     attrs = run.attrs
     names = run.names
@@ -246,10 +246,10 @@ def summarize_file(path, final_window_s: float = 0.01) -> dict:
     for name, node in zip(names, nodes):
         r = orbit_radius(tail, node=node, window_s=span) if tail is not None else None
         radii[name] = {"node": node,
-                       "orbit_radius_um": _finite_or_none(r * 1e6 if r is not None else None)}
+                       "orbit_radius_um": finite_or_none(r * 1e6 if r is not None else None)}
     out["orbit_radius_um"] = radii
     out["final_window_ms"] = final_window_s * 1e3
-    out["ring_speed_ratio_end"] = {b: _finite_or_none(last[-1, i]) if n else None
+    out["ring_speed_ratio_end"] = {b: finite_or_none(last[-1, i]) if n else None
                                    for i, b in enumerate(names)}
     try:
         nu = run.n_uniform
@@ -260,9 +260,9 @@ def summarize_file(path, final_window_s: float = 0.01) -> dict:
         else:  # too short: the plain call raises its own message
             d = dominant_subsynchronous(run.load(0, n, ["x_m", "y_m"]), fraction_of_run=0.2,
                                         node=nodes[0])
-        dom = {"frequency_hz": _finite_or_none(d.get("frequency_hz")),
-               "fraction_of_speed": _finite_or_none(d.get("fraction_of_speed")),
-               "amplitude_um": _finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
+        dom = {"frequency_hz": finite_or_none(d.get("frequency_hz")),
+               "fraction_of_speed": finite_or_none(d.get("fraction_of_speed")),
+               "amplitude_um": finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
                "method": "turbodyn.post.dominant_subsynchronous (last 20 %)"}
     except Exception as exc:
         log.warning("dominant sub-synchronous component: %s", exc)
@@ -279,14 +279,14 @@ def summarize_file(path, final_window_s: float = 0.01) -> dict:
                 fin[film] |= np.isfinite(v).any(axis=0)
                 mx[film] = np.fmax(mx[film], np.where(np.isnan(v), -np.inf, v).max(axis=0))
     run.running(["inner_eccentricity_ratio", "outer_eccentricity_ratio"], running_max)
-    out["max_eccentricity"] = {b: {f: _finite_or_none(mx[f][i]) if fin[f][i] else None
+    out["max_eccentricity"] = {b: {f: finite_or_none(mx[f][i]) if fin[f][i] else None
                                    for f in ("inner", "outer")}
                                for i, b in enumerate(names)}
     onset = None
     try:
         head = run.load(0, min(n, 3), [k for k in run.reader.names if k not in TIME_COORDS])
         ti = detect_total_instability(head, film_source=StreamedFilms(run))
-        onset = _finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
+        onset = finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
     except Exception as exc:
         log.warning("Total Instability detection: %s", exc)
     out["total_instability_onset_hz"] = onset
@@ -349,7 +349,7 @@ def orbit_figure_data(run: StreamedRun, revolutions: float = 20.0, max_points: i
     """(Dataset of the samples of the orbit figure's four windows, the windows in it). A
     window of more than `max_points` samples is drawn from every k-th sample (and its last):
     at least `max_points` / `revolutions` samples per revolution, a smooth orbit."""
-    from ..plot.runup import orbit_windows
+    from ..plot._runup import orbit_windows
     wins = [(a, min(b, run.n), s) for a, b, s in orbit_windows(run.axes(), None, revolutions)]
     names = ["journal_rel_x_m", "journal_rel_y_m", "ring_x_m", "ring_y_m", "housing_x_m",
              "housing_y_m"]
