@@ -702,7 +702,7 @@ OVERRIDE_CASES = [
      '"disks.\\"x\\\\q\\".mass_kg=1")'),
     ("turbo.x=1",
      '--set turbo.x: unknown key "turbo" in the top level (valid keys: model, materials, shaft, '
-     'disks, point_masses, bearings, unbalances, gravity, oil)'),
+     'disks, point_masses, bearings, unbalances, operating, gravity, oil)'),
 ]
 
 

@@ -123,7 +123,7 @@ def test_jeffcott_rotor_with_flexible_shaft_within_one_percent():
 def test_unbalances_argument_replaces_the_model_ones():
     model, m = rigid_rotor()
     ds = unbalance_response(model, [100.0, 200.0], unbalances=[Unbalance("u", "d1", 1e-4)])
-    assert "u: 0.0001 kg m" in ds.attrs["unbalances"]
+    assert "u: 100 g mm" in ds.attrs["unbalances"]  # 1e-4 kg m; g mm like the model files
     assert ds["response"].dims == ("speed", "node", "direction")
     for v in ds.variables.values():
         assert v.dtype.kind in "OU" or "units" in v.attrs

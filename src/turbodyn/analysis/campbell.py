@@ -280,6 +280,23 @@ def _max_real(lam: np.ndarray) -> np.ndarray:
     return np.max(lam.real - tol, axis=-1)
 
 
+def system_stable(model: Model, speeds_rad_s) -> np.ndarray:
+    """True at each speed where every eigenvalue of the linear(ised) system has Re <= the
+    stability tolerance of `campbell` (the same test as its `system_stable` variable).
+
+    One batched eigenvalue solve of the state matrices [[0, I], [-M^-1 K, -M^-1 C]]."""
+    speeds = check_speeds(speeds_rad_s)
+    check_film_speeds(model, speeds, "speeds_rad_s")
+    s = linear_systems(model, speeds)
+    n = s.M.shape[0]
+    minv = np.linalg.inv(s.M)
+    A = np.zeros((speeds.size, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -minv @ s.K
+    A[:, n:, n:] = -minv @ s.C
+    return _max_real(np.linalg.eigvals(A)) <= 0
+
+
 def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
              refine: bool = True) -> xr.Dataset:
     """Campbell diagram with shape-tracked modes, critical speeds and the instability onset.

@@ -112,7 +112,7 @@ def unbalance_response(model: Model, speeds_rad_s, unbalances: Sequence[Unbalanc
         coords["ring"] = ("ring", list(dofs.ring_names))
         data |= _orbit_vars("ring_", ("speed", "ring"), Q[:, rings_i])
     described = "; ".join(
-        f"{u.name}: {u.magnitude_kg_m:.6g} kg m at {np.degrees(u.phase_rad):.6g} deg on disk "
+        f"{u.name}: {u.magnitude_kg_m * 1e6:.6g} g mm at {np.degrees(u.phase_rad):.6g} deg on disk "
         f"{u.disk} (node {model.disk(u.disk).node})" for u in unb)
     return xr.Dataset(data, coords=coords, attrs=_base_attrs(model, "unbalance") | {
         "unbalances": described,

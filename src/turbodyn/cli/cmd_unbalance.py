@@ -25,8 +25,13 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def summary(ds) -> dict:
-    """The JSON document of ``turbodyn unbalance --json``."""
+def summary(ds, model=None, stable=None) -> dict:
+    """The JSON document of ``turbodyn unbalance --json``.
+
+    With `model`: the unbalances in g mm, the operating speed range, the film-relative orbits
+    (journal in its ring, ring in its housing, as fractions of the clearances) and the `peaks`
+    table with the API 684 verdicts (`turbodyn.analysis.peaks`); with `stable` (bool per
+    speed), where the linearised system is unstable (the steady response there is formal)."""
     rpm = ds["speed_rpm"].values
     nodes = []
     for i, node in enumerate(ds["node"].values):
@@ -40,8 +45,43 @@ def summary(ds) -> dict:
             "phase_y_deg": ds["phase_deg"].values[:, i, 1],
             "semi_major_m": smaj, "whirl": ds["whirl"].values[:, i].astype(str).tolist(),
             "peak_semi_major_m": smaj[j], "peak_speed_rpm": rpm[j]})
-    return json_ready({"model": ds.attrs["model_name"], "speeds_rpm": rpm,
-                       "unbalances": ds.attrs["unbalances"], "nodes": nodes})
+    doc = {"model": ds.attrs["model_name"], "speeds_rpm": rpm,
+           "unbalances": ds.attrs["unbalances"], "nodes": nodes}
+    if model is not None:
+        doc |= _verdicts(ds, model, stable)
+    return json_ready(doc)
+
+
+FORMAL_NOTE = ("the linearised system is unstable at these speeds: the steady-state unbalance "
+               "response there is formal (the rotor whirls in a limit cycle instead; see "
+               "`turbodyn runup`)")
+
+
+def _verdicts(ds, model, stable) -> dict:
+    from ..analysis.peaks import film_relative_response, unbalance_peaks
+    from ..units import to_rpm
+
+    op = model.operating_speed_range_rad_s
+    op_rpm = None if op is None else [float(to_rpm(v)) for v in op]
+    out = {"unbalances_g_mm": [
+        {"name": u.name, "disk": u.disk, "node": model.disk(u.disk).node,
+         "amount_g_mm": u.magnitude_kg_m * 1e6, "phase_deg": float(np.degrees(u.phase_rad))}
+        for u in model.unbalances],
+        "operating_speed_range_rpm": op_rpm}
+    rel = film_relative_response(model, ds)
+    out["films"] = [{"bearing": str(b), "film": f,
+                     "semi_major_m": rel["semi_major_m"].values[:, k, j],
+                     "fraction_of_clearance": rel["fraction_of_clearance"].values[:, k, j]}
+                    for k, b in enumerate(rel["bearing"].values)
+                    for j, f in enumerate(("inner", "outer"))
+                    if np.isfinite(rel["semi_major_m"].values[:, k, j]).any()]
+    out["peaks"] = unbalance_peaks(model, ds, op_rpm, stable)
+    if stable is not None:
+        rpm = ds["speed_rpm"].values
+        out["linear_system_stable"] = np.asarray(stable, bool)
+        out["unstable_speeds_rpm"] = rpm[~np.asarray(stable, bool)]
+        out["note"] = FORMAL_NOTE if not np.all(stable) else None
+    return out
 
 
 def run(args: argparse.Namespace) -> int:
@@ -50,8 +90,10 @@ def run(args: argparse.Namespace) -> int:
     rpm = parse_speeds_rpm(args.speeds_rpm)
     model = load_model_from_args(args)
     require_turning_speed(model, rpm, "--speeds-rpm", args.speeds_rpm)
+    from ..analysis.campbell import system_stable
+
     ds = unbalance_response(model, rad_s_of_rpm(rpm))
-    doc = summary(ds)
+    doc = summary(ds, model, system_stable(model, rad_s_of_rpm(rpm)))
     if args.out:
         peak = max(doc["nodes"], key=lambda n: n["peak_semi_major_m"] or 0.0)["peak_speed_rpm"]
         write_outputs(args.out, "unbalance", ds, model,
@@ -68,4 +110,36 @@ def run(args: argparse.Namespace) -> int:
         for n in doc["nodes"]:
             print(f"{n['node']:>4} {n['z_m'] * 1e3:>8.1f} {n['peak_semi_major_m'] * 1e6:>21.4f} "
                   f"{n['peak_speed_rpm']:>10.1f}")
+        print(format_peaks(doc))
     return 0
+
+
+def _f(v, fmt: str) -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def format_peaks(doc: dict) -> str:
+    """The peaks table with the API 684 verdicts, as text."""
+    op = doc.get("operating_speed_range_rpm")
+    lines = ["", "resonance peaks (zero-to-peak semi-major axis; AF: half-power amplification "
+                 "factor; SM: separation margin, API 684)"
+             + (f"; operating range {op[0]:g}..{op[1]:g} rpm" if op else
+                "; no operating range in the model ([operating] speed_range_rpm)")]
+    head = (f"{'location':<18}{'speed [rpm]':>12}{'amp [um]':>10}{'of C':>7}{'AF':>7}"
+            f"{'SM [%]':>8}{'req [%]':>9}  verdict")
+    lines += [head, "-" * len(head)]
+    for p in doc.get("peaks", []):
+        verdict = ("ok" if p.get("meets_api684") else "too close" if p.get("meets_api684")
+                   is False else "-")
+        if p.get("linear_system_stable") is False:
+            verdict += " *"
+        lines.append(f"{p['location']:<18}{p['speed_rpm']:>12.6g}{p['amplitude_um']:>10.4g}"
+                     f"{_f(p['fraction_of_clearance'], '.3f'):>7}"
+                     f"{_f(p['amplification_factor'], '.3g'):>7}"
+                     f"{_f(p.get('separation_margin_pct'), '.1f'):>8}"
+                     f"{_f(p.get('required_separation_margin_pct'), '.1f'):>9}  {verdict}")
+    if not doc.get("peaks"):
+        lines.append("(no peak inside the sweep)")
+    if any(p.get("linear_system_stable") is False for p in doc.get("peaks", [])):
+        lines += ["* " + FORMAL_NOTE]
+    return "\n".join(lines)

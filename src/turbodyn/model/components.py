@@ -273,6 +273,8 @@ class Model:
     # Cowper (1966), "none" (no shear deformation: Euler-Bernoulli / Rayleigh), or 0 < kappa <= 1
     shear_coefficient: Literal["cowper", "none"] | float = "cowper"
     description: str = ""
+    # operating speed range [rad/s] (min, max): the API 684 separation margins refer to it
+    operating_speed_range_rad_s: tuple[float, float] | None = None
     source_text: str = field(default="", compare=False, repr=False)  # TOML text it came from
     # plausibility warnings (turbodyn.errors.Problem): implausible, not impossible; set by the
     # loader, or by the validation of a model built in Python

@@ -11,7 +11,7 @@ BUILTIN_TYPES = ("linear", "floating_ring", "plain")
 RING_KINDS = ("full_floating", "semi_floating")
 
 TOP_KEYS = ("model", "materials", "shaft", "disks", "point_masses", "bearings", "unbalances",
-            "gravity", "oil")
+            "operating", "gravity", "oil")
 MODEL_KEYS = ("name", "description", "shear_coefficient")
 MATERIAL_KEYS = ("density_kg_m3", "youngs_modulus_gpa", "shear_modulus_gpa", "poisson_ratio")
 SHAFT_KEYS = ("sections",)
@@ -30,5 +30,6 @@ FLOATING_RING_KEYS = ("type", "kind", "node", "journal_radius_mm", "ring_outer_r
 SEMI_FLOATING_KEYS = ("outer_static_eccentricity_ratio", "outer_static_angle_deg")
 PLAIN_KEYS = ("type", "node", "journal_radius_mm", "film")
 UNBALANCE_KEYS = ("disk", "offset_um", "magnitude_g_mm", "phase_deg")
+OPERATING_KEYS = ("speed_range_rpm",)
 GRAVITY_KEYS = ("enabled", "acceleration_m_s2", "direction")
 OIL_KEYS = ("name", "viscosity_pa_s", "density_kg_m3")

@@ -464,6 +464,10 @@ def dump_model(model: Model) -> str:
         w.kv("magnitude_g_mm", _in(u.magnitude_kg_m, "g_mm"))
         w.kv("phase_deg", _in(u.phase_rad, "deg"))
 
+    if model.operating_speed_range_rad_s is not None:
+        w.header("operating")
+        w.kv("speed_range_rpm", [_in(v, "rpm") for v in model.operating_speed_range_rad_s])
+
     g = model.gravity
     w.header("gravity")
     w.kv("enabled", bool(g.enabled))

@@ -18,6 +18,7 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 from ..errors import Problem
 from ._messages import format_value, join_path, quote_key
 from .fields import (DISK_KEYS, FILM_KEYS, FLOATING_RING_KEYS, GRAVITY_KEYS, LINEAR_KEYS,
+                     OPERATING_KEYS,
                      MATERIAL_KEYS, MODEL_KEYS, OIL_KEYS, PLAIN_KEYS, POINT_MASS_KEYS,
                      SECTION_KEYS, SHAFT_KEYS, TOP_KEYS, UNBALANCE_KEYS)
 
@@ -71,6 +72,7 @@ _SCHEMA = _fixed(
     point_masses=_Named(lambda e: _fixed(POINT_MASS_KEYS)),
     bearings=_Named(_bearing_spec),
     unbalances=_Named(lambda e: _fixed(UNBALANCE_KEYS)),
+    operating=_fixed(OPERATING_KEYS),
     gravity=_fixed(GRAVITY_KEYS),
     oil=_fixed(OIL_KEYS),
 )

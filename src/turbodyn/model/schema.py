@@ -109,7 +109,8 @@ from ._reader import positive_at_most as _positive_at_most
 from .fields import (BUILTIN_TYPES, DAMPING_KEYS, DISK_GEOMETRY_KEYS, DISK_KEYS, DISK_MASS_KEYS,
                      FILM_KEYS, FLOATING_RING_KEYS, GRAVITY_KEYS, LINEAR_KEYS, MATERIAL_KEYS,
                      MODEL_KEYS, OIL_KEYS, PLAIN_KEYS, POINT_MASS_KEYS, RING_KINDS, SECTION_KEYS,
-                     SEMI_FLOATING_KEYS, SHAFT_KEYS, STIFFNESS_KEYS, TOP_KEYS, UNBALANCE_KEYS)
+                     SEMI_FLOATING_KEYS, SHAFT_KEYS, STIFFNESS_KEYS, TOP_KEYS, UNBALANCE_KEYS,
+                     OPERATING_KEYS)
 from .limits import (MAX_CLEARANCE_UM, MAX_COEFFICIENT, MAX_DENSITY_KG_M3, MAX_ELEMENTS,
                      MAX_MASS_KG, MAX_MODULUS_GPA, MAX_OFFSET_UM, MAX_SIZE_MM,
                      MAX_UNBALANCE_G_MM, MAX_VISCOSITY_PA_S, MIN_CLEARANCE_UM, MIN_SIZE_MM)
@@ -540,6 +541,24 @@ def _gravity(tbl: _Table) -> Gravity | None:
     return Gravity(enabled, g, direction)
 
 
+#: highest operating speed a model file may state [rpm] (the command-line speed limit)
+MAX_OPERATING_RPM = 1e7
+
+
+def _operating(tbl: _Table) -> tuple[float, float] | None:
+    """[operating] speed_range_rpm = [min, max] -> (min, max) [rad/s]."""
+    v = tbl.raw("speed_range_rpm")
+    if v is None:  # no [operating] table, or no range in it
+        return None
+    rule = (f"must be [min, max] in rpm with 0 <= min < max <= {MAX_OPERATING_RPM:.0e}")
+    if (isinstance(v, list) and len(v) == 2 and all(_is_number(x) and math.isfinite(x)
+                                                   for x in v)
+            and 0 <= v[0] < v[1] <= MAX_OPERATING_RPM):
+        return (_RPM(float(v[0])), _RPM(float(v[1])))
+    tbl.problems.add(tbl.at("speed_range_rpm"), f"{rule} (got {format_value(v)})", rule, v)
+    return None
+
+
 def _oil(tbl: _Table) -> tuple[Oil | None, float | None]:
     d = Oil()
     name = tbl.string("name", default=d.name)
@@ -656,6 +675,8 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
     valid_disks = {d.name: d for d in disks if d is not None}
     unbalances = [_unbalance(_Table(problems, join_path("unbalances", n), d, UNBALANCE_KEYS), n,
                              disk_names, valid_disks) for n, d in root.named("unbalances")]
+    op_tbl = root.table("operating", OPERATING_KEYS, required=False)
+    operating = _operating(op_tbl) if op_tbl is not None else None
     grav_tbl = root.table("gravity", GRAVITY_KEYS, required=False)
     gravity = _gravity(grav_tbl) if grav_tbl is not None else None
 
@@ -670,4 +691,5 @@ def model_from_dict(data: Mapping[str, Any], *, source: str | None = None) -> Mo
         return Model(name=name, sections=tuple(sections), disks=tuple(disks),
                      point_masses=tuple(point_masses), bearings=tuple(bearings),
                      unbalances=tuple(unbalances), gravity=gravity, oil=oil,
-                     shear_coefficient=shear, description=description, warnings=tuple(warnings))
+                     shear_coefficient=shear, description=description,
+                     operating_speed_range_rad_s=operating, warnings=tuple(warnings))
