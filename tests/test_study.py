@@ -122,3 +122,54 @@ def test_ring_inertia_does_not_enter_the_linear_analysis():
     assert s["max_rel_frequency_difference"] == 0.0
     assert s["max_log_decrement_difference"] == 0.0
     assert all(v == 0.0 for v in s["max_equilibrium_difference"].values())
+
+
+@pytest.mark.slow  # the quick study: ~45 s on 2 cores (.ci/run runs -m slow)
+def test_summary_gives_unbalance_and_peaks_with_api684_verdicts(study_dir):
+    text = (study_dir / "summary.md").read_text()
+    assert text.count("Unbalance: compressor 0.590 g mm at 0°, turbine 1.63 g mm at 0°") == 4
+    assert text.count("| location | speed | amplitude [µm] | of clearance | AF |") == 4
+    assert "FRB2 inner film" in text and "operating range 20–200 krpm" in text
+
+
+@pytest.mark.slow  # a second quick study (~45 s): a custom model is not the dissertation's
+def test_custom_model_is_not_compared_with_the_dissertation(tmp_path, capsys):
+    from pathlib import Path
+    model = Path(__file__).resolve().parents[1] / "examples" / "seed_turbocharger.toml"
+    out = tmp_path / "custom"
+    assert main(["study", "seed", "--model", str(model), "--out", str(out), "--quick"]) == 0
+    console = capsys.readouterr()
+    text = (out / "summary.md").read_text()
+    assert text.startswith(f"# Viscosity study of model `{model}`")
+    assert "Natural frequencies against the dissertation" not in text
+    assert "best-matching speed" not in console.out and "Table 4-1" not in console.out
+    assert console.err.count("done in") == 4  # progress: one plain line per case (no tty)
+
+
+class _Match:
+    """A TableMatch stand-in: 3 speeds x 8 rows of relative differences."""
+    def __init__(self, rel):
+        self.rel_diff = np.asarray(rel, float)
+        self.best = 1
+        self.speeds_rpm = np.array([1e4, 2e4, 3e4])
+        self.best_speed_rpm = 2e4
+
+
+def test_console_headline_gives_median_and_maximum_per_row_group():
+    from types import SimpleNamespace
+    from turbodyn.cli.cmd_study import headline, rows_no_speed_reproduces, row_groups_at_best
+
+    rel = np.full((3, 8), 0.01)
+    rel[1, :3] = [16.4, 0.9, -0.2]  # film rows at the best speed: median 0.9, max 16.4 (row 1)
+    rel[:, 0] = [15.0, 16.4, 14.0]  # row 1 is never within 5 %
+    rel[1, 7] = -0.03  # rotor rows: max 3 % at row 8
+    m = _Match(rel)
+    groups = {g: (med, mx, row) for g, med, mx, row in row_groups_at_best(m)}
+    assert groups["film rows"] == pytest.approx((0.9, 16.4, 1))
+    assert groups["rotor rows"] == pytest.approx((0.01, 0.03, 8))
+    assert rows_no_speed_reproduces(m) == [1]
+    r = SimpleNamespace(match=m, case=SimpleNamespace(table=SimpleNamespace(table="4-1")))
+    text = headline(r)
+    assert "film rows median 90.0 %, max 1640 % (row 1)" in text
+    assert "rotor rows median 1.0 %, max 3 % (row 8)" in text
+    assert "rows 1: no speed of the sweep within 5 %" in text

@@ -10,6 +10,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+import numpy as np
+
 from ..errors import AnalysisInputError
 from .common import (add_strict_argument, emit_json, make_output_folder, parse_speeds_rpm,
                      report_model_warnings)
@@ -42,6 +44,9 @@ def register(subparsers) -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
                    help="override a model field in every case (repeatable); the cases set the "
                         "film viscosities themselves")
+    p.add_argument("--compare-dissertation", action="store_true", default=None,
+                   help="compare with the dissertation's Tables 4-1..4-4 also for a --model "
+                        "other than the built-in seed (the default compares the seed only)")
     add_strict_argument(p)
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="worker processes for the cases (default: min(4, CPUs))")
@@ -53,7 +58,7 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the study and print where the summary is."""
     from ..model.io import load_model
-    from ..report.seed_study import run_seed_study
+    from ..report.seed_study import CASES, run_seed_study
 
     speeds = parse_speeds_rpm(args.speeds_rpm) if args.speeds_rpm else None
     if speeds is not None and (speeds.size < 2 or speeds.min() <= 0):
@@ -72,7 +77,9 @@ def run(args: argparse.Namespace) -> int:
                           strict=args.strict)
     make_output_folder(args.out)
     study = run_seed_study(args.out, speeds, detail, quick=args.quick, source=args.model,
-                           extra_overrides=args.overrides, jobs=args.jobs)
+                           extra_overrides=args.overrides, jobs=args.jobs,
+                           progress=CaseProgress(len(CASES)), compare_dissertation=args.compare_dissertation)
+    compare = study.settings["compare_dissertation"]
     if args.json:
         emit_json({
             "summary": str(study.summary_path),
@@ -88,17 +95,84 @@ def run(args: argparse.Namespace) -> int:
                        "folder": str(r.out_dir)} for r in study.cases]})
         return 0
     w = sys.stdout.write
-    w(f"seed study: {len(study.cases)} cases in {study.runtime_s:.0f} s -> {study.out_dir}\n")
+    w(f"{'seed' if compare else 'viscosity'} study of {args.model}: {len(study.cases)} cases in "
+      f"{study.runtime_s:.0f} s -> {study.out_dir}\n")
     for r in study.cases:
-        w(f"  {r.case.label:<28} Table {r.case.table.table}: best-matching speed "
-          f"{r.match.best_speed_rpm:,.0f} rpm (median difference {100 * r.match.best_score:.1f} %"
-          f" over 8 rows{_whole_table_note(r)})  -> {r.out_dir}\n")
+        w(f"  {r.case.label:<28} -> {r.out_dir}\n")
+        if compare:
+            w(headline(r))
+        w(_peak_line(r))
     w(f"summary: {study.summary_path}\n")
     return 0
 
 
-def _whole_table_note(r) -> str:
-    """'; no speed reproduces the whole table' when the film and rotor rows need different speeds."""
-    from ..report.summary import GOOD_MATCH, joint_match
-    _, worst = joint_match(r.match)
-    return "; no single speed reproduces the whole table, see summary" if worst > GOOD_MATCH else ""
+class CaseProgress:
+    """Progress over the cases on stderr: a tqdm bar on a terminal, plain lines otherwise
+    ('case 2/4 mu 6.4/6.4 done in 31 s')."""
+
+    def __init__(self, total: int):
+        self.bar = None
+        if sys.stderr.isatty():
+            from tqdm import tqdm
+            self.bar = tqdm(total=total, unit="case", file=sys.stderr, desc="seed study")
+
+    def __call__(self, label: str, seconds: float, done: int, total: int) -> None:
+        line = f"case {done}/{total} {label} done in {seconds:.0f} s"
+        if self.bar is not None:
+            self.bar.write(line, file=sys.stderr)
+            self.bar.update(1)
+            if done == total:
+                self.bar.close()
+        else:
+            print(line, file=sys.stderr, flush=True)
+
+
+def row_groups_at_best(m) -> list[tuple[str, float, float, int]]:
+    """(group, median, maximum |relative difference|, row of the maximum) at the best speed."""
+    from ..report.dissertation_tables import ROW_GROUPS
+
+    d = np.abs(m.rel_diff[m.best])
+    out = []
+    for name, rows in ROW_GROUPS.items():
+        idx = np.arange(d.size)[rows]
+        v = d[rows]
+        k = int(np.nanargmax(v))
+        out.append((name, float(np.nanmedian(v)), float(v[k]), int(idx[k]) + 1))
+    return out
+
+
+def rows_no_speed_reproduces(m, tol: float | None = None) -> list[int]:
+    """Table rows (1-based) that no sweep speed reproduces within `tol` (default GOOD_MATCH)."""
+    from ..report.summary import GOOD_MATCH
+
+    tol = GOOD_MATCH if tol is None else tol
+    with np.errstate(invalid="ignore"):
+        best = np.nanmin(np.abs(m.rel_diff), axis=0)
+    return [int(i) + 1 for i in np.flatnonzero(~(best <= tol))]
+
+
+def headline(r) -> str:
+    """Per case: the best-matching speed, per row group the median and the maximum deviation,
+    and the rows that no speed reproduces."""
+    m = r.match
+    groups = "; ".join(f"{name} median {100 * med:.1f} %, max {100 * mx:.0f} % (row {row})"
+                       for name, med, mx, row in row_groups_at_best(m))
+    from ..report.summary import GOOD_MATCH
+
+    bad = rows_no_speed_reproduces(m)
+    tol = f"{100 * GOOD_MATCH:g} %"
+    return (f"    Table {r.case.table.table}: best-matching speed {m.best_speed_rpm:,.0f} rpm: "
+            f"{groups}\n"
+            + (f"    rows {', '.join(map(str, bad))}: no speed of the sweep within {tol}\n"
+               if bad else f"    every row is reproduced within {tol} at some speed\n"))
+
+
+def _peak_line(r) -> str:
+    unb = ", ".join(f"{u['disk']} {u['amount_g_mm']:.3g} g mm" for u in r.unbalances_g_mm)
+    films = [p for p in r.peaks if "film" in p]
+    if not films:
+        return f"    unbalance {unb}; no film resonance peak in the sweep\n"
+    top = max(films, key=lambda p: p["fraction_of_clearance"] or 0.0)
+    return (f"    unbalance {unb}; largest film orbit {top['amplitude_um']:.3g} um "
+            f"({100 * top['fraction_of_clearance']:.0f} % of the clearance, {top['location']}) "
+            f"at {top['speed_rpm']:,.0f} rpm\n")

@@ -20,7 +20,7 @@ from __future__ import annotations
 import logging
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
@@ -101,6 +101,11 @@ class CaseResult:
     model_summary: dict
     files: dict[str, list[Path]] = field(default_factory=dict)
     runtime_s: float = 0.0
+    # unbalance per disk [g mm] and the resonance peaks of the response with their API 684
+    # verdicts (turbodyn.analysis.peaks.unbalance_peaks)
+    unbalances_g_mm: list = field(default_factory=list)
+    peaks: list = field(default_factory=list)
+    operating_speed_range_rpm: list | None = None
 
 
 @dataclass
@@ -251,6 +256,14 @@ def run_case(case: Case, out_dir: str | os.PathLike, speeds_rpm: Sequence[float]
 
     res = CaseResult(case, cdir, rpm, detail, eq, cb, ub, md, am, match, match_u, groups,
                      model_summary(model))
+    from ..analysis.peaks import unbalance_peaks
+
+    op = model.operating_speed_range_rad_s
+    res.operating_speed_range_rpm = None if op is None else [v / RAD_S_PER_RPM for v in op]
+    res.unbalances_g_mm = [{"name": u.name, "disk": u.disk, "amount_g_mm": u.magnitude_kg_m * 1e6,
+                            "phase_deg": float(np.degrees(u.phase_rad))} for u in model.unbalances]
+    stable = cb["system_stable"].values if "system_stable" in cb else None
+    res.peaks = unbalance_peaks(model, ub, res.operating_speed_range_rpm, stable)
     files = res.files
     files["equilibrium"] = _save(eq, cdir / "equilibrium", model,
                                  _provenance(model, case, "equilibrium", extra_overrides))
@@ -397,7 +410,8 @@ def _run_case_job(args):
 def run_seed_study(out_dir: str | os.PathLike, speeds_rpm: Sequence[float] | None = None,
                    detail_speeds_rpm: Sequence[float] | None = None, *,
                    quick: bool = False, source: str = "seed", extra_overrides: Sequence[str] = (),
-                   jobs: int | None = None, cases: Sequence[Case] = CASES) -> StudyResult:
+                   jobs: int | None = None, cases: Sequence[Case] = CASES,
+                   progress=None, compare_dissertation: bool | None = None) -> StudyResult:
     """Run the four viscosity cases, the ring-inertia check, and write ``summary.md``.
 
     Parameters
@@ -410,6 +424,10 @@ def run_seed_study(out_dir: str | os.PathLike, speeds_rpm: Sequence[float] | Non
     source : the model (a built-in name or a TOML file); the cases override its viscosities
     extra_overrides : further ``PATH=VALUE`` overrides applied to every case
     jobs : worker processes for the cases (default: min(4, CPU count); 1 = in this process)
+    progress : called as progress(case_label, case_runtime_s, n_done, n_total) after each case
+        (in the order they finish); the command line shows it, the library never prints
+    compare_dissertation : compare with the dissertation's Tables 4-1..4-4 and call the rotor
+        the dissertation's (default: only when `source` is the built-in 'seed')
     """
     from .summary import write_summary
 
@@ -425,16 +443,28 @@ def run_seed_study(out_dir: str | os.PathLike, speeds_rpm: Sequence[float] | Non
     n_modes = QUICK_FIGURE_MODES if quick else FIGURE_MODES
     jobs = jobs or min(len(cases), os.cpu_count() or 1)
     work = [(c, out, speeds, detail, source, tuple(extra_overrides), n_modes) for c in cases]
+    results: list = [None] * len(work)
+
+    def done(i, res):
+        results[i] = res
+        if progress is not None:
+            progress(res.case.label, res.runtime_s, sum(r is not None for r in results),
+                     len(work))
     if jobs > 1:
         with ProcessPoolExecutor(max_workers=jobs) as ex:
-            results = list(ex.map(_run_case_job, work))
+            futures = {ex.submit(_run_case_job, a): i for i, a in enumerate(work)}
+            for fut in as_completed(futures):
+                done(futures[fut], fut.result())
     else:
-        results = [_run_case_job(a) for a in work]
+        for i, a in enumerate(work):
+            done(i, _run_case_job(a))
     sens = ring_inertia_sensitivity(source, extra_overrides=extra_overrides,
                                     speeds_rpm=detail or (100e3,))
     study = StudyResult(out, results, sens, settings={
         "source": source, "speeds_rpm": speeds, "detail_speeds_rpm": detail,
-        "extra_overrides": list(extra_overrides), "quick": quick, "jobs": jobs})
+        "extra_overrides": list(extra_overrides), "quick": quick, "jobs": jobs,
+        "compare_dissertation": (source == "seed" if compare_dissertation is None
+                                 else bool(compare_dissertation))})
     study.runtime_s = time.perf_counter() - t0
     study.summary_path = write_summary(study)
     study.runtime_s = time.perf_counter() - t0

@@ -127,12 +127,13 @@ def _key_findings(study) -> str:
     spd = (f"{min(best) / 1e3:.0f} krpm" if max(best) - min(best) < 500
            else f"{min(best) / 1e3:.0f}–{max(best) / 1e3:.0f} krpm")
     joint_bad = all(joint_match(r.match)[1] > GOOD_MATCH for r in study.cases)
-    lines.append(
-        f"- **Dissertation Tables 4-1..4-4.** Best-matching rotor speed {spd}: there our "
-        f"rotor modes (rows 4–8) agree within a median {100 * max(rotor):.1f} %, but the "
-        f"film-dominated modes (rows 1–3) are {100 * min(film):.0f}–{100 * max(film):.0f} % off"
-        + (" and no speed reproduces them together with the rotor modes" if joint_bad else "")
-        + " (details and reasons below).")
+    if study.settings.get("compare_dissertation", True):
+        lines.append(
+            f"- **Dissertation Tables 4-1..4-4.** Best-matching rotor speed {spd}: there our "
+            f"rotor modes (rows 4–8) agree within a median {100 * max(rotor):.1f} %, but the "
+            f"film-dominated modes (rows 1–3) are {100 * min(film):.0f}–{100 * max(film):.0f} % "
+            f"off" + (" and no speed reproduces them together with the rotor modes" if joint_bad
+                      else "") + " (details and reasons below).")
     sens = study.sensitivity
     zero = (sens["max_rel_frequency_difference"] == 0
             and all(v == 0 for v in sens.get("max_equilibrium_difference", {}).values()))
@@ -416,6 +417,7 @@ def _case_section(r, root: Path) -> str:
             f"Mode shapes at {mid / 1e3:g} krpm (orbits at every node coloured by their whirl).")
     fig("fig_bode_x", "Bode x", "Unbalance response in x (horizontal) at all four nodes: "
         "magnitude and phase.")
+    out.append(_peaks_block(r))
     fig("fig_equilibrium", "Equilibrium",
         "Static equilibrium: film eccentricity ratios (inner solid, outer dashed), ring speed "
         "ratio, power loss and minimum film thickness of both bearings.")
@@ -442,6 +444,43 @@ def _case_section(r, root: Path) -> str:
     out.append("Data (NetCDF with provenance, CSV): " + ", ".join(data)
                + f"; {n_csv} CSV tables in all in `{c.name}/`.\n")
     return "\n".join(out)
+
+
+def _peaks_block(r) -> str:
+    """Unbalance per disk and the peak responses with their API 684 verdicts."""
+    unb = ", ".join(f"{u['disk']} {md.fmt(u['amount_g_mm'], 3)} g mm at {u['phase_deg']:g}°"
+                    for u in r.unbalances_g_mm) or "none"
+    op = r.operating_speed_range_rpm
+    head = (f"Unbalance: {unb}. Resonance peaks of the linear unbalance response "
+            f"(zero-to-peak semi-major axis; films: the journal in its ring and the ring in "
+            f"its housing, as a fraction of the clearance; AF half-power amplification factor; "
+            f"separation margin SM from the operating range "
+            + (f"{op[0] / 1e3:g}–{op[1] / 1e3:g} krpm" if op else "(none in the model)")
+            + ", required SM by API 684):\n")
+    rows = []
+    for p in r.peaks:
+        if "film" not in p and p.get("node") not in (2, 3):
+            continue  # the bearing nodes and the films: where clearances matter
+        verdict = ("meets API 684" if p.get("meets_api684") else "too close"
+                   if p.get("meets_api684") is False else "–")
+        if p.get("linear_system_stable") is False:
+            verdict += " (unstable: formal)"
+        rows.append([p["location"], md.fmt_rpm(p["speed_rpm"]), md.fmt(p["amplitude_um"], 3),
+                     md.fmt(p["fraction_of_clearance"], 3) if p["fraction_of_clearance"]
+                     is not None else "–",
+                     md.fmt(p["amplification_factor"], 3) if p["amplification_factor"]
+                     is not None else "–",
+                     md.fmt(p.get("separation_margin_pct"), 3)
+                     if p.get("separation_margin_pct") is not None else "–",
+                     md.fmt(p.get("required_separation_margin_pct"), 3)
+                     if p.get("required_separation_margin_pct") is not None else "–", verdict])
+    if not rows:
+        return head + "\n(no peak inside the sweep)\n"
+    return head + "\n" + md.table(["location", "speed", "amplitude [µm]", "of clearance", "AF",
+                                    "SM [%]", "required [%]", "verdict"], rows,
+                                   align="lrrrrrrl") + (
+        "\n\nWhere the linearised system is unstable the steady-state response is formal: the "
+        "rotor whirls in a limit cycle instead (see a run-up).\n")
 
 
 def _figures(study, sdir: Path) -> dict:
@@ -479,10 +518,14 @@ def write_summary(study) -> Path:
     cmd = f"turbodyn study seed --out {root.name}"
     if st.get("quick"):
         cmd += " --quick"
+    compare = st.get("compare_dissertation", True)
     parts = [
-        "# Seed study: the dissertation's four oil-viscosity cases\n",
-        f"Turbocharger rotor of the seed dissertation (Singh 2015, Tables 3-1..3-3) on two "
-        f"full-floating ring bearings, model `{st['source']}`"
+        ("# Seed study: the dissertation's four oil-viscosity cases\n" if compare else
+         f"# Viscosity study of model `{st['source']}`: four oil-viscosity cases\n"),
+        (f"Turbocharger rotor of the seed dissertation (Singh 2015, Tables 3-1..3-3) on two "
+         f"full-floating ring bearings, model `{st['source']}`" if compare else
+         f"Model `{st['source']}` (not compared with the dissertation's tables; "
+         f"`--compare-dissertation` does)")
         + (f" with {', '.join(f'`{o}`' for o in st['extra_overrides'])}" if st["extra_overrides"]
            else "") + ". "
         "Four cases (FRB1 / FRB2 viscosity, both films of a bearing alike): "
@@ -494,12 +537,13 @@ def write_summary(study) -> Path:
         "Contents: [key findings](#key-findings) · "
         "[the cases at a glance](#the-four-cases-at-a-glance) · "
         "[comparison](#comparing-the-cases) · "
-        "[dissertation tables](#natural-frequencies-against-the-dissertation) · "
-        "[ring inertia](#sensitivity-ring-polar-inertia) · [per case](#per-case-results)\n",
+        + ("[dissertation tables](#natural-frequencies-against-the-dissertation) · "
+           if compare else "")
+        + "[ring inertia](#sensitivity-ring-polar-inertia) · [per case](#per-case-results)\n",
         _key_findings(study),
         _overview(study, root),
         _comparison_figures(study, root, figs),
-        _dissertation_section(study, root, figs),
+        _dissertation_section(study, root, figs) if compare else "",
         _sensitivity(study),
         "## Per-case results\n",
     ]
