@@ -62,6 +62,13 @@ def test_campbell_out_files_and_provenance(capsys, tmp_path):
                                       if c["harmonic"] == 1),
                                [825.1338, 829.8745, 2487.7588, 2756.0876], rtol=1e-6)
     assert doc["critical_speeds_rpm"] == sorted(doc["critical_speeds_rpm"])
+    # listed apart: gyroscopic stiffening lifts the forward branch, so on this isotropic rotor
+    # each backward crossing of 1X lies below its forward critical speed
+    fwd = [c["speed_rpm"] for c in doc["forward_critical_speeds"] if c["harmonic"] == 1]
+    back = [c["speed_rpm"] for c in doc["backward_crossings"] if c["harmonic"] == 1]
+    np.testing.assert_allclose(sorted(fwd), [829.8745, 2756.0876], rtol=1e-6)
+    np.testing.assert_allclose(sorted(back), [825.1338, 2487.7588], rtol=1e-6)
+    assert all(c["whirl"] == "backward" for c in doc["backward_crossings"])
     for name in ("campbell.csv", "campbell_critical.csv", "campbell_speed.csv", "campbell.nc"):
         assert (tmp_path / name).is_file(), name
     header = (tmp_path / "campbell.csv").read_text().splitlines()[0].split(",")

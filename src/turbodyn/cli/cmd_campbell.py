@@ -60,6 +60,9 @@ def summary(ds) -> dict:
         "model": a["model_name"], "speeds_rpm": ds["speed_rpm"].values,
         "harmonics": np.atleast_1d(a["harmonics"]), "modes": modes,
         "critical_speeds_rpm": ds["critical_speeds_rpm"].values, "critical_speeds": crit,
+        # forward (and mixed) whirl crossings: what unbalance excites; backward crossings apart
+        "forward_critical_speeds": [c for c in crit if c["whirl"] != "backward"],
+        "backward_crossings": [c for c in crit if c["whirl"] == "backward"],
         "instability_onset_rpm": a["instability_onset_rpm"],
         "instability_onset_frequency_hz": a["instability_onset_frequency_hz"],
         "instability_onset_mode": a["instability_onset_mode"],
@@ -92,12 +95,16 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"model {model.name}: Campbell diagram, {rpm.size} speeds "
               f"{rpm[0]:g}..{rpm[-1]:g} rpm, {ds.sizes['mode']} tracked modes")
-        print("critical speeds:")
-        for c in doc["critical_speeds"]:
-            print(f"  {c['speed_rpm']:12.1f} rpm  mode {c['mode']:>2}  {c['harmonic']:g}X  "
-                  f"{c['whirl']}")
-        if not doc["critical_speeds"]:
-            print("  none in the speed range")
+        for title, key in (("critical speeds (forward / mixed whirl: excited by unbalance)",
+                            "forward_critical_speeds"),
+                           ("backward whirl crossings (not excited by unbalance)",
+                            "backward_crossings")):
+            print(f"{title}:")
+            for c in doc[key]:
+                print(f"  {c['speed_rpm']:12.1f} rpm  mode {c['mode']:>2}  {c['harmonic']:g}X  "
+                      f"{c['whirl']}")
+            if not doc[key]:
+                print("  none in the speed range")
         onset = doc["instability_onset_rpm"]
         print(f"instability onset: {'none' if onset is None else f'{onset:.1f} rpm'} "
               f"({doc['instability_note']})")
