@@ -47,7 +47,10 @@ def test_modes_json_friswell(capsys):
     np.testing.assert_allclose(w[:5], [85.39, 87.80, 251.78, 294.71, 600.18], atol=0.005)
     assert [m["whirl"] for m in doc["modes"][:2]] == ["backward", "forward"]
     assert set(doc["modes"][0]) == {"mode", "frequency_hz", "natural_frequency_hz",
-                                    "log_decrement", "damping_ratio", "whirl", "stable"}
+                                    "log_decrement", "damping_ratio", "whirl", "stable",
+                                    "mesh_converged", "mesh_change"}
+    # Friswell's 6-element mesh resolves the five modes compared above
+    assert all(m["mesh_converged"] for m in doc["modes"][:5])
     code, out, _ = run(capsys, "modes", "friswell_5_9_1", "--speed-rpm", "4000")
     assert code == 0 and "85.39" not in out and "13.5902" in out  # table in Hz
 

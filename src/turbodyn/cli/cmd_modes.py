@@ -21,19 +21,34 @@ def register(subparsers) -> None:
     p.add_argument("--speed-rpm", default="0", metavar="N",
                    help="rotor speed [rpm] (default 0; > 0 for film bearings)")
     p.add_argument("--modes", default=None, metavar="K", help="number of modes (default: all)")
+    p.add_argument("--all-modes", action="store_true",
+                   help="also list the modes that a 2x refined mesh moves by more than 1 % "
+                        "(mesh artefacts; hidden from the table by default, always in --json)")
     add_output_arguments(p)
     p.set_defaults(func=run)
 
 
-def summary(ds) -> dict:
-    """The JSON document of ``turbodyn modes --json``."""
+def summary(ds, mesh=None) -> dict:
+    """The JSON document of ``turbodyn modes --json``; with `mesh` (a `mesh_convergence`
+    dataset) every mode gets `mesh_converged` and `mesh_change` (relative frequency change on
+    a 2x refined mesh)."""
     keys = ("frequency_hz", "natural_frequency_hz", "log_decrement", "damping_ratio", "whirl",
             "stable")
     modes = [{"mode": int(ds["mode"].values[i])} | {k: ds[k].values[i] for k in keys}
              for i in range(ds.sizes["mode"])]
-    return json_ready({"model": ds.attrs["model_name"], "speed_rpm": ds.attrs["speed_rpm"],
-                       "modes": modes,
-                       "overdamped_eigenvalues_1_s": ds["overdamped_eigenvalue_1_s"].values})
+    if mesh is not None:
+        for m in modes:
+            k = m["mode"]
+            m["mesh_converged"] = bool(mesh["mesh_converged"].sel(mode=k))
+            m["mesh_change"] = float(mesh["relative_change"].sel(mode=k))
+    doc = {"model": ds.attrs["model_name"], "speed_rpm": ds.attrs["speed_rpm"], "modes": modes,
+           "overdamped_eigenvalues_1_s": ds["overdamped_eigenvalue_1_s"].values}
+    if mesh is not None:
+        doc["mesh_check"] = (f"each mode against a {mesh.attrs['refinement_factor']}x refined "
+                             f"mesh ({mesh.attrs['elements']} -> {mesh.attrs['refined_elements']}"
+                             f" elements): converged when its frequency moves < "
+                             f"{100 * mesh.attrs['converged_change']:g} %")
+    return json_ready(doc)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -49,14 +64,29 @@ def run(args: argparse.Namespace) -> int:
                       {"analysis": "modes", "speed_rpm": rpm, "n_modes": n_modes},
                       [("modes_shapes", "plot_mode_shapes", {}),
                        ("modes_orbits", "plot_mode_orbits", {})], primary=("mode",))
+    from ..analysis.mesh import mesh_convergence
+
+    mesh = mesh_convergence(model, rad_s_of_rpm(rpm), n_modes)
+    doc = summary(ds, mesh)
     if args.json:
-        emit_json(summary(ds))
+        emit_json(doc)
     else:
         print(f"model {model.name}: modes at {rpm:g} rpm")
         print(f"{'mode':>4} {'f_d [Hz]':>12} {'f_n [Hz]':>12} {'log dec':>10} {'zeta':>9} "
-              f"{'whirl':>9} stable")
-        for m in summary(ds)["modes"]:
+              f"{'whirl':>9} stable  mesh")
+        hidden = [m for m in doc["modes"] if not m["mesh_converged"]]
+        for m in doc["modes"]:
+            if not m["mesh_converged"] and not args.all_modes:
+                continue
+            mesh_txt = ("ok" if m["mesh_converged"] else
+                        f"artefact ({100 * m['mesh_change']:.1f} %)")
             print(f"{m['mode']:>4} {m['frequency_hz']:>12.4f} {m['natural_frequency_hz']:>12.4f} "
                   f"{m['log_decrement']:>10.4f} {m['damping_ratio']:>9.4f} {m['whirl']:>9} "
-                  f"{'yes' if m['stable'] else 'NO'}")
+                  f"{'yes' if m['stable'] else 'NO':>6}  {mesh_txt}")
+        if hidden:
+            what = "listed" if args.all_modes else "not listed (--all-modes lists them)"
+            print(f"{len(hidden)} mode(s) are mesh artefacts, {what}: their frequency moves by "
+                  f"more than 1 % on a 2x refined mesh (modes "
+                  f"{', '.join(str(m['mode']) for m in hidden)}); refine the shaft sections' "
+                  f"`elements` to resolve them")
     return 0

@@ -1,0 +1,85 @@
+"""Mesh convergence of the modes: the model's mesh against a refined one.
+
+`refined(model, factor)` divides every shaft element into `factor` equal elements and moves
+each node-attached component (disk, point mass, bearing) to the node at its old position, so
+the refined model is the same rotor on a finer mesh. `mesh_convergence(model, speed)` solves
+the modes on both meshes and pairs each mode with a refined mode (one each, least total
+relative frequency difference): a mode whose damped frequency moves by less than
+`CONVERGED_CHANGE` (1 %) is converged; the others are mesh artefacts (the lumped-element
+approximation of a continuous shaft: their frequencies fall as the mesh is refined).
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import xarray as xr
+
+from ..model.components import Model
+
+__all__ = ["refined", "mesh_convergence", "CONVERGED_CHANGE"]
+
+#: relative change of a mode's damped frequency on a 2x refined mesh below which it counts as
+#: converged
+CONVERGED_CHANGE = 0.01
+
+
+def refined(model: Model, factor: int = 2) -> Model:
+    """The same rotor with every shaft element split into `factor` equal elements; disks,
+    point masses and bearings keep their axial positions (their node numbers change)."""
+    if not (isinstance(factor, int) and factor >= 1):
+        raise ValueError(f"factor: must be an integer >= 1 (got {factor!r})")
+    z_old = model.node_positions_m
+    sections = tuple(dataclasses.replace(s, elements=s.elements * factor) for s in model.sections)
+    z_new = np.concatenate([[0.0], np.cumsum(np.repeat(
+        [s.length_m / s.elements for s in sections], [s.elements for s in sections]))])
+
+    def node(n: int) -> int:
+        return int(np.argmin(np.abs(z_new - z_old[n - 1]))) + 1
+
+    return dataclasses.replace(
+        model, sections=sections,
+        disks=tuple(dataclasses.replace(d, node=node(d.node)) for d in model.disks),
+        point_masses=tuple(dataclasses.replace(p, node=node(p.node)) for p in model.point_masses),
+        bearings=tuple(dataclasses.replace(b, node=node(b.node)) for b in model.bearings),
+        source_text="")
+
+
+def mesh_convergence(model: Model, speed_rad_s: float, n_modes: int | None = None,
+                     factor: int = 2) -> xr.Dataset:
+    """Modes on the model's mesh beside their partners on a `factor` x refined mesh.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimension ``mode`` (the model's modes, as `turbodyn.analysis.modal.modes` numbers
+        them): ``frequency_hz``, ``refined_frequency_hz`` (the partner's damped frequency),
+        ``relative_change`` (|refined - model| / model) and ``mesh_converged`` (bool, change
+        < `CONVERGED_CHANGE`). Attributes: ``refinement_factor``, ``elements``,
+        ``refined_elements``, ``converged_change``.
+    """
+    from .modal import modes
+
+    a = modes(model, speed_rad_s, n_modes)
+    fine = refined(model, factor)
+    b = modes(fine, speed_rad_s)
+    from scipy.optimize import linear_sum_assignment
+
+    fa, fb = a["frequency_hz"].values, b["frequency_hz"].values
+    # one partner each (the refined mesh has more modes): the assignment of least total
+    # relative frequency difference
+    cost = np.abs(fb[None, :] - fa[:, None]) / np.maximum(np.abs(fa[:, None]), 1e-300)
+    rows, cols = linear_sum_assignment(np.where(np.isfinite(cost), cost, 1e300))
+    partner = np.full(fa.size, np.nan)
+    partner[rows] = fb[cols]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        change = np.abs(partner - fa) / np.abs(fa)
+    n_el = sum(s.elements for s in model.sections)
+    return xr.Dataset(
+        {"frequency_hz": ("mode", fa, {"units": "Hz"}),
+         "refined_frequency_hz": ("mode", partner, {"units": "Hz"}),
+         "relative_change": ("mode", change, {"units": "1"}),
+         "mesh_converged": ("mode", change < CONVERGED_CHANGE)},
+        coords={"mode": a["mode"].values},
+        attrs={"refinement_factor": factor, "elements": n_el, "refined_elements": factor * n_el,
+               "converged_change": CONVERGED_CHANGE, "speed_rad_s": float(speed_rad_s)})
