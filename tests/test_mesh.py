@@ -74,3 +74,21 @@ def test_modes_json_marks_mesh_converged_and_the_table_hides_artefacts(capsys):
     assert "27046" not in text
     assert main(["modes", "seed", "--speed-rpm", "100000", "--all-modes"]) == 0
     assert "artefact (" in capsys.readouterr().out
+
+
+def test_check_reports_the_mesh_check(capsys):
+    assert main(["check", "friswell_5_9_1", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    m = d["mesh_check"]
+    assert m["speed_rpm"] == 0.0 and (m["elements"], m["refined_elements"]) == (6, 12)
+    assert len(m["modes"]) == 8 and all(x["mesh_converged"] for x in m["modes"][:4])
+    # the seed's 3 elements resolve its lowest 8 modes, not the 27 and 51 kHz ones
+    assert main(["check", "seed", "--mesh-modes", "19"]) == 0
+    out = capsys.readouterr().out
+    assert "mesh check at 200000 rpm: the lowest 19 modes on 3 and on 6 elements" in out
+    assert "NOT converged: refine `elements`" in out
+    # film bearings: the top of the operating range by default, or --speed-rpm
+    assert main(["check", "seed", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["mesh_check"]["speed_rpm"] == 200000.0
+    assert main(["check", "seed", "--speed-rpm", "0"]) == 2
+    assert "--speed-rpm: must be > 0 rpm" in capsys.readouterr().err
