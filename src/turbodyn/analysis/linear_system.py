@@ -17,25 +17,10 @@ from typing import Mapping
 
 import numpy as np
 
+from ..bearings.coefficients import BearingCoefficients as BearingCoefficients  # re-export
+from ..bearings.coefficients import FilmCoefficients as FilmCoefficients  # re-export
 from ..fe.assemble import DOFS_PER_NODE, DofMap, RotorMatrices, assemble_rotor
 from ..model.components import FloatingRingBearing, LinearBearing, Model, PlainJournalBearing
-
-
-@dataclass(frozen=True)
-class FilmCoefficients:
-    """Linearised coefficients of one film: K [N/m], C [N s/m], 2x2 in (x, y)."""
-
-    stiffness_n_m: np.ndarray
-    damping_n_s_m: np.ndarray
-
-
-@dataclass(frozen=True)
-class BearingCoefficients:
-    """Coefficients of one bearing at one speed. `outer` is None for a single-film bearing."""
-
-    name: str
-    inner: FilmCoefficients
-    outer: FilmCoefficients | None = None
 
 
 @dataclass(frozen=True)

@@ -2,8 +2,12 @@
 
 | module            | responsibility                                                          |
 |-------------------|-------------------------------------------------------------------------|
-| `_kernels`        | numba kernels: short-bearing film force/torque and analytic Jacobian,   |
-|                   | compiled static-equilibrium Newton solver, coefficients over speeds     |
+| `film_table`      | the film table: bodies, surface speeds, geometry, viscosity of each film |
+| `_film_kernels`   | numba kernels of the film physics: force/torque, analytic Jacobian,      |
+|                   | squeeze-film coefficients, Ocvirk law                                    |
+| `_equilibrium_kernels` | compiled static-equilibrium Newton solver, coefficients over speeds |
+| `_kernels`        | backward-compatible alias of both kernel modules                        |
+| `coefficients`    | FilmCoefficients, BearingCoefficients (linearised K, C)                 |
 | `film`            | Python API of one film, numpy reference twin, Ocvirk closed forms       |
 | `ring`            | ring speed from the torque balance; Petroff limit                       |
 | `equilibrium`     | static equilibrium of the whole rotor (condensed FE + films + rings)    |
@@ -13,6 +17,7 @@ Derivation and modelling choices: ``docs/film_model.md``.
 """
 from __future__ import annotations
 
+from .coefficients import BearingCoefficients, FilmCoefficients
 from .equilibrium import (BearingState, Equilibrium, EquilibriumSweep, FilmState,
                           equilibrium_sweep, static_equilibrium)
 from .film import (CouetteArc, FilmForces, FilmGeometry, FilmOptions, TorqueRadius, bearing_films,
@@ -22,6 +27,7 @@ from .linearize import CoefficientSweep, bearing_coefficients, bearing_coefficie
 from .ring import petroff_ring_speed_ratio, ring_speed, ring_torque
 
 __all__ = [
+    "BearingCoefficients", "FilmCoefficients",
     "BearingState", "Equilibrium", "EquilibriumSweep", "FilmState", "equilibrium_sweep",
     "static_equilibrium", "CouetteArc", "FilmForces", "FilmGeometry", "FilmOptions",
     "TorqueRadius", "bearing_films", "film_forces", "film_forces_reference", "film_jacobian",

@@ -11,7 +11,7 @@ K_c = K_mm - K_ms K_ss^-1 K_sm, f_c = f_m - K_ms K_ss^-1 f_s (K_ss is regular as
 rotor rests on two or more distinct nodes; for exactly two, K_c = 0 and f_c are the statically
 determinate bearing loads). The small nonlinear system (2 per bearing node, 3 per full-floating
 ring, 2 per semi-floating ring) is solved by a compiled damped Newton iteration with the
-analytic film Jacobian (`turbodyn.bearings._kernels.newton_equilibrium`), started from the
+analytic film Jacobian (`turbodyn.bearings._equilibrium_kernels.newton_equilibrium`), started from the
 pinned-support bearing loads placed on each film by the Ocvirk load-eccentricity law and
 attitude angle, and continued from speed to speed in `equilibrium_sweep`.
 
@@ -51,9 +51,10 @@ from scipy.linalg import cho_factor, cho_solve
 
 from ..errors import AnalysisInputError, EquilibriumError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load
-from ..model.components import FloatingRingBearing, LinearBearing, Model, PlainJournalBearing
-from . import _kernels as _k
-from .film import FilmOptions, bearing_films
+from ..model.components import FloatingRingBearing, Model
+from . import _equilibrium_kernels as _k
+from .film import FilmOptions
+from .film_table import film_table
 from .ring import petroff_ring_speed_ratio
 
 __all__ = ["FilmState", "BearingState", "Equilibrium", "EquilibriumSweep", "static_equilibrium",
@@ -349,7 +350,8 @@ def _prepare(model: Model) -> _Prepared:
 
 
 def _build(model: Model) -> _Prepared:
-    bearings = tuple(model.bearings)
+    # as the analyses see them: a film without its own viscosity has the oil's
+    bearings = tuple(model.bearing(b.name) for b in model.bearings)
     if not bearings:
         raise AnalysisInputError(f"model {model.name!r} has no bearings: no static equilibrium")
     nodes = []
@@ -363,46 +365,31 @@ def _build(model: Model) -> _Prepared:
             f"them to another node); a static equilibrium needs bearings at two or more distinct "
             f"nodes (a single support cannot resist the moment of the weight)")
     nb = len(bearings)
-    btype = np.empty(nb, dtype=np.int64)
-    jidx = np.empty(nb, dtype=np.int64)
+    table = film_table(model)  # bodies, speeds, geometry and viscosity of every film
+    btype = np.array([int(k) for k in table.kinds], dtype=np.int64)
+    jidx = np.array([2 * nodes.index(b.node) for b in bearings], dtype=np.int64)
     ridx = -np.ones(nb, dtype=np.int64)
     sidx = -np.ones(nb, dtype=np.int64)
-    films = np.full((nb, 2, 4), np.nan)
+    films = table.geometry_array()
     ring_mass = np.zeros(nb)
     ring_fix = np.zeros((nb, 2))
     nm = 2 * len(nodes)
-    n_frb = sum(isinstance(b, FloatingRingBearing) for b in bearings)
-    nxt_ring = nm
-    nxt_speed = nm + 2 * n_frb
-    col_len = np.zeros(nm + 2 * n_frb + sum(isinstance(b, FloatingRingBearing)
-                                             and b.kind == "full_floating" for b in bearings))
-    linear = []
-    for i, b in enumerate(bearings):
-        jidx[i] = 2 * nodes.index(b.node)
-        if isinstance(b, LinearBearing):
-            btype[i] = _k.B_LINEAR
-            linear.append((i, b))
-            col_len[jidx[i]:jidx[i] + 2] = np.maximum(col_len[jidx[i]:jidx[i] + 2], 1e-6)
-            continue
-        fl = bearing_films(b)
-        films[i, 0] = fl["inner"].as_tuple()
-        if isinstance(b, PlainJournalBearing):
-            btype[i] = _k.B_PLAIN
-            c = fl["inner"].clearance_m
+    n_ring = len(table.rings)
+    col_len = np.zeros(nm + 2 * n_ring + sum(r.spin >= 0 for r in table.rings))
+    for k, r in enumerate(table.rings):  # unknowns: ring (x, y) after the journals, then speeds
+        i = r.bearing_index
+        ring_mass[i] = r.mass_kg
+        ridx[i] = nm + 2 * k
+        col_len[ridx[i]:ridx[i] + 2] = films[i, 1, 2]
+        if r.spin >= 0:
+            sidx[i] = nm + 2 * n_ring + r.spin
+            col_len[sidx[i]] = 1.0
         else:
-            btype[i] = _k.B_FRB_FULL if b.kind == "full_floating" else _k.B_FRB_SEMI
-            films[i, 1] = fl["outer"].as_tuple()
-            ring_mass[i] = b.ring_mass_kg
-            ridx[i] = nxt_ring
-            col_len[nxt_ring:nxt_ring + 2] = fl["outer"].clearance_m
-            nxt_ring += 2
-            if b.kind == "full_floating":
-                sidx[i] = nxt_speed
-                col_len[nxt_speed] = 1.0
-                nxt_speed += 1
-            else:
-                ring_fix[i] = b.ring_static_position_m
-            c = fl["inner"].clearance_m + fl["outer"].clearance_m
+            ring_fix[i] = bearings[i].ring_static_position_m
+    linear = [(i, b) for i, b in enumerate(bearings) if btype[i] == _k.B_LINEAR]
+    for i in range(nb):
+        # column scale of a journal: the largest clearance (sum) of the bearings at its node
+        c = 1e-6 if btype[i] == _k.B_LINEAR else np.nansum(films[i, :, 2])
         col_len[jidx[i]:jidx[i] + 2] = np.maximum(col_len[jidx[i]:jidx[i] + 2], c)
     master_share = np.array([sum(bb.node == b.node for bb in bearings) for b in bearings],
                             dtype=float)

@@ -6,7 +6,7 @@ relative to the outer body (x, y) [m], the relative velocity (vx, vy) [m/s] and 
 speeds of the two surfaces [rad/s]. The film returns the pressure force on the inner body
 (the outer body gets the opposite) and the viscous torque about +z on each body.
 
-`film_forces` calls the compiled kernel (`turbodyn.bearings._kernels.film_forces`);
+`film_forces` calls the compiled kernel (`turbodyn.bearings._film_kernels.film_forces`);
 `film_forces_reference` is its readable, vectorised numpy twin, written along a different route
 (Sommerfeld-angle antiderivatives evaluated at both arc ends) so that a test comparing the two
 checks the algebra. The derivation is in ``docs/film_model.md``.
@@ -28,8 +28,8 @@ from enum import IntEnum
 import numpy as np
 
 from ..errors import AnalysisInputError
-from ..model.components import FloatingRingBearing, PlainJournalBearing
-from . import _kernels as _k
+from ..model.components import FloatingRingBearing, Oil, PlainJournalBearing, film_viscosity
+from . import _film_kernels as _k
 
 __all__ = [
     "CouetteArc", "TorqueRadius", "FilmOptions", "FilmGeometry", "FilmForces", "bearing_films",
@@ -86,19 +86,27 @@ class FilmGeometry:
                 float(self.viscosity_pa_s))
 
 
-def bearing_films(bearing: FloatingRingBearing | PlainJournalBearing) -> dict[str, FilmGeometry]:
+def bearing_films(bearing: FloatingRingBearing | PlainJournalBearing,
+                  oil: Oil | None = None) -> dict[str, FilmGeometry]:
     """The films of a bearing: {'inner', 'outer'} for a floating ring bearing (inner radius =
-    journal radius, outer radius = ring outer radius), {'inner'} for a plain bearing."""
+    journal radius, outer radius = ring outer radius), {'inner'} for a plain bearing.
+
+    A film without its own viscosity takes `oil`'s (`model.components.film_viscosity`); pass
+    the model's oil, or a bearing from `Model.bearing(name)`, which has it resolved already.
+    For a whole model, `turbodyn.bearings.film_table.film_table` lists every film.
+    """
+    def geometry(radius, f):
+        if f.viscosity_pa_s is None and oil is None:
+            raise ValueError(f"bearing {bearing.name!r}: a film has no viscosity of its own "
+                             "(it is the oil's): pass oil=model.oil or use model.bearing(name)")
+        mu = f.viscosity_pa_s if oil is None else film_viscosity(f, oil)
+        return FilmGeometry(radius, f.length_m, f.clearance_m, mu)
+
     if isinstance(bearing, FloatingRingBearing):
-        i, o = bearing.inner, bearing.outer
-        return {"inner": FilmGeometry(bearing.journal_radius_m, i.length_m, i.clearance_m,
-                                      i.viscosity_pa_s),
-                "outer": FilmGeometry(bearing.ring_outer_radius_m, o.length_m, o.clearance_m,
-                                      o.viscosity_pa_s)}
+        return {"inner": geometry(bearing.journal_radius_m, bearing.inner),
+                "outer": geometry(bearing.ring_outer_radius_m, bearing.outer)}
     if isinstance(bearing, PlainJournalBearing):
-        f = bearing.film
-        return {"inner": FilmGeometry(bearing.journal_radius_m, f.length_m, f.clearance_m,
-                                      f.viscosity_pa_s)}
+        return {"inner": geometry(bearing.journal_radius_m, bearing.film)}
     raise TypeError(f"bearing {getattr(bearing, 'name', bearing)!r} has no oil film")
 
 
@@ -173,7 +181,7 @@ def squeeze_film_coefficients(x: float, y: float, film: FilmGeometry
 
     The outer film of a semi-floating ring (a squeeze-film damper): K = 0 and the
     direction-averaged half-Sommerfeld damping (compiled kernel
-    `turbodyn.bearings._kernels.squeeze_film_coefficients`; docs/film_model.md section 4.1);
+    `turbodyn.bearings._film_kernels.squeeze_film_coefficients`; docs/film_model.md section 4.1);
     at the centre C = pi mu R L^3 / (2 C^3) times the identity.
     """
     _check_position(x, y, film)

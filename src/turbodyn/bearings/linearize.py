@@ -6,12 +6,12 @@ for a plain bearing):
 
     K_ij = -dF_i/dq_j,   C_ij = -dF_i/dqdot_j,
 
-F the film force on the inner body, evaluated analytically (`_kernels.film_jacobian`) at the
+F the film force on the inner body, evaluated analytically (`_film_kernels.film_jacobian`) at the
 equilibrium with the ring speed frozen at its equilibrium value. These are the types and the
 conventions of `turbodyn.analysis.linear_system`, which assembles them.
 
 The outer film of a semi-floating ring (ring pinned, omega_ring = 0) is a squeeze-film damper
-linearised about the ring's prescribed static position (`_kernels.squeeze_film_coefficients`):
+linearised about the ring's prescribed static position (`_film_kernels.squeeze_film_coefficients`):
 K = 0 (no surface motion, no pressure at rest) and the direction-averaged half-Sommerfeld
 damping, exactly pi mu R L^3 / (2 C^3) for a centred ring. Such a ring has no static stiffness
 to ground, so the linear model has zero eigenvalues: the rotor and its rings float as a rigid
@@ -25,9 +25,9 @@ from typing import Sequence
 import numpy as np
 
 from ..errors import AnalysisInputError
-from ..analysis.linear_system import BearingCoefficients, FilmCoefficients
+from .coefficients import BearingCoefficients, FilmCoefficients
 from ..model.components import Model
-from . import _kernels as _k
+from . import _equilibrium_kernels as _k
 from .equilibrium import (DEFAULT_MAX_ECCENTRICITY, DEFAULT_TOL, Equilibrium, EquilibriumSweep,
                           _check_raw, _check_speeds, _finish_sweep, _prepare, _solve_raw,
                           _start_vector)

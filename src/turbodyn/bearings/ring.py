@@ -22,7 +22,7 @@ from scipy.optimize import brentq
 
 from ..errors import AnalysisInputError
 from ..model.components import FloatingRingBearing
-from . import _kernels as _k
+from . import _film_kernels as _k
 from .film import FilmOptions, TorqueRadius, bearing_films
 
 __all__ = ["petroff_ring_speed_ratio", "ring_torque", "ring_speed"]

@@ -7,7 +7,7 @@ alpha = rotation about x (= -dy/dz), beta = rotation about y (= +dx/dz).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
@@ -98,11 +98,17 @@ class LinearBearing:
 
 @dataclass(frozen=True)
 class Film:
-    """One short-bearing oil film: radial clearance, axial length, dynamic viscosity."""
+    """One short-bearing oil film: radial clearance, axial length, dynamic viscosity.
+
+    ``viscosity_pa_s=None`` (the default) means "the model's oil": the value is not copied, it
+    is looked up by `film_viscosity` (the one place that resolves it), so a later change of
+    ``Model.oil`` (``--set oil.viscosity_pa_s=...``, ``dataclasses.replace(model, oil=...)``)
+    reaches every such film.
+    """
 
     clearance_m: float
     length_m: float
-    viscosity_pa_s: float
+    viscosity_pa_s: float | None = None
 
 
 @dataclass(frozen=True)
@@ -200,6 +206,25 @@ class Oil:
     density_kg_m3: float = 850.0
 
 
+def film_viscosity(film: Film, oil: Oil) -> float:
+    """Dynamic viscosity of `film` [Pa s]: its own, or the oil's when it has none.
+
+    The one resolution of a film's viscosity; `turbodyn.bearings.film_table` (and through it
+    every analysis) uses it.
+    """
+    return float(oil.viscosity_pa_s if film.viscosity_pa_s is None else film.viscosity_pa_s)
+
+
+def _with_oil(bearing, oil: Oil):
+    """`bearing` with its films' viscosity resolved against `oil` (see `film_viscosity`)."""
+    names = (("inner", "outer") if isinstance(bearing, FloatingRingBearing)
+             else ("film",) if isinstance(bearing, PlainJournalBearing) else ())
+    films = {k: getattr(bearing, k) for k in names}
+    changes = {k: replace(f, viscosity_pa_s=film_viscosity(f, oil)) for k, f in films.items()
+               if f.viscosity_pa_s is None}
+    return replace(bearing, **changes) if changes else bearing
+
+
 @dataclass(frozen=True)
 class Model:
     """A whole rotor-bearing model. Pure data: analyses are functions that take it."""
@@ -241,7 +266,9 @@ class Model:
         raise KeyError(name)
 
     def bearing(self, name: str) -> Bearing:
+        """The bearing `name` as the analyses see it: a film without its own viscosity shows
+        the oil's (`film_viscosity`); ``Model.bearings`` holds the films as given."""
         for b in self.bearings:
             if b.name == name:
-                return b
+                return _with_oil(b, self.oil)
         raise KeyError(name)

@@ -349,7 +349,8 @@ def _write_film(w: _Writer, bearing: str, key: str, film) -> None:
     w.header("bearings", bearing, key)
     w.kv("clearance_um", _in(film.clearance_m, "um"))
     w.kv("length_mm", _in(film.length_m, "mm"))
-    w.kv("viscosity_pa_s", float(film.viscosity_pa_s))
+    if film.viscosity_pa_s is not None:  # None: the oil's (components.film_viscosity)
+        w.kv("viscosity_pa_s", float(film.viscosity_pa_s))
 
 
 def dump_model(model: Model) -> str:

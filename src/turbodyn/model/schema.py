@@ -554,10 +554,9 @@ def _film(parent: _Table, key: str, oil_viscosity: float | None) -> Film | None:
         return None
     c = tbl.number("clearance_um", check=_CLEARANCE)
     length = tbl.number("length_mm", check=_SIZE)
-    # default: the oil's viscosity (None if that is invalid: the oil's problem is reported)
-    mu = (tbl.number("viscosity_pa_s", check=_VISCOSITY) if tbl.has("viscosity_pa_s")
-          else oil_viscosity)
-    if None in (c, length, mu):
+    # no viscosity_pa_s: None, "the oil's" (resolved by components.film_viscosity, not copied)
+    mu = tbl.number("viscosity_pa_s", check=_VISCOSITY) if tbl.has("viscosity_pa_s") else None
+    if None in (c, length) or (mu is None and tbl.has("viscosity_pa_s")):
         return None
     return Film(_UM(c), _MM(length), mu)
 

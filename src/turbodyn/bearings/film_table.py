@@ -1,0 +1,226 @@
+"""The film table: which bodies every oil film couples, which speeds it sees, what it is made of.
+
+Built once, in Python, from a `Model` (`film_table(model)`), and the only place where bearing
+topology is decided. Every consumer (static equilibrium, linearisation, run-up right-hand side
+and Jacobian, energy balance, derived outputs) reads it instead of re-deriving "film f of
+bearing b lies between journal and ring, sees (Omega, Omega_r), has R = R_j".
+
+One row per film, in model order (bearing by bearing, inner film before outer film):
+
+| field | meaning |
+|---|---|
+| `bearing`, `bearing_index`, `node` | the bearing (name, index in `model.bearings`, rotor node) |
+| `film`, `slot` | 'inner' (slot 0; the only film of a plain bearing) or 'outer' (slot 1) |
+| `model` | `FilmModel` code: which kernel evaluates the film (one dispatch, `_film_kernels`) |
+| `inner_body`, `outer_body` | `Body`: JOURNAL (the rotor at `node`), RING (the bearing's ring), HOUSING |
+| `inner_speed`, `outer_speed` | `Speed` source of each surface: ZERO, ROTOR (Omega), RING (Omega_r) |
+| `ring`, `spin` | index of the bearing's ring among all rings / of its spin state among the spinning rings (-1: none) |
+| `radius_m`, `length_m`, `clearance_m` | film radius R (inner surface), axial length L, radial clearance C |
+| `viscosity_pa_s`, `viscosity_source` | mu, resolved by `model.components.film_viscosity`: 'film' (its own) or 'oil' |
+| `params` | the film model's parameter block (layout: the `SP_*` offsets for `FilmModel.SHORT`) |
+
+Packed for compiled code (`FilmTable.ints`, `FilmTable.params`): one int row per film with the
+named columns `FI_*` below, and a flat float array holding every film's parameter block at
+offset ``ints[f, FI_PAR]`` (``ints[f, FI_NPAR]`` values). A film model with more parameters
+(a thermal film, a finite-length grid) gets a longer block; nothing else changes.
+
+Bearing kinds (`BearingKind`, the one type code of every kernel): LINEAR, PLAIN, FRB_FULL,
+FRB_SEMI. Rings (`RingEntry`): one per floating ring bearing, mass and polar inertia, whether it
+spins.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+
+import numpy as np
+
+from ..model.components import (FloatingRingBearing, LinearBearing, Model, PlainJournalBearing,
+                                film_viscosity)
+
+__all__ = ["BearingKind", "Body", "Speed", "FilmModel", "FilmEntry", "RingEntry", "FilmTable",
+           "film_table", "bearing_kind"]
+
+
+class BearingKind(IntEnum):
+    """Type code of a bearing in every compiled kernel."""
+
+    LINEAR = 0
+    PLAIN = 1
+    FRB_FULL = 2
+    FRB_SEMI = 3
+
+
+class Body(IntEnum):
+    """A body a film touches."""
+
+    JOURNAL = 0   # the rotor at the bearing node
+    RING = 1      # the bearing's floating ring
+    HOUSING = 2   # the (possibly moving) housing
+
+
+class Speed(IntEnum):
+    """Where a film surface's angular speed comes from."""
+
+    ZERO = 0    # housing, or a semi-floating (pinned) ring
+    ROTOR = 1   # the rotor speed Omega
+    RING = 2    # the spin speed of the bearing's full-floating ring
+
+
+class FilmModel(IntEnum):
+    """Film models; each has one kernel and one parameter block layout."""
+
+    SHORT = 0   # short-bearing (Ocvirk) film, half-Sommerfeld cavitation (docs/film_model.md)
+
+
+# --- packed int row of a film (FilmTable.ints[f, FI_*]) ------------------------------------
+(FI_BEARING, FI_SLOT, FI_MODEL, FI_INNER, FI_OUTER, FI_SPEED_INNER, FI_SPEED_OUTER, FI_RING,
+ FI_SPIN, FI_PAR, FI_NPAR) = range(11)
+FI_N = 11
+
+# --- parameter block of FilmModel.SHORT (FilmTable.params[ints[f, FI_PAR] + SP_*]) ----------
+SP_RADIUS, SP_LENGTH, SP_CLEARANCE, SP_VISCOSITY = range(4)
+SP_N = 4
+
+SLOT_NAMES = ("inner", "outer")
+
+
+@dataclass(frozen=True)
+class FilmEntry:
+    """One film of the table (see the module docstring for the fields)."""
+
+    bearing: str
+    bearing_index: int
+    node: int
+    film: str
+    slot: int
+    model: FilmModel
+    inner_body: Body
+    outer_body: Body
+    inner_speed: Speed
+    outer_speed: Speed
+    ring: int
+    spin: int
+    radius_m: float
+    length_m: float
+    clearance_m: float
+    viscosity_pa_s: float
+    viscosity_source: str
+
+    @property
+    def params(self) -> tuple[float, ...]:
+        """The parameter block of the film's model (`SP_*` layout for `FilmModel.SHORT`)."""
+        return (self.radius_m, self.length_m, self.clearance_m, self.viscosity_pa_s)
+
+    @property
+    def geometry(self) -> tuple[float, float, float, float]:
+        """(R, L, C, mu), the argument order of the film kernels."""
+        return (self.radius_m, self.length_m, self.clearance_m, self.viscosity_pa_s)
+
+
+@dataclass(frozen=True)
+class RingEntry:
+    """One floating ring: its bearing, mass, polar inertia, and spin state index (-1: pinned)."""
+
+    bearing: str
+    bearing_index: int
+    mass_kg: float
+    polar_inertia_kg_m2: float
+    spin: int
+
+
+@dataclass(frozen=True)
+class FilmTable:
+    """All films (and rings) of a model; `film_table(model)` builds it."""
+
+    films: tuple[FilmEntry, ...]
+    rings: tuple[RingEntry, ...]
+    kinds: tuple[BearingKind, ...]        # per bearing, model order
+    names: tuple[str, ...]                # bearing names, model order
+    ints: np.ndarray                      # (n_films, FI_N) int64, read-only
+    params: np.ndarray                    # flat float64, read-only
+
+    @property
+    def n_films(self) -> int:
+        return len(self.films)
+
+    def of_bearing(self, b: int) -> tuple[FilmEntry, ...]:
+        """Films of bearing index `b` (inner first)."""
+        return tuple(f for f in self.films if f.bearing_index == b)
+
+    def film(self, bearing: str, film: str) -> FilmEntry:
+        for f in self.films:
+            if f.bearing == bearing and f.film == film:
+                return f
+        raise KeyError((bearing, film))
+
+    def ring_of(self, b: int) -> RingEntry | None:
+        for r in self.rings:
+            if r.bearing_index == b:
+                return r
+        return None
+
+    def geometry_array(self) -> np.ndarray:
+        """(n_bearings, 2, 4): (R, L, C, mu) per [bearing, slot]; NaN where there is no film."""
+        out = np.full((len(self.kinds), 2, 4), np.nan)
+        for f in self.films:
+            out[f.bearing_index, f.slot] = f.geometry
+        return out
+
+
+def bearing_kind(bearing) -> BearingKind:
+    """The kind code of one bearing."""
+    if isinstance(bearing, LinearBearing):
+        return BearingKind.LINEAR
+    if isinstance(bearing, PlainJournalBearing):
+        return BearingKind.PLAIN
+    if isinstance(bearing, FloatingRingBearing):
+        return BearingKind.FRB_FULL if bearing.kind == "full_floating" else BearingKind.FRB_SEMI
+    raise TypeError(type(bearing).__name__)
+
+
+def film_table(model: Model) -> FilmTable:
+    """Build the film table of `model` (every film's bodies, speeds, geometry and viscosity)."""
+    films: list[FilmEntry] = []
+    rings: list[RingEntry] = []
+    kinds = []
+    for b, br in enumerate(model.bearings):
+        kind = bearing_kind(br)
+        kinds.append(kind)
+        if kind == BearingKind.LINEAR:
+            continue
+        ring = spin = -1
+        if kind in (BearingKind.FRB_FULL, BearingKind.FRB_SEMI):
+            ring = len(rings)
+            if kind == BearingKind.FRB_FULL:
+                spin = sum(r.spin >= 0 for r in rings)
+            rings.append(RingEntry(br.name, b, float(br.ring_mass_kg),
+                                   float(br.ring_polar_inertia_kg_m2), spin))
+            ring_speed = Speed.RING if kind == BearingKind.FRB_FULL else Speed.ZERO
+            # (film, radius, inner body, outer body, inner speed, outer speed)
+            layout = [(br.inner, br.journal_radius_m, Body.JOURNAL, Body.RING, Speed.ROTOR,
+                       ring_speed),
+                      (br.outer, br.ring_outer_radius_m, Body.RING, Body.HOUSING, ring_speed,
+                       Speed.ZERO)]
+        else:
+            layout = [(br.film, br.journal_radius_m, Body.JOURNAL, Body.HOUSING, Speed.ROTOR,
+                       Speed.ZERO)]
+        for slot, (fm, radius, bi, bo, si, so) in enumerate(layout):
+            films.append(FilmEntry(
+                br.name, b, int(br.node), SLOT_NAMES[slot], slot, FilmModel.SHORT, bi, bo, si,
+                so, ring, spin, float(radius), float(fm.length_m), float(fm.clearance_m),
+                film_viscosity(fm, model.oil), "oil" if fm.viscosity_pa_s is None else "film"))
+    ints = np.zeros((len(films), FI_N), dtype=np.int64)
+    blocks = []
+    pos = 0
+    for k, f in enumerate(films):
+        block = np.asarray(f.params, dtype=float)
+        ints[k] = (f.bearing_index, f.slot, int(f.model), int(f.inner_body), int(f.outer_body),
+                   int(f.inner_speed), int(f.outer_speed), f.ring, f.spin, pos, block.size)
+        blocks.append(block)
+        pos += block.size
+    params = np.concatenate(blocks) if blocks else np.zeros(0)
+    ints.flags.writeable = False
+    params.flags.writeable = False
+    return FilmTable(tuple(films), tuple(rings), tuple(kinds),
+                     tuple(b.name for b in model.bearings), ints, params)
