@@ -32,6 +32,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .film_table import SP_CLEARANCE, SP_LENGTH, SP_RADIUS, SP_VISCOSITY, FilmModel
+
 COUETTE_FULL = 0
 COUETTE_PRESSURISED = 1
 RADIUS_FILM = 0
@@ -365,3 +367,45 @@ def squeeze_film_coefficients(x, y, radius, length, clearance, viscosity, K, Cd)
     Cd[1, 0] = Cd[0, 1]
     Cd[1, 1] = crr * s0 * s0 + ctt * c0 * c0
     return True
+
+
+# ------------------------------------------------------------------------------------------
+# The one dispatch on the film model (film_table.FilmModel): every kernel that evaluates a
+# film of the film table calls these two, with the table's packed parameter array `par` and
+# the film's block offset `o` (layout: film_table.SP_* for FilmModel.SHORT). A new film model
+# adds its code to FilmModel, its parameter block to film_table, and a branch here.
+# ------------------------------------------------------------------------------------------
+FM_SHORT = int(FilmModel.SHORT)
+
+
+@njit(cache=True)
+def film_model_forces(model, par, o, x, y, vx, vy, omega_inner, omega_outer, couette_arc,
+                      torque_radius):
+    """`film_forces` of a film of the film table (model code, parameter block at par[o:])."""
+    if model == FM_SHORT:
+        return film_forces(x, y, vx, vy, omega_inner, omega_outer, par[o + SP_RADIUS],
+                           par[o + SP_LENGTH], par[o + SP_CLEARANCE], par[o + SP_VISCOSITY],
+                           couette_arc, torque_radius)
+    return np.nan, np.nan, np.nan, np.nan
+
+
+@njit(cache=True)
+def film_model_jacobian(model, par, o, x, y, vx, vy, omega_inner, omega_outer, couette_arc,
+                        torque_radius, out):
+    """`film_jacobian` of a film of the film table (model code, parameter block at par[o:])."""
+    if model == FM_SHORT:
+        return film_jacobian(x, y, vx, vy, omega_inner, omega_outer, par[o + SP_RADIUS],
+                             par[o + SP_LENGTH], par[o + SP_CLEARANCE], par[o + SP_VISCOSITY],
+                             couette_arc, torque_radius, out)
+    for i in range(4):
+        for j in range(7):
+            out[i, j] = np.nan
+    return False
+
+
+@njit(cache=True)
+def film_model_clearance(model, par, o):
+    """Radial clearance of a film of the film table [m] (for eccentricity ratios)."""
+    if model == FM_SHORT:
+        return par[o + SP_CLEARANCE]
+    return np.nan

@@ -30,474 +30,39 @@ m e at phase delta: Fx = m e (phi'^2 cos(phi+delta) + phi'' sin(phi+delta)),
 Fy = m e (phi'^2 sin(phi+delta) - phi'' cos(phi+delta)). Housing (engine) excitation: u_h = (ax cos(w t + px), ay cos(w t + py)),
 the same for every bearing housing.
 
-All film forces/torques come from `turbodyn.bearings._kernels.film_forces` (and its analytic
-derivatives `film_jacobian`): the product has one film kernel.
+Which bodies every film couples and which speeds it sees comes from the film table
+(`turbodyn.bearings.film_table`), packed into the arrays here; the compiled right-hand side,
+Jacobian and eccentricity event (`_system_kernels.py`) loop over its rows and evaluate each
+film through the one film-model dispatch (`bearings._film_kernels.film_model_forces` /
+`film_model_jacobian`): the product has one film kernel. This module is the Python side: it
+builds the packed arrays (`build_system`) and describes the state layout (`RotorSystem`).
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
 
-from ..bearings import _kernels as fk
-from .rosenbrock import EVENT_SIG, JAC_SIG, RHS_SIG
-
-# --- layout of the int parameter array pi -------------------------------------------------
-P_NG, P_NB, P_NRING, P_NSPIN, P_NUNB, P_NKNOT, P_HOUSING, P_ARC, P_RMODE, P_NSTATE = range(10)
-(O_AK, O_AG, O_AGRAV, O_TB, O_MTB, O_BPAR, O_UNB, O_KNOT, O_HOUS, O_GRAV, O_EVT,
- O_AGA) = range(10, 22)
-P_BEARINGS = 32  # then 5 ints per bearing: type, ring index, spin index, table offset, table n
-BI = 5
-NBPAR = 18  # floats per bearing: inner film R L C mu, outer film R L C mu, m_r, I_r, K(4), C(4)
-
-BT_LINEAR, BT_PLAIN, BT_FRB_FULL, BT_FRB_SEMI = 0, 1, 2, 3
-
-
-@njit(cache=True)
-def profile_at(pf, pi, seg, t):
-    """(Omega, Omega', phi) of the speed profile on piece `seg` (extrapolated linearly)."""
-    nk = pi[P_NKNOT]
-    o = pi[O_KNOT]
-    s = seg
-    if s > nk - 2:
-        s = nk - 2
-    if s < 0:
-        s = 0
-    t0 = pf[o + s]
-    t1 = pf[o + s + 1]
-    w0 = pf[o + nk + s]
-    w1 = pf[o + nk + s + 1]
-    ph0 = pf[o + 2 * nk + s]
-    wd = (w1 - w0) / (t1 - t0)
-    dt = t - t0
-    return w0 + wd * dt, wd, ph0 + w0 * dt + 0.5 * wd * dt * dt
-
-
-@njit(cache=True)
-def housing_at(pf, pi, t):
-    """Housing displacement and velocity (ux, uy, vx, vy)."""
-    if pi[P_HOUSING] == 0:
-        return 0.0, 0.0, 0.0, 0.0
-    o = pi[O_HOUS]
-    ax, ay, px, py, w = pf[o], pf[o + 1], pf[o + 2], pf[o + 3], pf[o + 4]
-    return (ax * math.cos(w * t + px), ay * math.cos(w * t + py),
-            -ax * w * math.sin(w * t + px), -ay * w * math.sin(w * t + py))
-
-
-@njit(cache=True)
-def housing_acc(pf, pi, t):
-    """Housing acceleration (ax, ay)."""
-    if pi[P_HOUSING] == 0:
-        return 0.0, 0.0
-    o = pi[O_HOUS]
-    ax, ay, px, py, w = pf[o], pf[o + 1], pf[o + 2], pf[o + 3], pf[o + 4]
-    return -ax * w * w * math.cos(w * t + px), -ay * w * w * math.cos(w * t + py)
-
-
-@njit(cache=True)
-def _linear_slopes(pf, pi, b, omega, dkc):
-    """dkc[0:8] = d(K, C)/d(omega) of linear bearing b (0 outside its table or without one);
-    the same table interval as `_linear_coefficients`."""
-    for i in range(8):
-        dkc[i] = 0.0
-    ns = pi[P_BEARINGS + BI * b + 4]
-    if ns == 0:
-        return
-    ot = pi[P_BEARINGS + BI * b + 3]
-    if omega <= pf[ot] or omega >= pf[ot + ns - 1]:
-        return
-    j = 0
-    while pf[ot + j + 1] < omega:
-        j += 1
-    ds = pf[ot + j + 1] - pf[ot + j]
-    for i in range(8):
-        dkc[i] = (pf[ot + ns + 8 * (j + 1) + i] - pf[ot + ns + 8 * j + i]) / ds
-
-
-@njit(cache=True)
-def _linear_coefficients(pf, pi, b, omega, kc):
-    """kc[0:4] = K (row-major), kc[4:8] = C of linear bearing b at rotor speed omega."""
-    ob = pi[O_BPAR] + NBPAR * b
-    ns = pi[P_BEARINGS + BI * b + 4]
-    if ns == 0:
-        for i in range(8):
-            kc[i] = pf[ob + 10 + i]
-        return
-    ot = pi[P_BEARINGS + BI * b + 3]
-    # table: speeds (ns), then ns rows of 8 coefficients
-    if omega <= pf[ot]:
-        for i in range(8):
-            kc[i] = pf[ot + ns + i]
-        return
-    if omega >= pf[ot + ns - 1]:
-        for i in range(8):
-            kc[i] = pf[ot + ns + 8 * (ns - 1) + i]
-        return
-    j = 0
-    while pf[ot + j + 1] < omega:
-        j += 1
-    s = (omega - pf[ot + j]) / (pf[ot + j + 1] - pf[ot + j])
-    for i in range(8):
-        kc[i] = (1.0 - s) * pf[ot + ns + 8 * j + i] + s * pf[ot + ns + 8 * (j + 1) + i]
-
-
-@njit(cache=True)
-def _journal(pf, pi, b, y, ng):
-    """Journal (x, y, vx, vy) of bearing b from the rotor coordinates."""
-    o = np.uint64(pi[O_TB] + 2 * ng * b)
-    v0 = np.uint64(ng + 2 * pi[P_NRING])
-    ung = np.uint64(ng)
-    x = 0.0
-    yy = 0.0
-    vx = 0.0
-    vy = 0.0
-    for j in range(ung):
-        tx = pf[o + j]
-        ty = pf[o + ung + j]
-        x += tx * y[j]
-        yy += ty * y[j]
-        vx += tx * y[v0 + j]
-        vy += ty * y[v0 + j]
-    return x, yy, vx, vy
-
-
-@njit(RHS_SIG, cache=True, fastmath={"reassoc", "contract"})
-def rotor_rhs(t, y, pf, pi, seg, out):
-    ng = pi[P_NG]
-    nb = pi[P_NB]
-    nring = pi[P_NRING]
-    arc = pi[P_ARC]
-    rmode = pi[P_RMODE]
-    om, omd, phi = profile_at(pf, pi, seg, t)
-    ux, uy, uvx, uvy = housing_at(pf, pi, t)
-    oak = pi[O_AK]
-    oag = pi[O_AG]
-    ogr = pi[O_AGRAV]
-    v0 = ng + 2 * nring  # first velocity state
-    # rotor: q' = v ; v' = -(AK + Omega' AGA) q - Omega AG v + a_grav + ...
-    # (unsigned indices: no negative-index wrap-around, so LLVM vectorises the matvecs; the
-    # Omega' AGA q term is folded into the stiffness product's loop)
-    ung = np.uint64(ng)
-    uv0 = np.uint64(v0)
-    uak = np.uint64(oak)
-    uag = np.uint64(oag)
-    uaa = np.uint64(pi[O_AGA])
-    ugr = np.uint64(ogr)
-    for i in range(ung):
-        out[i] = y[uv0 + i]
-        sk = 0.0
-        sg = 0.0
-        rk = uak + i * ung
-        ra = uaa + i * ung
-        rg = uag + i * ung
-        for j in range(ung):
-            sk += (pf[rk + j] + omd * pf[ra + j]) * y[j]
-            sg += pf[rg + j] * y[uv0 + j]
-        out[uv0 + i] = pf[ugr + i] - sk - om * sg
-    # unbalances
-    ou = pi[O_UNB]
-    for u in range(pi[P_NUNB]):
-        base = ou + u * (2 + 2 * ng)
-        me = pf[base]
-        ang = phi + pf[base + 1]
-        ca = math.cos(ang)
-        sa = math.sin(ang)
-        fx = me * (om * om * ca + omd * sa)
-        fy = me * (om * om * sa - omd * ca)
-        ub = np.uint64(base + 2)
-        for i in range(ung):
-            out[uv0 + i] += pf[ub + 2 * i] * fx + pf[ub + 1 + 2 * i] * fy
-    gx = pf[pi[O_GRAV]]
-    gy = pf[pi[O_GRAV] + 1]
-    r0 = ng
-    rv0 = 2 * ng + 2 * nring
-    s0 = 2 * ng + 4 * nring
-    for b in range(nb):
-        bt = pi[P_BEARINGS + BI * b]
-        ri = pi[P_BEARINGS + BI * b + 1]
-        si = pi[P_BEARINGS + BI * b + 2]
-        ob = pi[O_BPAR] + NBPAR * b
-        xj, yj, vxj, vyj = _journal(pf, pi, b, y, ng)
-        if bt == BT_LINEAR:
-            kc = np.empty(8)
-            _linear_coefficients(pf, pi, b, om, kc)
-            dx = xj - ux
-            dy = yj - uy
-            dvx = vxj - uvx
-            dvy = vyj - uvy
-            fx = -(kc[0] * dx + kc[1] * dy) - (kc[4] * dvx + kc[5] * dvy)
-            fy = -(kc[2] * dx + kc[3] * dy) - (kc[6] * dvx + kc[7] * dvy)
-        elif bt == BT_PLAIN:
-            fx, fy, ti, to = fk.film_forces(xj - ux, yj - uy, vxj - uvx, vyj - uvy, om, 0.0,
-                                            pf[ob], pf[ob + 1], pf[ob + 2], pf[ob + 3], arc, rmode)
-        else:
-            xr = y[r0 + 2 * ri]
-            yr = y[r0 + 2 * ri + 1]
-            vxr = y[rv0 + 2 * ri]
-            vyr = y[rv0 + 2 * ri + 1]
-            wr = y[s0 + si] if si >= 0 else 0.0
-            fx, fy, ti_i, to_i = fk.film_forces(xj - xr, yj - yr, vxj - vxr, vyj - vyr, om, wr,
-                                                pf[ob], pf[ob + 1], pf[ob + 2], pf[ob + 3],
-                                                arc, rmode)
-            gox, goy, ti_o, to_o = fk.film_forces(xr - ux, yr - uy, vxr - uvx, vyr - uvy, wr, 0.0,
-                                                  pf[ob + 4], pf[ob + 5], pf[ob + 6], pf[ob + 7],
-                                                  arc, rmode)
-            mr = pf[ob + 8]
-            out[r0 + 2 * ri] = vxr
-            out[r0 + 2 * ri + 1] = vyr
-            out[rv0 + 2 * ri] = (-fx + gox) / mr + gx
-            out[rv0 + 2 * ri + 1] = (-fy + goy) / mr + gy
-            if si >= 0:
-                out[s0 + si] = (to_i + ti_o) / pf[ob + 9]
-        om_ = np.uint64(pi[O_MTB] + 2 * ng * b)
-        for i in range(ung):
-            out[uv0 + i] += pf[om_ + 2 * i] * fx + pf[om_ + 2 * i + 1] * fy
-
-
-@njit(cache=True)
-def _acc_cols(J, row, coef, pf, pi, b, ng, col_q, col_v, cx, cy, cvx, cvy):
-    """J[row, :] += coef * d(relative journal quantities)/d(rotor coords) for bearing b.
-
-    cx, cy: derivative of the row quantity w.r.t. the journal x, y; cvx, cvy: w.r.t. vx, vy.
-    """
-    o = pi[O_TB] + 2 * ng * b
-    for j in range(ng):
-        tx = pf[o + j]
-        ty = pf[o + ng + j]
-        if tx == 0.0 and ty == 0.0:
-            continue
-        J[row, col_q + j] += coef * (cx * tx + cy * ty)
-        J[row, col_v + j] += coef * (cvx * tx + cvy * ty)
-
-
-@njit(JAC_SIG, cache=True)
-def rotor_jac(t, y, pf, pi, seg, J):
-    ng = pi[P_NG]
-    nb = pi[P_NB]
-    nring = pi[P_NRING]
-    n = pi[P_NSTATE]
-    arc = pi[P_ARC]
-    rmode = pi[P_RMODE]
-    om, omd, phi = profile_at(pf, pi, seg, t)
-    ux, uy, uvx, uvy = housing_at(pf, pi, t)
-    uax, uay = housing_acc(pf, pi, t)
-    # J has n + 1 rows when the integrator asks for the time derivative df/dt (row n)
-    want_dt = J.shape[0] > n
-    # unsigned indices in the dense loops (no negative-index wrap-around: vectorised)
-    un = np.uint64(n)
-    for i in range(np.uint64(J.shape[0])):
-        for j in range(un):
-            J[i, j] = 0.0
-    oak = pi[O_AK]
-    oag = pi[O_AG]
-    v0 = ng + 2 * nring
-    ung = np.uint64(ng)
-    uv0 = np.uint64(v0)
-    uak = np.uint64(oak)
-    uag = np.uint64(oag)
-    uaa = np.uint64(pi[O_AGA])
-    for i in range(ung):
-        J[i, uv0 + i] = 1.0
-        rk = uak + i * ung
-        ra = uaa + i * ung
-        rg = uag + i * ung
-        for j in range(ung):
-            J[uv0 + i, j] = -pf[rk + j] - omd * pf[ra + j]
-            J[uv0 + i, uv0 + j] = -om * pf[rg + j]
-    if want_dt:
-        # gyroscopic term -Omega AG v and the unbalance forces (phi' = Omega, Omega'' = 0 on a
-        # piece; so the angular-acceleration term -Omega' AGA q has no time derivative either)
-        for i in range(ung):
-            sg = 0.0
-            rg = uag + i * ung
-            for j in range(ung):
-                sg -= pf[rg + j] * y[uv0 + j]
-            J[un, uv0 + i] = omd * sg
-        ou = pi[O_UNB]
-        for u in range(pi[P_NUNB]):
-            base = ou + u * (2 + 2 * ng)
-            me = pf[base]
-            ang = phi + pf[base + 1]
-            ca = math.cos(ang)
-            sa = math.sin(ang)
-            dfx = me * (3.0 * om * omd * ca - om * om * om * sa)
-            dfy = me * (3.0 * om * omd * sa + om * om * om * ca)
-            for i in range(ng):
-                J[n, v0 + i] += pf[base + 2 + 2 * i] * dfx + pf[base + 3 + 2 * i] * dfy
-    r0 = ng
-    rv0 = 2 * ng + 2 * nring
-    s0 = 2 * ng + 4 * nring
-    kc = np.empty(8)
-    dkc = np.empty(8)
-    wi = np.empty((4, 7))
-    wo = np.empty((4, 7))
-    dfj = np.empty((2, 4))  # d(journal force)/d(journal x, y, vx, vy)
-    for b in range(nb):
-        dfx_t = 0.0  # d(journal force)/dt at fixed state
-        dfy_t = 0.0
-        bt = pi[P_BEARINGS + BI * b]
-        ri = pi[P_BEARINGS + BI * b + 1]
-        si = pi[P_BEARINGS + BI * b + 2]
-        ob = pi[O_BPAR] + NBPAR * b
-        omt = pi[O_MTB] + 2 * ng * b
-        otb = pi[O_TB] + 2 * ng * b
-        xj, yj, vxj, vyj = _journal(pf, pi, b, y, ng)
-        if bt == BT_LINEAR:
-            _linear_coefficients(pf, pi, b, om, kc)
-            for r in range(2):
-                dfj[r, 0] = -kc[2 * r]
-                dfj[r, 1] = -kc[2 * r + 1]
-                dfj[r, 2] = -kc[4 + 2 * r]
-                dfj[r, 3] = -kc[4 + 2 * r + 1]
-            if want_dt:
-                _linear_slopes(pf, pi, b, om, dkc)
-                dx = xj - ux
-                dy = yj - uy
-                dvx = vxj - uvx
-                dvy = vyj - uvy
-                dfx_t = (-omd * (dkc[0] * dx + dkc[1] * dy + dkc[4] * dvx + dkc[5] * dvy)
-                         + kc[0] * uvx + kc[1] * uvy + kc[4] * uax + kc[5] * uay)
-                dfy_t = (-omd * (dkc[2] * dx + dkc[3] * dy + dkc[6] * dvx + dkc[7] * dvy)
-                         + kc[2] * uvx + kc[3] * uvy + kc[6] * uax + kc[7] * uay)
-        elif bt == BT_PLAIN:
-            fk.film_jacobian(xj - ux, yj - uy, vxj - uvx, vyj - uvy, om, 0.0, pf[ob], pf[ob + 1],
-                             pf[ob + 2], pf[ob + 3], arc, rmode, wi)
-            for r in range(2):
-                for c in range(4):
-                    dfj[r, c] = wi[r, 1 + c]
-            if want_dt:
-                dfx_t = wi[0, 5] * omd - (wi[0, 1] * uvx + wi[0, 2] * uvy + wi[0, 3] * uax
-                                          + wi[0, 4] * uay)
-                dfy_t = wi[1, 5] * omd - (wi[1, 1] * uvx + wi[1, 2] * uvy + wi[1, 3] * uax
-                                          + wi[1, 4] * uay)
-        else:
-            xr = y[r0 + 2 * ri]
-            yr = y[r0 + 2 * ri + 1]
-            vxr = y[rv0 + 2 * ri]
-            vyr = y[rv0 + 2 * ri + 1]
-            wr = y[s0 + si] if si >= 0 else 0.0
-            fk.film_jacobian(xj - xr, yj - yr, vxj - vxr, vyj - vyr, om, wr, pf[ob], pf[ob + 1],
-                             pf[ob + 2], pf[ob + 3], arc, rmode, wi)
-            fk.film_jacobian(xr - ux, yr - uy, vxr - uvx, vyr - uvy, wr, 0.0, pf[ob + 4],
-                             pf[ob + 5], pf[ob + 6], pf[ob + 7], arc, rmode, wo)
-            for r in range(2):
-                for c in range(4):
-                    dfj[r, c] = wi[r, 1 + c]
-            mr = pf[ob + 8]
-            cR = r0 + 2 * ri   # ring position columns
-            cV = rv0 + 2 * ri  # ring velocity columns
-            # rotor rows: force Fi(journal - ring, Omega, wr) -> columns of ring and spin
-            for i in range(ng):
-                mx = pf[omt + 2 * i]
-                my = pf[omt + 2 * i + 1]
-                for c in range(2):
-                    J[v0 + i, cR + c] -= mx * wi[0, 1 + c] + my * wi[1, 1 + c]
-                    J[v0 + i, cV + c] -= mx * wi[0, 3 + c] + my * wi[1, 3 + c]
-                if si >= 0:
-                    J[v0 + i, s0 + si] += mx * wi[0, 6] + my * wi[1, 6]
-            # ring rows
-            J[cR, cV] = 1.0
-            J[cR + 1, cV + 1] = 1.0
-            for r in range(2):
-                row = cV + r
-                # -Fi/m: journal columns
-                _acc_cols(J, row, -1.0 / mr, pf, pi, b, ng, 0, v0, wi[r, 1], wi[r, 2], wi[r, 3],
-                          wi[r, 4])
-                for c in range(2):
-                    J[row, cR + c] += (wi[r, 1 + c] + wo[r, 1 + c]) / mr
-                    J[row, cV + c] += (wi[r, 3 + c] + wo[r, 3 + c]) / mr
-                if si >= 0:
-                    J[row, s0 + si] += (-wi[r, 6] + wo[r, 5]) / mr
-            if si >= 0:
-                row = s0 + si
-                ir = pf[ob + 9]
-                # inner film torque on the ring (row 3 of wi), outer film torque on the ring (row 2 of wo)
-                _acc_cols(J, row, 1.0 / ir, pf, pi, b, ng, 0, v0, wi[3, 1], wi[3, 2], wi[3, 3],
-                          wi[3, 4])
-                for c in range(2):
-                    J[row, cR + c] += (-wi[3, 1 + c] + wo[2, 1 + c]) / ir
-                    J[row, cV + c] += (-wi[3, 3 + c] + wo[2, 3 + c]) / ir
-                J[row, row] += (wi[3, 6] + wo[2, 5]) / ir
-            if want_dt:
-                # inner film: through Omega only; outer film: through the housing motion only
-                dfx_t = wi[0, 5] * omd
-                dfy_t = wi[1, 5] * omd
-                for r in range(2):
-                    dgo = -(wo[r, 1] * uvx + wo[r, 2] * uvy + wo[r, 3] * uax + wo[r, 4] * uay)
-                    J[n, cV + r] = (-wi[r, 5] * omd + dgo) / mr
-                if si >= 0:
-                    dto = -(wo[2, 1] * uvx + wo[2, 2] * uvy + wo[2, 3] * uax + wo[2, 4] * uay)
-                    J[n, s0 + si] = (wi[3, 5] * omd + dto) / pf[ob + 9]
-        # rotor rows: d(journal force)/d(rotor coordinates) = MTB dfj TB, a rank-2 update;
-        # with all FE DOFs (T = I) a TB row has 2 non-zeros, so zero columns are skipped
-        for j in range(ng):
-            tx = pf[otb + j]
-            ty = pf[otb + ng + j]
-            if tx == 0.0 and ty == 0.0:
-                continue
-            aq0 = dfj[0, 0] * tx + dfj[0, 1] * ty
-            aq1 = dfj[1, 0] * tx + dfj[1, 1] * ty
-            av0 = dfj[0, 2] * tx + dfj[0, 3] * ty
-            av1 = dfj[1, 2] * tx + dfj[1, 3] * ty
-            uj = np.uint64(j)
-            uomt = np.uint64(omt)
-            for i in range(ung):
-                mx = pf[uomt + 2 * i]
-                my = pf[uomt + 2 * i + 1]
-                J[uv0 + i, uj] += mx * aq0 + my * aq1
-                J[uv0 + i, uv0 + uj] += mx * av0 + my * av1
-        if want_dt:
-            for i in range(ng):
-                J[n, v0 + i] += pf[omt + 2 * i] * dfx_t + pf[omt + 2 * i + 1] * dfy_t
-
-
-@njit(cache=True)
-def max_eccentricity_ratio(y, pf, pi, t):
-    """(largest film eccentricity ratio, bearing index, film 0 inner / 1 outer)."""
-    ng = pi[P_NG]
-    ux, uy, uvx, uvy = housing_at(pf, pi, t)
-    worst = -1.0
-    wb = -1
-    wf = -1
-    for b in range(pi[P_NB]):
-        bt = pi[P_BEARINGS + BI * b]
-        if bt == BT_LINEAR:
-            continue
-        ob = pi[O_BPAR] + NBPAR * b
-        xj, yj, vxj, vyj = _journal(pf, pi, b, y, ng)
-        if bt == BT_PLAIN:
-            e = math.sqrt((xj - ux) ** 2 + (yj - uy) ** 2) / pf[ob + 2]
-            if not e <= worst:
-                worst, wb, wf = e, b, 0
-        else:
-            ri = pi[P_BEARINGS + BI * b + 1]
-            xr = y[ng + 2 * ri]
-            yr = y[ng + 2 * ri + 1]
-            e = math.sqrt((xj - xr) ** 2 + (yj - yr) ** 2) / pf[ob + 2]
-            if not e <= worst:
-                worst, wb, wf = e, b, 0
-            e = math.sqrt((xr - ux) ** 2 + (yr - uy) ** 2) / pf[ob + 6]
-            if not e <= worst:
-                worst, wb, wf = e, b, 1
-    return worst, wb, wf
-
-
-@njit(EVENT_SIG, cache=True)
-def eccentricity_event(t, y, pf, pi, seg):
-    worst, wb, wf = max_eccentricity_ratio(y, pf, pi, t)
-    return worst - pf[pi[O_EVT]]
-
-
-# ============================================================================================
-# Python side: build the arrays from a Model
-# ============================================================================================
-from dataclasses import dataclass, field  # noqa: E402
-
-from ..errors import AnalysisInputError  # noqa: E402
-from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load  # noqa: E402
-from ..model.components import (FloatingRingBearing, LinearBearing, Model,  # noqa: E402
-                                PlainJournalBearing)
+from ..bearings.film_table import FilmTable, film_table
+from ..errors import AnalysisInputError
+from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load
+from ..model.components import LinearBearing, Model
+from ._system_kernels import (BI, BI_TABLE, BI_TABLE_N, BI_TYPE, LP_C, LP_K, NBPAR, NRPAR,
+                              O_AG, O_AGA, O_AGRAV, O_BPAR, O_EVT, O_FILMS, O_FPAR, O_GRAV, O_HOUS,
+                              O_KNOT, O_MTB, O_RING, O_TB, O_UNB, P_ARC, P_BEARINGS, P_HOUSING,
+                              P_NB, P_NFILM, P_NG, P_NKNOT, P_NRING, P_NSPIN, P_NSTATE, P_NUNB,
+                              P_RMODE, RP_INERTIA, RP_MASS, O_AK)
+# the compiled kernels, under the names the integrator and the tests use
+from ._system_kernels import BT_FRB_FULL as BT_FRB_FULL  # noqa: F401
+from ._system_kernels import BT_FRB_SEMI as BT_FRB_SEMI  # noqa: F401
+from ._system_kernels import BT_LINEAR as BT_LINEAR  # noqa: F401
+from ._system_kernels import BT_PLAIN as BT_PLAIN  # noqa: F401
+from ._system_kernels import eccentricity_event as eccentricity_event  # noqa: F401
+from ._system_kernels import max_eccentricity_ratio as max_eccentricity_ratio  # noqa: F401
+from ._system_kernels import profile_at as profile_at  # noqa: F401
+from ._system_kernels import rotor_jac as rotor_jac  # noqa: F401
+from ._system_kernels import rotor_rhs as rotor_rhs  # noqa: F401
 
 
 @dataclass(frozen=True)
@@ -542,6 +107,7 @@ class RotorSystem:
     ring_bearings: tuple[int, ...]   # bearing index of each ring
     spin_bearings: tuple[int, ...]   # bearing index of each spin state
     bearing_types: tuple[int, ...]
+    films: FilmTable | None = None   # the film table the arrays were packed from
     modal_cutoff_hz: float | None = None
     modal_frequencies_hz: np.ndarray | None = None
     unbalance_info: list = field(default_factory=list)
@@ -657,11 +223,15 @@ def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
     agrav = Minv @ (T.T @ gravity_load(model, rot.M))
     g = model.gravity.vector_m_s2
 
+    table = film_table(model)
     nb = len(model.bearings)
-    btypes, ring_b, spin_b = [], [], []
+    btypes = [int(k) for k in table.kinds]
+    ring_b = [r.bearing_index for r in table.rings]
+    spin_b = [r.bearing_index for r in table.rings if r.spin >= 0]
     TB = np.zeros((nb, 2, ng))
     MTB = np.zeros((nb, ng, 2))
     BP = np.zeros((nb, NBPAR))
+    RP = np.zeros((len(table.rings), NRPAR))
     tables = []
     bints = np.zeros((nb, BI), dtype=np.int64)
     for b, br in enumerate(model.bearings):
@@ -669,38 +239,19 @@ def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
         TB[b, 0] = T[row]
         TB[b, 1] = T[row + 1]
         MTB[b] = Minv @ TB[b].T
-        ri = si = -1
+        bints[b, BI_TYPE] = btypes[b]
         if isinstance(br, LinearBearing):
-            bt = BT_LINEAR
             if br.speeds_rad_s is None:
-                BP[b, 10:14] = np.asarray(br.stiffness_n_m, float).ravel()
-                BP[b, 14:18] = np.asarray(br.damping_n_s_m, float).ravel()
+                BP[b, LP_K:LP_K + 4] = np.asarray(br.stiffness_n_m, float).ravel()
+                BP[b, LP_C:LP_C + 4] = np.asarray(br.damping_n_s_m, float).ravel()
             else:
                 s = np.asarray(br.speeds_rad_s, float)
                 kt = np.asarray(br.stiffness_n_m, float).reshape(s.size, 4)
                 ct = np.asarray(br.damping_n_s_m, float).reshape(s.size, 4)
                 tables.append((b, np.concatenate([s, np.hstack([kt, ct]).ravel()]), s.size))
-        elif isinstance(br, PlainJournalBearing):
-            bt = BT_PLAIN
-            f = br.film
-            BP[b, 0:4] = (br.journal_radius_m, f.length_m, f.clearance_m, f.viscosity_pa_s)
-        elif isinstance(br, FloatingRingBearing):
-            bt = BT_FRB_FULL if br.kind == "full_floating" else BT_FRB_SEMI
-            BP[b, 0:4] = (br.journal_radius_m, br.inner.length_m, br.inner.clearance_m,
-                          br.inner.viscosity_pa_s)
-            BP[b, 4:8] = (br.ring_outer_radius_m, br.outer.length_m, br.outer.clearance_m,
-                          br.outer.viscosity_pa_s)
-            BP[b, 8] = br.ring_mass_kg
-            BP[b, 9] = br.ring_polar_inertia_kg_m2
-            ri = len(ring_b)
-            ring_b.append(b)
-            if bt == BT_FRB_FULL:
-                si = len(spin_b)
-                spin_b.append(b)
-        else:  # pragma: no cover
-            raise TypeError(type(br).__name__)
-        btypes.append(bt)
-        bints[b, :3] = (bt, ri, si)
+    for k, r in enumerate(table.rings):
+        RP[k, RP_MASS] = r.mass_kg
+        RP[k, RP_INERTIA] = r.polar_inertia_kg_m2
 
     unb = resolve_unbalances(model, unbalance_offset_m)
     UNB = np.zeros((len(unb), 2 + 2 * ng))
@@ -715,32 +266,37 @@ def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
         hous[:] = (housing.amplitude_x_m, housing.amplitude_y_m, housing.phase_x_rad,
                    housing.phase_y_rad, housing.omega_rad_s)
 
-    blocks = [("AK", AK.ravel()), ("AG", AG.ravel()), ("AGRAV", agrav), ("TB", TB.ravel()),
-              ("MTB", MTB.ravel()), ("BPAR", BP.ravel()), ("UNB", UNB.ravel()),
-              ("KNOT", np.zeros(3 * n_knots)), ("HOUS", hous), ("GRAV", np.asarray(g, float)),
-              ("EVT", np.array([eccentricity_limit])), ("AGA", AGA.ravel())]
+    blocks = [(O_AK, AK.ravel()), (O_AG, AG.ravel()), (O_AGRAV, agrav), (O_TB, TB.ravel()),
+              (O_MTB, MTB.ravel()), (O_BPAR, BP.ravel()), (O_UNB, UNB.ravel()),
+              (O_KNOT, np.zeros(3 * n_knots)), (O_HOUS, hous), (O_GRAV, np.asarray(g, float)),
+              (O_EVT, np.array([eccentricity_limit])), (O_AGA, AGA.ravel()),
+              (O_RING, RP.ravel()), (O_FPAR, np.asarray(table.params, float))]
     offs = {}
     parts = []
     pos = 0
-    for name, arr in blocks:
-        offs[name] = pos
+    for slot, arr in blocks:
+        offs[slot] = pos
         parts.append(arr)
         pos += arr.size
     for b, arr, ns in tables:
-        bints[b, 3] = pos
-        bints[b, 4] = ns
+        bints[b, BI_TABLE] = pos
+        bints[b, BI_TABLE_N] = ns
         parts.append(arr)
         pos += arr.size
     pf = np.concatenate(parts) if parts else np.zeros(1)
     n_state = 2 * ng + 4 * len(ring_b) + len(spin_b)
-    pi = np.zeros(P_BEARINGS + BI * nb, dtype=np.int64)
-    pi[:10] = (ng, nb, len(ring_b), len(spin_b), len(unb), n_knots, int(housing is not None),
-               int(film_options.couette_arc), int(film_options.torque_radius), n_state)
-    for k, name in enumerate(("AK", "AG", "AGRAV", "TB", "MTB", "BPAR", "UNB", "KNOT", "HOUS",
-                              "GRAV", "EVT", "AGA")):
-        pi[10 + k] = offs[name]
-    pi[P_BEARINGS:] = bints.ravel()
+    nf = table.n_films
+    pi = np.zeros(P_BEARINGS + BI * nb + table.ints.size, dtype=np.int64)
+    pi[P_NG], pi[P_NB], pi[P_NRING], pi[P_NSPIN] = ng, nb, len(ring_b), len(spin_b)
+    pi[P_NUNB], pi[P_NKNOT], pi[P_HOUSING] = len(unb), n_knots, int(housing is not None)
+    pi[P_ARC], pi[P_RMODE] = int(film_options.couette_arc), int(film_options.torque_radius)
+    pi[P_NSTATE], pi[P_NFILM] = n_state, nf
+    for slot, o in offs.items():
+        pi[slot] = o
+    pi[P_BEARINGS:P_BEARINGS + BI * nb] = bints.ravel()
+    pi[O_FILMS] = P_BEARINGS + BI * nb  # the film table's int rows (FI_* columns)
+    pi[pi[O_FILMS]:] = table.ints.ravel()
     return RotorSystem(model, pf, pi, T, n_state, ng, tuple(ring_b), tuple(spin_b),
-                       tuple(btypes), modal_cutoff_hz, modal_f,
+                       tuple(btypes), table, modal_cutoff_hz, modal_f,
                        [dict(node=n, magnitude_kg_m=me, phase_rad=ph, name=lab)
                         for n, me, ph, lab in unb], bool(angular_acceleration_term))

@@ -1,0 +1,563 @@
+"""Compiled right-hand side and Jacobian of the run-up equations (packed by `system.py`).
+
+Every function is ``@njit(cache=True)`` and reads only the two packed arrays: `pf` (floats) and
+`pi` (ints), laid out by `turbodyn.transient.system.build_system` with the named offsets
+below. The equations and the state layout are in the docstring of `system.py`.
+
+Films: the rows of the film table (`turbodyn.bearings.film_table`) are packed into `pi` (one
+row of `FI_N` ints per film at ``pi[O_FILMS]``) and their parameter blocks into `pf` (at
+``pf[pi[O_FPAR]]``). The right-hand side, the Jacobian and the eccentricity event loop over
+those rows: the inner and outer body of each film (journal of a bearing, ring, housing), the
+source of each surface speed (rotor, ring spin, zero), and the film model, evaluated by the one
+dispatch `bearings._film_kernels.film_model_forces` / `film_model_jacobian`. Nothing here
+knows bearing kinds except the linear bearings (no film), which keep their own loop.
+
+Numpy reference twin: the tests compare these kernels with a plain numpy right-hand side built
+on `bearings.film.film_forces_reference` (tests/test_transient_runup.py) and the Jacobian with
+central differences of the right-hand side.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..bearings._film_kernels import film_model_clearance, film_model_forces, film_model_jacobian
+from ..bearings.film_table import (FI_BEARING, FI_INNER, FI_MODEL, FI_N, FI_OUTER, FI_PAR,
+                                   FI_RING, FI_SLOT, FI_SPEED_INNER, FI_SPEED_OUTER, FI_SPIN,
+                                   BearingKind, Body, Speed)
+from .rosenbrock import EVENT_SIG, JAC_SIG, RHS_SIG
+
+# --- layout of the int parameter array pi -------------------------------------------------
+# counts and options
+(P_NG, P_NB, P_NRING, P_NSPIN, P_NUNB, P_NKNOT, P_HOUSING, P_ARC, P_RMODE, P_NSTATE,
+ P_NFILM) = range(11)
+# offsets of the blocks of pf (O_FILMS: of the film rows in pi)
+(O_AK, O_AG, O_AGRAV, O_TB, O_MTB, O_BPAR, O_UNB, O_KNOT, O_HOUS, O_GRAV, O_EVT, O_AGA,
+ O_RING, O_FPAR, O_FILMS) = range(11, 26)
+P_BEARINGS = 32  # then BI ints per bearing
+BI_TYPE, BI_TABLE, BI_TABLE_N = range(3)   # kind code, linear table offset in pf, its speeds
+BI = 3
+# per-bearing float block at pf[pi[O_BPAR] + NBPAR * b]: constant K, C of a linear bearing
+LP_K, LP_C = 0, 4    # 4 + 4 floats, row-major 2x2
+NBPAR = 8
+# per-ring float block at pf[pi[O_RING] + NRPAR * k]
+RP_MASS, RP_INERTIA = 0, 1
+NRPAR = 2
+
+# codes of the film table (ints for compiled code)
+BT_LINEAR = int(BearingKind.LINEAR)
+BT_PLAIN = int(BearingKind.PLAIN)
+BT_FRB_FULL = int(BearingKind.FRB_FULL)
+BT_FRB_SEMI = int(BearingKind.FRB_SEMI)
+BODY_JOURNAL = int(Body.JOURNAL)
+BODY_RING = int(Body.RING)
+BODY_HOUSING = int(Body.HOUSING)
+SPEED_ZERO = int(Speed.ZERO)
+SPEED_ROTOR = int(Speed.ROTOR)
+SPEED_RING = int(Speed.RING)
+
+
+@njit(cache=True)
+def profile_at(pf, pi, seg, t):
+    """(Omega, Omega', phi) of the speed profile on piece `seg` (extrapolated linearly)."""
+    nk = pi[P_NKNOT]
+    o = pi[O_KNOT]
+    s = seg
+    if s > nk - 2:
+        s = nk - 2
+    if s < 0:
+        s = 0
+    t0 = pf[o + s]
+    t1 = pf[o + s + 1]
+    w0 = pf[o + nk + s]
+    w1 = pf[o + nk + s + 1]
+    ph0 = pf[o + 2 * nk + s]
+    wd = (w1 - w0) / (t1 - t0)
+    dt = t - t0
+    return w0 + wd * dt, wd, ph0 + w0 * dt + 0.5 * wd * dt * dt
+
+
+@njit(cache=True)
+def housing_at(pf, pi, t):
+    """Housing displacement and velocity (ux, uy, vx, vy)."""
+    if pi[P_HOUSING] == 0:
+        return 0.0, 0.0, 0.0, 0.0
+    o = pi[O_HOUS]
+    ax, ay, px, py, w = pf[o], pf[o + 1], pf[o + 2], pf[o + 3], pf[o + 4]
+    return (ax * math.cos(w * t + px), ay * math.cos(w * t + py),
+            -ax * w * math.sin(w * t + px), -ay * w * math.sin(w * t + py))
+
+
+@njit(cache=True)
+def housing_acc(pf, pi, t):
+    """Housing acceleration (ax, ay)."""
+    if pi[P_HOUSING] == 0:
+        return 0.0, 0.0
+    o = pi[O_HOUS]
+    ax, ay, px, py, w = pf[o], pf[o + 1], pf[o + 2], pf[o + 3], pf[o + 4]
+    return -ax * w * w * math.cos(w * t + px), -ay * w * w * math.cos(w * t + py)
+
+
+@njit(cache=True)
+def _linear_slopes(pf, pi, b, omega, dkc):
+    """dkc[0:8] = d(K, C)/d(omega) of linear bearing b (0 outside its table or without one);
+    the same table interval as `_linear_coefficients`."""
+    for i in range(8):
+        dkc[i] = 0.0
+    ns = pi[P_BEARINGS + BI * b + BI_TABLE_N]
+    if ns == 0:
+        return
+    ot = pi[P_BEARINGS + BI * b + BI_TABLE]
+    if omega <= pf[ot] or omega >= pf[ot + ns - 1]:
+        return
+    j = 0
+    while pf[ot + j + 1] < omega:
+        j += 1
+    ds = pf[ot + j + 1] - pf[ot + j]
+    for i in range(8):
+        dkc[i] = (pf[ot + ns + 8 * (j + 1) + i] - pf[ot + ns + 8 * j + i]) / ds
+
+
+@njit(cache=True)
+def _linear_coefficients(pf, pi, b, omega, kc):
+    """kc[0:4] = K (row-major), kc[4:8] = C of linear bearing b at rotor speed omega."""
+    ob = pi[O_BPAR] + NBPAR * b
+    ns = pi[P_BEARINGS + BI * b + BI_TABLE_N]
+    if ns == 0:
+        for i in range(8):
+            kc[i] = pf[ob + LP_K + i]  # K then C (LP_C = LP_K + 4)
+        return
+    ot = pi[P_BEARINGS + BI * b + BI_TABLE]
+    # table: speeds (ns), then ns rows of 8 coefficients
+    if omega <= pf[ot]:
+        for i in range(8):
+            kc[i] = pf[ot + ns + i]
+        return
+    if omega >= pf[ot + ns - 1]:
+        for i in range(8):
+            kc[i] = pf[ot + ns + 8 * (ns - 1) + i]
+        return
+    j = 0
+    while pf[ot + j + 1] < omega:
+        j += 1
+    s = (omega - pf[ot + j]) / (pf[ot + j + 1] - pf[ot + j])
+    for i in range(8):
+        kc[i] = (1.0 - s) * pf[ot + ns + 8 * j + i] + s * pf[ot + ns + 8 * (j + 1) + i]
+
+
+@njit(cache=True)
+def _journal(pf, pi, b, y, ng):
+    """Journal (x, y, vx, vy) of bearing b from the rotor coordinates."""
+    o = np.uint64(pi[O_TB] + 2 * ng * b)
+    v0 = np.uint64(ng + 2 * pi[P_NRING])
+    ung = np.uint64(ng)
+    x = 0.0
+    yy = 0.0
+    vx = 0.0
+    vy = 0.0
+    for j in range(ung):
+        tx = pf[o + j]
+        ty = pf[o + ung + j]
+        x += tx * y[j]
+        yy += ty * y[j]
+        vx += tx * y[v0 + j]
+        vy += ty * y[v0 + j]
+    return x, yy, vx, vy
+
+
+@njit(cache=True)
+def _body(kind, b, ring, pf, pi, y, ng, nring, hx, hy, hvx, hvy):
+    """(x, y, vx, vy) of a body: the journal of bearing b, ring `ring`, or the housing."""
+    if kind == BODY_JOURNAL:
+        return _journal(pf, pi, b, y, ng)
+    if kind == BODY_RING:
+        c = ng + 2 * ring
+        cv = 2 * ng + 2 * nring + 2 * ring
+        return y[c], y[c + 1], y[cv], y[cv + 1]
+    return hx, hy, hvx, hvy
+
+
+@njit(cache=True)
+def _surface_speed(src, om, y, spin, s0):
+    if src == SPEED_ROTOR:
+        return om
+    if src == SPEED_RING:
+        return y[s0 + spin]
+    return 0.0
+
+
+@njit(cache=True)
+def _film_kinematics(pf, pi, m, y, ng, nring, hx, hy, hvx, hvy, om, s0):
+    """Film m of the table: relative (x, y, vx, vy) of the inner body and the surface speeds."""
+    r = pi[O_FILMS] + FI_N * m
+    b = pi[r + FI_BEARING]
+    ring = pi[r + FI_RING]
+    xi, yi, vxi, vyi = _body(pi[r + FI_INNER], b, ring, pf, pi, y, ng, nring, hx, hy, hvx, hvy)
+    xo, yo, vxo, vyo = _body(pi[r + FI_OUTER], b, ring, pf, pi, y, ng, nring, hx, hy, hvx, hvy)
+    spin = pi[r + FI_SPIN]
+    wi = _surface_speed(pi[r + FI_SPEED_INNER], om, y, spin, s0)
+    wo = _surface_speed(pi[r + FI_SPEED_OUTER], om, y, spin, s0)
+    return xi - xo, yi - yo, vxi - vxo, vyi - vyo, wi, wo
+
+
+@njit(RHS_SIG, cache=True, fastmath={"reassoc", "contract"})
+def rotor_rhs(t, y, pf, pi, seg, out):
+    ng = pi[P_NG]
+    nb = pi[P_NB]
+    nring = pi[P_NRING]
+    arc = pi[P_ARC]
+    rmode = pi[P_RMODE]
+    om, omd, phi = profile_at(pf, pi, seg, t)
+    hx, hy, hvx, hvy = housing_at(pf, pi, t)
+    oak = pi[O_AK]
+    oag = pi[O_AG]
+    ogr = pi[O_AGRAV]
+    v0 = ng + 2 * nring  # first velocity state
+    # rotor: q' = v ; v' = -(AK + Omega' AGA) q - Omega AG v + a_grav + ...
+    # (unsigned indices: no negative-index wrap-around, so LLVM vectorises the matvecs; the
+    # Omega' AGA q term is folded into the stiffness product's loop)
+    ung = np.uint64(ng)
+    uv0 = np.uint64(v0)
+    uak = np.uint64(oak)
+    uag = np.uint64(oag)
+    uaa = np.uint64(pi[O_AGA])
+    ugr = np.uint64(ogr)
+    for i in range(ung):
+        out[i] = y[uv0 + i]
+        sk = 0.0
+        sg = 0.0
+        rk = uak + i * ung
+        ra = uaa + i * ung
+        rg = uag + i * ung
+        for j in range(ung):
+            sk += (pf[rk + j] + omd * pf[ra + j]) * y[j]
+            sg += pf[rg + j] * y[uv0 + j]
+        out[uv0 + i] = pf[ugr + i] - sk - om * sg
+    # unbalances
+    ou = pi[O_UNB]
+    for u in range(pi[P_NUNB]):
+        base = ou + u * (2 + 2 * ng)
+        me = pf[base]
+        ang = phi + pf[base + 1]
+        ca = math.cos(ang)
+        sa = math.sin(ang)
+        fx = me * (om * om * ca + omd * sa)
+        fy = me * (om * om * sa - omd * ca)
+        ub = np.uint64(base + 2)
+        for i in range(ung):
+            out[uv0 + i] += pf[ub + 2 * i] * fx + pf[ub + 1 + 2 * i] * fy
+    gx = pf[pi[O_GRAV]]
+    gy = pf[pi[O_GRAV] + 1]
+    r0 = ng
+    rv0 = 2 * ng + 2 * nring
+    s0 = 2 * ng + 4 * nring
+    # rings: dR/dt = V, m_r dV/dt = m_r g + film forces; spins: I_r dOmega_r/dt = film torques
+    orp = pi[O_RING]
+    for k in range(nring):
+        out[r0 + 2 * k] = y[rv0 + 2 * k]
+        out[r0 + 2 * k + 1] = y[rv0 + 2 * k + 1]
+        out[rv0 + 2 * k] = gx
+        out[rv0 + 2 * k + 1] = gy
+    for s in range(pi[P_NSPIN]):
+        out[s0 + s] = 0.0
+    # linear bearings (no film): F = -K (x - u_h) - C (x' - u_h')
+    for b in range(nb):
+        if pi[P_BEARINGS + BI * b + BI_TYPE] != BT_LINEAR:
+            continue
+        kc = np.empty(8)
+        _linear_coefficients(pf, pi, b, om, kc)
+        xj, yj, vxj, vyj = _journal(pf, pi, b, y, ng)
+        dx = xj - hx
+        dy = yj - hy
+        dvx = vxj - hvx
+        dvy = vyj - hvy
+        fx = -(kc[0] * dx + kc[1] * dy) - (kc[4] * dvx + kc[5] * dvy)
+        fy = -(kc[2] * dx + kc[3] * dy) - (kc[6] * dvx + kc[7] * dvy)
+        om_ = np.uint64(pi[O_MTB] + 2 * ng * b)
+        for i in range(ung):
+            out[uv0 + i] += pf[om_ + 2 * i] * fx + pf[om_ + 2 * i + 1] * fy
+    # every film of the film table: force F on its inner body, -F on its outer body, the
+    # torques on the two bodies (only a spinning ring has a spin equation)
+    opar = pi[O_FPAR]
+    for m in range(pi[P_NFILM]):
+        r = pi[O_FILMS] + FI_N * m
+        x, yy, vx, vy, wi, wo = _film_kinematics(pf, pi, m, y, ng, nring, hx, hy, hvx, hvy,
+                                                 om, s0)
+        fx, fy, ti, to = film_model_forces(pi[r + FI_MODEL], pf, opar + pi[r + FI_PAR], x, yy,
+                                           vx, vy, wi, wo, arc, rmode)
+        b = pi[r + FI_BEARING]
+        ring = pi[r + FI_RING]
+        spin = pi[r + FI_SPIN]
+        for side in range(2):
+            kind = pi[r + FI_INNER] if side == 0 else pi[r + FI_OUTER]
+            sgn = 1.0 if side == 0 else -1.0
+            if kind == BODY_JOURNAL:  # into the rotor equations
+                om_ = np.uint64(pi[O_MTB] + 2 * ng * b)
+                gfx = sgn * fx
+                gfy = sgn * fy
+                for i in range(ung):
+                    out[uv0 + i] += pf[om_ + 2 * i] * gfx + pf[om_ + 2 * i + 1] * gfy
+            elif kind == BODY_RING:
+                mr = pf[orp + NRPAR * ring + RP_MASS]
+                out[rv0 + 2 * ring] += sgn * fx / mr
+                out[rv0 + 2 * ring + 1] += sgn * fy / mr
+                if spin >= 0:
+                    out[s0 + spin] += (ti if side == 0 else to) / pf[orp + NRPAR * ring
+                                                                      + RP_INERTIA]
+
+
+@njit(cache=True)
+def _acc_cols(J, row, coef, pf, pi, b, ng, col_q, col_v, cx, cy, cvx, cvy):
+    """J[row, :] += coef * d(relative journal quantities)/d(rotor coords) for bearing b.
+
+    cx, cy: derivative of the row quantity w.r.t. the journal x, y; cvx, cvy: w.r.t. vx, vy.
+    """
+    o = pi[O_TB] + 2 * ng * b
+    for j in range(ng):
+        tx = pf[o + j]
+        ty = pf[o + ng + j]
+        if tx == 0.0 and ty == 0.0:
+            continue
+        J[row, col_q + j] += coef * (cx * tx + cy * ty)
+        J[row, col_v + j] += coef * (cvx * tx + cvy * ty)
+
+
+@njit(cache=True)
+def _add_row(J, row, coef, w, wr, kind, sgn, b, ring, pf, pi, ng, r0, rv0, v0):
+    """J[row, columns of one body] += coef * sgn * w[wr, 1:5] (d/d body x, y, vx, vy)."""
+    c = coef * sgn
+    if kind == BODY_JOURNAL:
+        _acc_cols(J, row, c, pf, pi, b, ng, 0, v0, w[wr, 1], w[wr, 2], w[wr, 3], w[wr, 4])
+    elif kind == BODY_RING:
+        for k in range(2):
+            J[row, r0 + 2 * ring + k] += c * w[wr, 1 + k]
+            J[row, rv0 + 2 * ring + k] += c * w[wr, 3 + k]
+
+
+@njit(JAC_SIG, cache=True)
+def rotor_jac(t, y, pf, pi, seg, J):
+    ng = pi[P_NG]
+    nb = pi[P_NB]
+    nring = pi[P_NRING]
+    n = pi[P_NSTATE]
+    arc = pi[P_ARC]
+    rmode = pi[P_RMODE]
+    om, omd, phi = profile_at(pf, pi, seg, t)
+    hx, hy, hvx, hvy = housing_at(pf, pi, t)
+    uax, uay = housing_acc(pf, pi, t)
+    # J has n + 1 rows when the integrator asks for the time derivative df/dt (row n)
+    want_dt = J.shape[0] > n
+    # unsigned indices in the dense loops (no negative-index wrap-around: vectorised)
+    un = np.uint64(n)
+    for i in range(np.uint64(J.shape[0])):
+        for j in range(un):
+            J[i, j] = 0.0
+    oak = pi[O_AK]
+    oag = pi[O_AG]
+    v0 = ng + 2 * nring
+    ung = np.uint64(ng)
+    uv0 = np.uint64(v0)
+    uak = np.uint64(oak)
+    uag = np.uint64(oag)
+    uaa = np.uint64(pi[O_AGA])
+    for i in range(ung):
+        J[i, uv0 + i] = 1.0
+        rk = uak + i * ung
+        ra = uaa + i * ung
+        rg = uag + i * ung
+        for j in range(ung):
+            J[uv0 + i, j] = -pf[rk + j] - omd * pf[ra + j]
+            J[uv0 + i, uv0 + j] = -om * pf[rg + j]
+    if want_dt:
+        # gyroscopic term -Omega AG v and the unbalance forces (phi' = Omega, Omega'' = 0 on a
+        # piece; so the angular-acceleration term -Omega' AGA q has no time derivative either)
+        for i in range(ung):
+            sg = 0.0
+            rg = uag + i * ung
+            for j in range(ung):
+                sg -= pf[rg + j] * y[uv0 + j]
+            J[un, uv0 + i] = omd * sg
+        ou = pi[O_UNB]
+        for u in range(pi[P_NUNB]):
+            base = ou + u * (2 + 2 * ng)
+            me = pf[base]
+            ang = phi + pf[base + 1]
+            ca = math.cos(ang)
+            sa = math.sin(ang)
+            dfx = me * (3.0 * om * omd * ca - om * om * om * sa)
+            dfy = me * (3.0 * om * omd * sa + om * om * om * ca)
+            for i in range(ng):
+                J[n, v0 + i] += pf[base + 2 + 2 * i] * dfx + pf[base + 3 + 2 * i] * dfy
+    r0 = ng
+    rv0 = 2 * ng + 2 * nring
+    s0 = 2 * ng + 4 * nring
+    orp = pi[O_RING]
+    for k in range(nring):  # dR/dt = V
+        J[r0 + 2 * k, rv0 + 2 * k] = 1.0
+        J[r0 + 2 * k + 1, rv0 + 2 * k + 1] = 1.0
+    dfj = np.zeros((nb, 2, 4))  # d(force on journal b)/d(journal x, y, vx, vy)
+    dft = np.zeros((nb, 2))     # d(force on journal b)/dt at fixed state
+    for b in range(nb):
+        if pi[P_BEARINGS + BI * b + BI_TYPE] != BT_LINEAR:
+            continue
+        kc = np.empty(8)
+        dkc = np.empty(8)
+        _linear_coefficients(pf, pi, b, om, kc)
+        for r in range(2):
+            dfj[b, r, 0] = -kc[2 * r]
+            dfj[b, r, 1] = -kc[2 * r + 1]
+            dfj[b, r, 2] = -kc[4 + 2 * r]
+            dfj[b, r, 3] = -kc[4 + 2 * r + 1]
+        if want_dt:
+            _linear_slopes(pf, pi, b, om, dkc)
+            xj, yj, vxj, vyj = _journal(pf, pi, b, y, ng)
+            dx = xj - hx
+            dy = yj - hy
+            dvx = vxj - hvx
+            dvy = vyj - hvy
+            dft[b, 0] = (-omd * (dkc[0] * dx + dkc[1] * dy + dkc[4] * dvx + dkc[5] * dvy)
+                         + kc[0] * hvx + kc[1] * hvy + kc[4] * uax + kc[5] * uay)
+            dft[b, 1] = (-omd * (dkc[2] * dx + dkc[3] * dy + dkc[6] * dvx + dkc[7] * dvy)
+                         + kc[2] * hvx + kc[3] * hvy + kc[6] * uax + kc[7] * uay)
+    # every film of the film table. W = d(fx, fy, torque_inner, torque_outer) /
+    # d(x, y, vx, vy (relative: inner body - outer body), omega_inner, omega_outer).
+    # A quantity acting on body A ("receiver", sign +1 on the inner body for the force) depends
+    # on body B's state ("source") with the sign +1 (inner) / -1 (outer) of B in the relative
+    # state, and on the surface speeds (ring spin columns, rotor speed through time).
+    w = np.empty((4, 7))
+    opar = pi[O_FPAR]
+    for m in range(pi[P_NFILM]):
+        r = pi[O_FILMS] + FI_N * m
+        x, yy, vx, vy, wi_, wo_ = _film_kinematics(pf, pi, m, y, ng, nring, hx, hy, hvx, hvy,
+                                                   om, s0)
+        film_model_jacobian(pi[r + FI_MODEL], pf, opar + pi[r + FI_PAR], x, yy, vx, vy, wi_,
+                            wo_, arc, rmode, w)
+        b = pi[r + FI_BEARING]
+        ring = pi[r + FI_RING]
+        spin = pi[r + FI_SPIN]
+        kin = pi[r + FI_INNER]
+        kout = pi[r + FI_OUTER]
+        src_in = pi[r + FI_SPEED_INNER]
+        src_out = pi[r + FI_SPEED_OUTER]
+        for side in range(2):  # receiver
+            kind = kin if side == 0 else kout
+            sgn = 1.0 if side == 0 else -1.0
+            if kind == BODY_JOURNAL:
+                for src in range(2):  # only the journal-journal part goes into dfj
+                    ks = kin if src == 0 else kout
+                    ss = 1.0 if src == 0 else -1.0
+                    if ks == BODY_JOURNAL:
+                        for rr in range(2):
+                            for c in range(4):
+                                dfj[b, rr, c] += sgn * ss * w[rr, 1 + c]
+                    elif ks == BODY_RING:
+                        omt = pi[O_MTB] + 2 * ng * b
+                        for i in range(ng):
+                            mx = pf[omt + 2 * i]
+                            my = pf[omt + 2 * i + 1]
+                            for c in range(2):
+                                J[v0 + i, r0 + 2 * ring + c] += sgn * ss * (
+                                    mx * w[0, 1 + c] + my * w[1, 1 + c])
+                                J[v0 + i, rv0 + 2 * ring + c] += sgn * ss * (
+                                    mx * w[0, 3 + c] + my * w[1, 3 + c])
+                    elif want_dt:  # housing: through its motion
+                        for rr in range(2):
+                            dft[b, rr] += sgn * ss * (w[rr, 1] * hvx + w[rr, 2] * hvy
+                                                      + w[rr, 3] * uax + w[rr, 4] * uay)
+                if spin >= 0:
+                    omt = pi[O_MTB] + 2 * ng * b
+                    for sp in range(2):
+                        ssrc = src_in if sp == 0 else src_out
+                        if ssrc == SPEED_RING:
+                            for i in range(ng):
+                                J[v0 + i, s0 + spin] += sgn * (pf[omt + 2 * i] * w[0, 5 + sp]
+                                                               + pf[omt + 2 * i + 1] * w[1, 5 + sp])
+                if want_dt:
+                    for sp in range(2):
+                        ssrc = src_in if sp == 0 else src_out
+                        if ssrc == SPEED_ROTOR:
+                            dft[b, 0] += sgn * w[0, 5 + sp] * omd
+                            dft[b, 1] += sgn * w[1, 5 + sp] * omd
+            elif kind == BODY_RING:
+                mr = pf[orp + NRPAR * ring + RP_MASS]
+                # force rows (ring acceleration): sgn F / m_r; torque row (spin): torque / I_r
+                nrow = 3 if spin >= 0 else 2
+                for rr in range(nrow):
+                    if rr < 2:
+                        row = rv0 + 2 * ring + rr
+                        wr = rr
+                        coef = sgn / mr
+                    else:
+                        row = s0 + spin
+                        wr = 2 if side == 0 else 3
+                        coef = 1.0 / pf[orp + NRPAR * ring + RP_INERTIA]
+                    for src in range(2):
+                        ks = kin if src == 0 else kout
+                        ss = 1.0 if src == 0 else -1.0
+                        if ks == BODY_HOUSING:
+                            if want_dt:
+                                J[n, row] += coef * ss * (w[wr, 1] * hvx + w[wr, 2] * hvy
+                                                          + w[wr, 3] * uax + w[wr, 4] * uay)
+                        else:
+                            _add_row(J, row, coef, w, wr, ks, ss, b, ring, pf, pi, ng, r0, rv0,
+                                     v0)
+                    for sp in range(2):
+                        ssrc = src_in if sp == 0 else src_out
+                        if ssrc == SPEED_RING:
+                            J[row, s0 + spin] += coef * w[wr, 5 + sp]
+                        elif ssrc == SPEED_ROTOR and want_dt:
+                            J[n, row] += coef * w[wr, 5 + sp] * omd
+    # rotor rows: d(journal force)/d(rotor coordinates) = MTB dfj TB, a rank-2 update;
+    # with all FE DOFs (T = I) a TB row has 2 non-zeros, so zero columns are skipped
+    for b in range(nb):
+        omt = pi[O_MTB] + 2 * ng * b
+        otb = pi[O_TB] + 2 * ng * b
+        for j in range(ng):
+            tx = pf[otb + j]
+            ty = pf[otb + ng + j]
+            if tx == 0.0 and ty == 0.0:
+                continue
+            aq0 = dfj[b, 0, 0] * tx + dfj[b, 0, 1] * ty
+            aq1 = dfj[b, 1, 0] * tx + dfj[b, 1, 1] * ty
+            av0 = dfj[b, 0, 2] * tx + dfj[b, 0, 3] * ty
+            av1 = dfj[b, 1, 2] * tx + dfj[b, 1, 3] * ty
+            uj = np.uint64(j)
+            uomt = np.uint64(omt)
+            for i in range(ung):
+                mx = pf[uomt + 2 * i]
+                my = pf[uomt + 2 * i + 1]
+                J[uv0 + i, uj] += mx * aq0 + my * aq1
+                J[uv0 + i, uv0 + uj] += mx * av0 + my * av1
+        if want_dt:
+            for i in range(ng):
+                J[n, v0 + i] += pf[omt + 2 * i] * dft[b, 0] + pf[omt + 2 * i + 1] * dft[b, 1]
+
+
+@njit(cache=True)
+def max_eccentricity_ratio(y, pf, pi, t):
+    """(largest film eccentricity ratio, bearing index, film 0 inner / 1 outer)."""
+    ng = pi[P_NG]
+    nring = pi[P_NRING]
+    hx, hy, hvx, hvy = housing_at(pf, pi, t)
+    s0 = 2 * ng + 4 * nring
+    worst = -1.0
+    wb = -1
+    wf = -1
+    opar = pi[O_FPAR]
+    for m in range(pi[P_NFILM]):
+        r = pi[O_FILMS] + FI_N * m
+        x, yy, vx, vy, wi, wo = _film_kinematics(pf, pi, m, y, ng, nring, hx, hy, hvx, hvy, 0.0,
+                                                 s0)
+        e = math.sqrt(x ** 2 + yy ** 2) / film_model_clearance(pi[r + FI_MODEL], pf,
+                                                              opar + pi[r + FI_PAR])
+        if not e <= worst:
+            worst, wb, wf = e, pi[r + FI_BEARING], pi[r + FI_SLOT]
+    return worst, wb, wf
+
+
+@njit(EVENT_SIG, cache=True)
+def eccentricity_event(t, y, pf, pi, seg):
+    worst, wb, wf = max_eccentricity_ratio(y, pf, pi, t)
+    return worst - pf[pi[O_EVT]]
