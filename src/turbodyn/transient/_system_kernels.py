@@ -42,8 +42,8 @@ BI = 3
 # per-bearing float block at pf[pi[O_BPAR] + NBPAR * b]: constant K, C of a linear bearing
 LP_K, LP_C = 0, 4    # 4 + 4 floats, row-major 2x2
 NBPAR = 8
-# per-ring float block at pf[pi[O_RING] + NRPAR * k]
-RP_MASS, RP_INERTIA = 0, 1
+# per-ring float block at pf[pi[O_RING] + NRPAR * k]: 1 / m_r, 1 / I_r (0 for a pinned ring)
+RP_INV_MASS, RP_INV_INERTIA = 0, 1
 NRPAR = 2
 
 # codes of the film table (ints for compiled code)
@@ -147,7 +147,7 @@ def _linear_coefficients(pf, pi, b, omega, kc):
         kc[i] = (1.0 - s) * pf[ot + ns + 8 * j + i] + s * pf[ot + ns + 8 * (j + 1) + i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _journal(pf, pi, b, y, ng):
     """Journal (x, y, vx, vy) of bearing b from the rotor coordinates."""
     o = np.uint64(pi[O_TB] + 2 * ng * b)
@@ -167,7 +167,7 @@ def _journal(pf, pi, b, y, ng):
     return x, yy, vx, vy
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _body(kind, b, ring, pf, pi, y, ng, nring, hx, hy, hvx, hvy):
     """(x, y, vx, vy) of a body: the journal of bearing b, ring `ring`, or the housing."""
     if kind == BODY_JOURNAL:
@@ -179,7 +179,7 @@ def _body(kind, b, ring, pf, pi, y, ng, nring, hx, hy, hvx, hvy):
     return hx, hy, hvx, hvy
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _surface_speed(src, om, y, spin, s0):
     if src == SPEED_ROTOR:
         return om
@@ -188,7 +188,7 @@ def _surface_speed(src, om, y, spin, s0):
     return 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _film_kinematics(pf, pi, m, y, ng, nring, hx, hy, hvx, hvy, om, s0):
     """Film m of the table: relative (x, y, vx, vy) of the inner body and the surface speeds."""
     r = pi[O_FILMS] + FI_N * m
@@ -300,15 +300,15 @@ def rotor_rhs(t, y, pf, pi, seg, out):
                 for i in range(ung):
                     out[uv0 + i] += pf[om_ + 2 * i] * gfx + pf[om_ + 2 * i + 1] * gfy
             elif kind == BODY_RING:
-                mr = pf[orp + NRPAR * ring + RP_MASS]
-                out[rv0 + 2 * ring] += sgn * fx / mr
-                out[rv0 + 2 * ring + 1] += sgn * fy / mr
+                im = sgn * pf[orp + NRPAR * ring + RP_INV_MASS]
+                out[rv0 + 2 * ring] += im * fx
+                out[rv0 + 2 * ring + 1] += im * fy
                 if spin >= 0:
-                    out[s0 + spin] += (ti if side == 0 else to) / pf[orp + NRPAR * ring
-                                                                      + RP_INERTIA]
+                    out[s0 + spin] += (ti if side == 0 else to) * pf[orp + NRPAR * ring
+                                                                      + RP_INV_INERTIA]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _acc_cols(J, row, coef, pf, pi, b, ng, col_q, col_v, cx, cy, cvx, cvy):
     """J[row, :] += coef * d(relative journal quantities)/d(rotor coords) for bearing b.
 
@@ -322,18 +322,6 @@ def _acc_cols(J, row, coef, pf, pi, b, ng, col_q, col_v, cx, cy, cvx, cvy):
             continue
         J[row, col_q + j] += coef * (cx * tx + cy * ty)
         J[row, col_v + j] += coef * (cvx * tx + cvy * ty)
-
-
-@njit(cache=True)
-def _add_row(J, row, coef, w, wr, kind, sgn, b, ring, pf, pi, ng, r0, rv0, v0):
-    """J[row, columns of one body] += coef * sgn * w[wr, 1:5] (d/d body x, y, vx, vy)."""
-    c = coef * sgn
-    if kind == BODY_JOURNAL:
-        _acc_cols(J, row, c, pf, pi, b, ng, 0, v0, w[wr, 1], w[wr, 2], w[wr, 3], w[wr, 4])
-    elif kind == BODY_RING:
-        for k in range(2):
-            J[row, r0 + 2 * ring + k] += c * w[wr, 1 + k]
-            J[row, rv0 + 2 * ring + k] += c * w[wr, 3 + k]
 
 
 @njit(JAC_SIG, cache=True)
@@ -441,68 +429,70 @@ def rotor_jac(t, y, pf, pi, seg, J):
         kout = pi[r + FI_OUTER]
         src_in = pi[r + FI_SPEED_INNER]
         src_out = pi[r + FI_SPEED_OUTER]
-        for side in range(2):  # receiver
+        for side in range(2):  # receiver: the inner (sgn +1) or the outer (sgn -1) body
             kind = kin if side == 0 else kout
+            kother = kout if side == 0 else kin
             sgn = 1.0 if side == 0 else -1.0
+            # the receiver's own state enters the relative state with its sign sgn, the other
+            # body's with -sgn: sgn * sgn = +1 on its own columns, -1 on the other body's
             if kind == BODY_JOURNAL:
-                for src in range(2):  # only the journal-journal part goes into dfj
-                    ks = kin if src == 0 else kout
-                    ss = 1.0 if src == 0 else -1.0
-                    if ks == BODY_JOURNAL:
-                        for rr in range(2):
-                            for c in range(4):
-                                dfj[b, rr, c] += sgn * ss * w[rr, 1 + c]
-                    elif ks == BODY_RING:
-                        omt = pi[O_MTB] + 2 * ng * b
-                        for i in range(ng):
-                            mx = pf[omt + 2 * i]
-                            my = pf[omt + 2 * i + 1]
-                            for c in range(2):
-                                J[v0 + i, r0 + 2 * ring + c] += sgn * ss * (
-                                    mx * w[0, 1 + c] + my * w[1, 1 + c])
-                                J[v0 + i, rv0 + 2 * ring + c] += sgn * ss * (
-                                    mx * w[0, 3 + c] + my * w[1, 3 + c])
-                    elif want_dt:  # housing: through its motion
-                        for rr in range(2):
-                            dft[b, rr] += sgn * ss * (w[rr, 1] * hvx + w[rr, 2] * hvy
-                                                      + w[rr, 3] * uax + w[rr, 4] * uay)
-                if spin >= 0:
+                for rr in range(2):
+                    for c in range(4):
+                        dfj[b, rr, c] += w[rr, 1 + c]
+                if kother == BODY_HOUSING and want_dt:
+                    for rr in range(2):
+                        dft[b, rr] -= (w[rr, 1] * hvx + w[rr, 2] * hvy + w[rr, 3] * uax
+                                       + w[rr, 4] * uay)
+                for sp in range(2):  # surface speeds: the rotor's (through time), a ring spin
+                    ssrc = src_in if sp == 0 else src_out
+                    if ssrc == SPEED_ROTOR and want_dt:
+                        dft[b, 0] += sgn * w[0, 5 + sp] * omd
+                        dft[b, 1] += sgn * w[1, 5 + sp] * omd
+                ring_cols = kother == BODY_RING
+                spin_col = spin >= 0 and (src_in == SPEED_RING or src_out == SPEED_RING)
+                if ring_cols or spin_col:
                     omt = pi[O_MTB] + 2 * ng * b
-                    for sp in range(2):
-                        ssrc = src_in if sp == 0 else src_out
-                        if ssrc == SPEED_RING:
-                            for i in range(ng):
-                                J[v0 + i, s0 + spin] += sgn * (pf[omt + 2 * i] * w[0, 5 + sp]
-                                                               + pf[omt + 2 * i + 1] * w[1, 5 + sp])
-                if want_dt:
-                    for sp in range(2):
-                        ssrc = src_in if sp == 0 else src_out
-                        if ssrc == SPEED_ROTOR:
-                            dft[b, 0] += sgn * w[0, 5 + sp] * omd
-                            dft[b, 1] += sgn * w[1, 5 + sp] * omd
+                    cR = r0 + 2 * ring
+                    cV = rv0 + 2 * ring
+                    ws0 = sgn * w[0, 5] if src_in == SPEED_RING else 0.0
+                    ws1 = sgn * w[1, 5] if src_in == SPEED_RING else 0.0
+                    if src_out == SPEED_RING:
+                        ws0 += sgn * w[0, 6]
+                        ws1 += sgn * w[1, 6]
+                    for i in range(ng):
+                        mx = pf[omt + 2 * i]
+                        my = pf[omt + 2 * i + 1]
+                        if ring_cols:
+                            for c in range(2):
+                                J[v0 + i, cR + c] -= mx * w[0, 1 + c] + my * w[1, 1 + c]
+                                J[v0 + i, cV + c] -= mx * w[0, 3 + c] + my * w[1, 3 + c]
+                        if spin_col:
+                            J[v0 + i, s0 + spin] += mx * ws0 + my * ws1
             elif kind == BODY_RING:
-                mr = pf[orp + NRPAR * ring + RP_MASS]
-                # force rows (ring acceleration): sgn F / m_r; torque row (spin): torque / I_r
+                cR = r0 + 2 * ring
+                cV = rv0 + 2 * ring
+                inv_m = pf[orp + NRPAR * ring + RP_INV_MASS]
                 nrow = 3 if spin >= 0 else 2
                 for rr in range(nrow):
-                    if rr < 2:
-                        row = rv0 + 2 * ring + rr
+                    if rr < 2:  # ring acceleration: sgn F / m_r
+                        row = cV + rr
                         wr = rr
-                        coef = sgn / mr
-                    else:
+                        coef = sgn * inv_m
+                    else:       # ring spin: torque on this body / I_r
                         row = s0 + spin
                         wr = 2 if side == 0 else 3
-                        coef = 1.0 / pf[orp + NRPAR * ring + RP_INERTIA]
-                    for src in range(2):
-                        ks = kin if src == 0 else kout
-                        ss = 1.0 if src == 0 else -1.0
-                        if ks == BODY_HOUSING:
-                            if want_dt:
-                                J[n, row] += coef * ss * (w[wr, 1] * hvx + w[wr, 2] * hvy
-                                                          + w[wr, 3] * uax + w[wr, 4] * uay)
-                        else:
-                            _add_row(J, row, coef, w, wr, ks, ss, b, ring, pf, pi, ng, r0, rv0,
-                                     v0)
+                        coef = pf[orp + NRPAR * ring + RP_INV_INERTIA]
+                    cs = coef * sgn
+                    J[row, cR] += cs * w[wr, 1]
+                    J[row, cR + 1] += cs * w[wr, 2]
+                    J[row, cV] += cs * w[wr, 3]
+                    J[row, cV + 1] += cs * w[wr, 4]
+                    if kother == BODY_JOURNAL:
+                        _acc_cols(J, row, -cs, pf, pi, b, ng, 0, v0, w[wr, 1], w[wr, 2],
+                                  w[wr, 3], w[wr, 4])
+                    elif kother == BODY_HOUSING and want_dt:
+                        J[n, row] -= cs * (w[wr, 1] * hvx + w[wr, 2] * hvy + w[wr, 3] * uax
+                                           + w[wr, 4] * uay)
                     for sp in range(2):
                         ssrc = src_in if sp == 0 else src_out
                         if ssrc == SPEED_RING:

@@ -52,7 +52,7 @@ from ._system_kernels import (BI, BI_TABLE, BI_TABLE_N, BI_TYPE, LP_C, LP_K, NBP
                               O_AG, O_AGA, O_AGRAV, O_BPAR, O_EVT, O_FILMS, O_FPAR, O_GRAV, O_HOUS,
                               O_KNOT, O_MTB, O_RING, O_TB, O_UNB, P_ARC, P_BEARINGS, P_HOUSING,
                               P_NB, P_NFILM, P_NG, P_NKNOT, P_NRING, P_NSPIN, P_NSTATE, P_NUNB,
-                              P_RMODE, RP_INERTIA, RP_MASS, O_AK)
+                              P_RMODE, RP_INV_INERTIA, RP_INV_MASS, O_AK)
 # the compiled kernels, under the names the integrator and the tests use
 from ._system_kernels import BT_FRB_FULL as BT_FRB_FULL  # noqa: F401
 from ._system_kernels import BT_FRB_SEMI as BT_FRB_SEMI  # noqa: F401
@@ -250,8 +250,9 @@ def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
                 ct = np.asarray(br.damping_n_s_m, float).reshape(s.size, 4)
                 tables.append((b, np.concatenate([s, np.hstack([kt, ct]).ravel()]), s.size))
     for k, r in enumerate(table.rings):
-        RP[k, RP_MASS] = r.mass_kg
-        RP[k, RP_INERTIA] = r.polar_inertia_kg_m2
+        RP[k, RP_INV_MASS] = 1.0 / r.mass_kg
+        if r.spin >= 0:
+            RP[k, RP_INV_INERTIA] = 1.0 / r.polar_inertia_kg_m2
 
     unb = resolve_unbalances(model, unbalance_offset_m)
     UNB = np.zeros((len(unb), 2 + 2 * ng))
