@@ -39,8 +39,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..bearings.film import film_forces_reference
+from ..bearings.film_table import BearingKind, Body
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load, rotor_mass_properties
-from .system import BT_FRB_FULL, BT_FRB_SEMI, BT_LINEAR, BT_PLAIN
 
 
 def _integrate(t, p):
@@ -98,41 +98,25 @@ def energy_balance(result, film_options=None, angular_acceleration_term: bool | 
     e_coupling = omega * c_acc
     p_film = np.zeros(t.size)      # power the films deliver to the bodies (<= 0)
     p_journal = np.zeros(t.size)   # shear torque on the journals times Omega
-    for b, br in enumerate(model.bearings):
-        bt = s.bearing_types[b]
-        row = DOFS_PER_NODE * (br.node - 1)
-        xj, yj, vxj, vyj = q[:, row], q[:, row + 1], v[:, row], v[:, row + 1]
-        if bt == BT_LINEAR:
-            raise ValueError("energy_balance: linear bearings are not supported")
-        if bt == BT_PLAIN:
-            f = br.film
-            fx, fy, ti, to = film_forces_reference(xj, yj, vxj, vyj, omega, 0.0,
-                                                   br.journal_radius_m, f.length_m,
-                                                   f.clearance_m, f.viscosity_pa_s, arc, rmode)
-            p_film += fx * vxj + fy * vyj + ti * omega
+    if any(k == BearingKind.LINEAR for k in s.films.kinds):
+        raise ValueError("energy_balance: linear bearings are not supported")
+    zero = np.zeros(t.size)
+    for f in s.films.films:  # every film of the film table
+        x, y, vx, vy, wi, wo = s.film_motion(f, (q, v), Y, omega, (zero, zero, zero, zero))
+        fx, fy, ti, to = film_forces_reference(x, y, vx, vy, wi, wo, *f.geometry, arc, rmode)
+        p_film += fx * vx + fy * vy + ti * wi + to * wo
+        if f.inner_body == Body.JOURNAL:
             p_journal += ti * omega
-            continue
-        assert bt in (BT_FRB_FULL, BT_FRB_SEMI)
-        k = s.ring_index(b)
+        if f.outer_body == Body.JOURNAL:
+            p_journal += to * omega
+    for k, r in enumerate(s.films.rings):
         cx, cy = s.ring_pos_cols(k)
-        vx, vy = s.ring_vel_cols(k)
-        xr, yr, vxr, vyr = Y[:, cx], Y[:, cy], Y[:, vx], Y[:, vy]
-        wr = (Y[:, s.spin_col(s.spin_bearings.index(b))] if bt == BT_FRB_FULL
-              else np.zeros(t.size))
-        fi = film_forces_reference(xj - xr, yj - yr, vxj - vxr, vyj - vyr, omega, wr,
-                                   br.journal_radius_m, br.inner.length_m, br.inner.clearance_m,
-                                   br.inner.viscosity_pa_s, arc, rmode)
-        fo = film_forces_reference(xr, yr, vxr, vyr, wr, 0.0, br.ring_outer_radius_m,
-                                   br.outer.length_m, br.outer.clearance_m,
-                                   br.outer.viscosity_pa_s, arc, rmode)
-        p_film += (fi[0] * (vxj - vxr) + fi[1] * (vyj - vyr) + fi[2] * omega + fi[3] * wr
-                   + fo[0] * vxr + fo[1] * vyr + fo[2] * wr)
-        p_journal += fi[2] * omega
-        mr = br.ring_mass_kg
-        e_lat = e_lat + 0.5 * mr * (vxr ** 2 + vyr ** 2)
-        e_grav = e_grav - mr * (g[0] * xr + g[1] * yr)
-        if bt == BT_FRB_FULL:
-            e_ring_spin = e_ring_spin + 0.5 * br.ring_polar_inertia_kg_m2 * wr ** 2
+        cvx, cvy = s.ring_vel_cols(k)
+        xr, yr, vxr, vyr = Y[:, cx], Y[:, cy], Y[:, cvx], Y[:, cvy]
+        e_lat = e_lat + 0.5 * r.mass_kg * (vxr ** 2 + vyr ** 2)
+        e_grav = e_grav - r.mass_kg * (g[0] * xr + g[1] * yr)
+        if r.spin >= 0:
+            e_ring_spin = e_ring_spin + 0.5 * r.polar_inertia_kg_m2 * Y[:, s.spin_col(r.spin)] ** 2
     ip = rotor_mass_properties(model)["polar_inertia_kg_m2"]
     d_spin = 0.5 * ip * (omega[-1] ** 2 - omega[0] ** 2)
     w_unb = _integrate(t, p_unb)

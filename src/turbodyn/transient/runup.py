@@ -120,31 +120,30 @@ def derived_outputs(system: RotorSystem, t: np.ndarray, Y: np.ndarray, omega: np
     names = ("ring_x_m", "ring_y_m", "journal_rel_x_m", "journal_rel_y_m", "ring_speed_ratio",
              "inner_eccentricity_ratio", "outer_eccentricity_ratio")
     arrs = {k: np.full((m, nb), np.nan) for k in names}
+    zero = np.zeros(m)
+    rotor = (rot, np.zeros_like(rot))  # positions only (velocities unused here)
+    housing_motion = (ux, uy, zero, zero)
     with np.errstate(invalid="ignore", divide="ignore"):
-        for b, br in enumerate(model.bearings):
+        for b, br in enumerate(model.bearings):  # journal relative to the housing; overwritten below
             row = DOFS_PER_NODE * (br.node - 1)
-            xj, yj = rot[:, row], rot[:, row + 1]
-            bt = system.bearing_types[b]
-            if bt in (BT_FRB_FULL, BT_FRB_SEMI):
-                k = system.ring_index(b)
-                cx, cy = system.ring_pos_cols(k)
-                xr, yr = Y[:, cx], Y[:, cy]
-                arrs["ring_x_m"][:, b] = xr
-                arrs["ring_y_m"][:, b] = yr
-                arrs["journal_rel_x_m"][:, b] = xj - xr
-                arrs["journal_rel_y_m"][:, b] = yj - yr
-                arrs["inner_eccentricity_ratio"][:, b] = np.hypot(xj - xr, yj - yr) / br.inner.clearance_m
-                arrs["outer_eccentricity_ratio"][:, b] = np.hypot(xr - ux, yr - uy) / br.outer.clearance_m
-                if bt == BT_FRB_FULL:
-                    wr = Y[:, system.spin_col(system.spin_bearings.index(b))]
-                    arrs["ring_speed_ratio"][:, b] = np.where(omega != 0, wr / omega, np.nan)
-                else:
-                    arrs["ring_speed_ratio"][:, b] = 0.0
+            arrs["journal_rel_x_m"][:, b] = rot[:, row] - ux
+            arrs["journal_rel_y_m"][:, b] = rot[:, row + 1] - uy
+        for k, r in enumerate(system.films.rings):
+            cx, cy = system.ring_pos_cols(k)
+            arrs["ring_x_m"][:, r.bearing_index] = Y[:, cx]
+            arrs["ring_y_m"][:, r.bearing_index] = Y[:, cy]
+            if r.spin >= 0:
+                wr = Y[:, system.spin_col(r.spin)]
+                arrs["ring_speed_ratio"][:, r.bearing_index] = np.where(omega != 0, wr / omega,
+                                                                        np.nan)
             else:
-                arrs["journal_rel_x_m"][:, b] = xj - ux
-                arrs["journal_rel_y_m"][:, b] = yj - uy
-                if bt == BT_PLAIN:
-                    arrs["inner_eccentricity_ratio"][:, b] = np.hypot(xj - ux, yj - uy) / br.film.clearance_m
+                arrs["ring_speed_ratio"][:, r.bearing_index] = 0.0
+        for f in system.films.films:  # every film: its eccentricity ratio
+            x, y, _, _, _, _ = system.film_motion(f, rotor, Y, omega, housing_motion)
+            arrs[f"{f.film}_eccentricity_ratio"][:, f.bearing_index] = np.hypot(x, y) / f.clearance_m
+            if f.slot == 0:  # the inner (or only) film: journal relative to its outer body
+                arrs["journal_rel_x_m"][:, f.bearing_index] = x
+                arrs["journal_rel_y_m"][:, f.bearing_index] = y
     out.update(arrs)
     out["housing_x_m"] = ux
     out["housing_y_m"] = uy

@@ -44,7 +44,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..bearings.film_table import FilmTable, film_table
+from ..bearings.film_table import Body, FilmEntry, FilmTable, Speed, film_table
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load
 from ..model.components import LinearBearing, Model
@@ -139,6 +139,39 @@ class RotorSystem:
 
     def spin_col(self, s: int) -> int:
         return 2 * self.ng + 4 * len(self.ring_bearings) + s
+
+    def body_motion(self, body, bearing: int, ring: int, rotor: np.ndarray, Y: np.ndarray,
+                    housing) -> tuple:
+        """(x, y, vx, vy) of a film table body over samples: the journal of `bearing` (from the
+        physical rotor DOFs `rotor` = (positions, velocities), each (m, 4N)), ring `ring` (from
+        the states Y (m, n_state)), or the housing (`housing` = (ux, uy, vx, vy))."""
+        if body == Body.JOURNAL:
+            row = DOFS_PER_NODE * (self.model.bearings[bearing].node - 1)
+            q, v = rotor
+            return q[:, row], q[:, row + 1], v[:, row], v[:, row + 1]
+        if body == Body.RING:
+            cx, cy = self.ring_pos_cols(ring)
+            vx, vy = self.ring_vel_cols(ring)
+            return Y[:, cx], Y[:, cy], Y[:, vx], Y[:, vy]
+        return housing
+
+    def film_motion(self, film: FilmEntry, rotor, Y, omega, housing) -> tuple:
+        """Film of the table over samples: relative (x, y, vx, vy) of its inner body, and its
+        surface speeds (omega_inner, omega_outer); see `body_motion` for the arguments."""
+        inner = self.body_motion(film.inner_body, film.bearing_index, film.ring, rotor, Y,
+                                 housing)
+        outer = self.body_motion(film.outer_body, film.bearing_index, film.ring, rotor, Y,
+                                 housing)
+
+        def speed(src):
+            if src == Speed.ROTOR:
+                return omega
+            if src == Speed.RING:
+                return Y[:, self.spin_col(film.spin)]
+            return np.zeros_like(omega)
+
+        rel = tuple(a - b for a, b in zip(inner, outer))
+        return rel + (speed(film.inner_speed), speed(film.outer_speed))
 
     def set_profile(self, t_knots, w_knots, phi_knots):
         o = int(self.pi[O_KNOT])
