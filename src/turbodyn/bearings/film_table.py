@@ -30,7 +30,7 @@ spins.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import IntEnum
 
 import numpy as np
@@ -137,8 +137,9 @@ class FilmTable:
     rings: tuple[RingEntry, ...]
     kinds: tuple[BearingKind, ...]        # per bearing, model order
     names: tuple[str, ...]                # bearing names, model order
-    ints: np.ndarray                      # (n_films, FI_N) int64, read-only
-    params: np.ndarray                    # flat float64, read-only
+    # packed for compiled code (derived from `films`, so not compared)
+    ints: np.ndarray = field(compare=False, repr=False)    # (n_films, FI_N) int64, read-only
+    params: np.ndarray = field(compare=False, repr=False)  # flat float64, read-only
 
     @property
     def n_films(self) -> int:
