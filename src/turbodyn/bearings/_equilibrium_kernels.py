@@ -1,8 +1,10 @@
 """Compiled damped Newton of the condensed static equilibrium (rotor + rings + ring speeds).
 
-Film physics comes from `_film_kernels` (`film_jacobian`, `film_forces`,
-`squeeze_film_coefficients`, the Ocvirk law); the bearing kind codes are those of
-`film_table.BearingKind`. The Python side (unknown layout, condensation, results) is
+Every film loop (residual and Jacobian, film states, coefficients, eccentricity guard) runs
+over the rows of the film table (`film_table.FilmTable.ints`, parameter blocks in
+`FilmTable.params`) and evaluates a film through the one film-model dispatch of
+`_film_kernels` (`film_model_forces`, `film_model_jacobian`, `film_model_squeeze_coefficients`);
+the starting guess uses the Ocvirk law per bearing. Bearing kind codes: `film_table.BearingKind`. The Python side (unknown layout, condensation, results) is
 `turbodyn.bearings.equilibrium`; docs/film_model.md section 3 has the method.
 """
 from __future__ import annotations
@@ -12,9 +14,11 @@ import math
 import numpy as np
 from numba import njit
 
-from ._film_kernels import (RADIUS_SURFACE, TWO_PI, film_forces, film_jacobian,
-                            ocvirk_eccentricity, squeeze_film_coefficients)
-from .film_table import BearingKind
+from ._film_kernels import (RADIUS_SURFACE, TWO_PI, film_model_clearance, film_model_forces,
+                            film_model_jacobian, film_model_squeeze_coefficients,
+                            ocvirk_eccentricity)
+from .film_table import (FI_BEARING, FI_INNER, FI_MODEL, FI_OUTER, FI_PAR, FI_SLOT,
+                         FI_SPEED_INNER, FI_SPEED_OUTER, BearingKind, Body, Speed)
 
 # bearing type codes (ints for compiled code; the one enum is film_table.BearingKind)
 B_LINEAR = int(BearingKind.LINEAR)
@@ -35,80 +39,82 @@ ST_NONFINITE = 5
 # ------------------------------------------------------------------------------------------
 #
 # Unknown vector u: [journal (x, y) of every master node pair] + [ring (x, y) of every floating
-# ring] + [ring speed ratio Omega_r / Omega of every full-floating ring]. Per bearing b:
-# jidx[b] index of its journal x in u, ridx[b] of its ring x (-1: none), sidx[b] of its ring
-# speed ratio (-1: none). films[b, f, :] = (R, L, C, mu) of film f (0 inner, 1 outer).
+# ring] + [ring speed ratio Omega_r / Omega of every full-floating ring]. Per bearing b, the row
+# bx[b] (columns BX_*): its kind, the index in u of its journal x, of its ring x (-1: none),
+# of its ring speed ratio (-1: none). The films are the rows of the film table
+# (film_table.FilmTable.ints, `ftab`, columns FI_*) with their parameter blocks in `fpar`;
+# the film loops below read which bodies a film couples and which speeds it sees from there.
+# films[b, f, :] = (R, L, C, mu) of film f (0 inner, 1 outer) serves the bearing-level
+# starting guess and scales (Ocvirk placement, Petroff torque).
 # Residual rows: master rows  Kc u_m - fc - (bearing forces on the journal)           [N]
 #                ring rows    -(F_outer(ring) - F_inner(journal - ring) + m_r g)       [N]
 #                torque rows  net film torque on the ring                            [N m]
 # Rotor DOFs other than the bearing journals are condensed out beforehand (equilibrium.py).
 
-
-@njit(cache=True)
-def _film_speeds(btype, omega, ratio, f):
-    """(omega_inner, omega_outer) of film f of a bearing at rotor speed omega."""
-    if btype == B_PLAIN:
-        return omega, 0.0
-    wr = ratio * omega
-    if f == 0:
-        return omega, wr
-    return wr, 0.0
+BX_KIND, BX_JOURNAL, BX_RING, BX_SPIN = range(4)
+BX_N = 4
+_BODY_JOURNAL = int(Body.JOURNAL)
+_BODY_RING = int(Body.RING)
+_SPEED_ROTOR = int(Speed.ROTOR)
+_SPEED_RING = int(Speed.RING)
+_SPEED_ZERO = int(Speed.ZERO)
 
 
 @njit(cache=True)
-def _unpack(u, b, btype, jidx, ridx, sidx):
-    xj = u[jidx[b]]
-    yj = u[jidx[b] + 1]
-    if ridx[b] >= 0:
-        xr = u[ridx[b]]
-        yr = u[ridx[b] + 1]
-    else:
-        xr = 0.0
-        yr = 0.0
-    ratio = u[sidx[b]] if sidx[b] >= 0 else 0.0
-    return xj, yj, xr, yr, ratio
+def _body_row(kind, b, bx):
+    """Index in u of the x of a film's body (-1: the housing, fixed at 0)."""
+    if kind == _BODY_JOURNAL:
+        return bx[b, BX_JOURNAL]
+    if kind == _BODY_RING:
+        return bx[b, BX_RING]
+    return -1
 
 
 @njit(cache=True)
-def max_eccentricity(u, btype, jidx, ridx, sidx, films):
+def _speed(src, b, u, bx, omega):
+    """Surface speed of a film surface: the rotor's, its ring's (ratio x omega), or zero."""
+    if src == _SPEED_ROTOR:
+        return omega
+    if src == _SPEED_RING:
+        return u[bx[b, BX_SPIN]] * omega
+    return 0.0
+
+
+@njit(cache=True)
+def _film_at(u, m, bx, ftab, omega):
+    """Film m of the table at u: (bearing, row of the inner body, row of the outer body (-1:
+    housing), x, y of the inner body relative to the outer one, omega_inner, omega_outer)."""
+    b = ftab[m, FI_BEARING]
+    pin = _body_row(ftab[m, FI_INNER], b, bx)
+    pout = _body_row(ftab[m, FI_OUTER], b, bx)
+    x = u[pin] if pin >= 0 else 0.0
+    y = u[pin + 1] if pin >= 0 else 0.0
+    if pout >= 0:
+        x = x - u[pout]
+        y = y - u[pout + 1]
+    wi = _speed(ftab[m, FI_SPEED_INNER], b, u, bx, omega)
+    wo = _speed(ftab[m, FI_SPEED_OUTER], b, u, bx, omega)
+    return b, pin, pout, x, y, wi, wo
+
+
+@njit(cache=True)
+def max_eccentricity(u, bx, ftab, fpar):
     """Largest film eccentricity ratio at u, and the (bearing, film) where it occurs."""
     worst = 0.0
     wb = -1
     wf = -1
-    for b in range(btype.shape[0]):
-        if btype[b] == B_LINEAR:
-            continue
-        xj, yj, xr, yr, ratio = _unpack(u, b, btype, jidx, ridx, sidx)
-        if btype[b] == B_PLAIN:
-            ei = math.sqrt(xj * xj + yj * yj) / films[b, 0, 2]
-            if not ei <= worst:
-                worst, wb, wf = ei, b, 0
-        else:
-            ei = math.sqrt((xj - xr) ** 2 + (yj - yr) ** 2) / films[b, 0, 2]
-            eo = math.sqrt(xr * xr + yr * yr) / films[b, 1, 2]
-            if not ei <= worst:
-                worst, wb, wf = ei, b, 0
-            if not eo <= worst:
-                worst, wb, wf = eo, b, 1
+    for m in range(ftab.shape[0]):
+        b, pin, pout, x, y, wi, wo = _film_at(u, m, bx, ftab, 1.0)
+        e = math.sqrt(x * x + y * y) / film_model_clearance(ftab[m, FI_MODEL], fpar,
+                                                           ftab[m, FI_PAR])
+        if not e <= worst:
+            worst, wb, wf = e, b, ftab[m, FI_SLOT]
     return worst, wb, wf
 
 
 @njit(cache=True)
-def _film_geometry(u, b, f, btype, jidx, ridx, sidx, omega):
-    """Film f of bearing b at u: (row of the inner body, row of the outer body or -1,
-    x, y relative, omega_inner, omega_outer)."""
-    xj, yj, xr, yr, ratio = _unpack(u, b, btype[b], jidx, ridx, sidx)
-    wi, wo = _film_speeds(btype[b], omega, ratio, f)
-    if btype[b] == B_PLAIN:
-        return jidx[b], -1, xj, yj, wi, wo
-    if f == 0:
-        return jidx[b], ridx[b], xj - xr, yj - yr, wi, wo
-    return ridx[b], -1, xr, yr, wi, wo
-
-
-@njit(cache=True)
-def equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
-                         arc, rmode, ring_fix, r, J, work):
+def equilibrium_residual(u, Kc, fc, bx, ftab, fpar, ring_mass, klin, g, omega, arc, rmode,
+                         ring_fix, r, J, work):
     """Residual r(u) and Jacobian J = dr/du of the condensed static problem.
 
     Rows of a body (journal node pair, ring): -(sum of bearing/film forces and ring weight on
@@ -129,60 +135,77 @@ def equilibrium_residual(u, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, k
             s += Kc[i, j] * u[j]
             J[i, j] = Kc[i, j]
         r[i] = s
-    for b in range(btype.shape[0]):
-        bt = btype[b]
-        jx = jidx[b]
+    for b in range(bx.shape[0]):
+        bt = bx[b, BX_KIND]
+        jx = bx[b, BX_JOURNAL]
         if bt == B_LINEAR:
             for i in range(2):
                 r[jx + i] += klin[b, i, 0] * u[jx] + klin[b, i, 1] * u[jx + 1]
                 J[jx + i, jx] += klin[b, i, 0]
                 J[jx + i, jx + 1] += klin[b, i, 1]
             continue
-        if ridx[b] >= 0:
-            r[ridx[b]] -= ring_mass[b] * g[0]
-            r[ridx[b] + 1] -= ring_mass[b] * g[1]
-    # every film, through a single call site of the film kernel
-    nfilm = 2 * btype.shape[0]
-    for m in range(nfilm):
-        b = m // 2
-        f = m % 2
-        bt = btype[b]
-        if bt == B_LINEAR or (bt == B_PLAIN and f == 1):
-            continue
-        pin, pout, x, y, wi, wo = _film_geometry(u, b, f, btype, jidx, ridx, sidx, omega)
-        ok = film_jacobian(x, y, 0.0, 0.0, wi, wo, films[b, f, 0], films[b, f, 1],
-                           films[b, f, 2], films[b, f, 3], arc, rmode, work)
+        rx = bx[b, BX_RING]
+        if rx >= 0:
+            r[rx] -= ring_mass[b] * g[0]
+            r[rx + 1] -= ring_mass[b] * g[1]
+    # every film of the film table, through the one film-model dispatch
+    for m in range(ftab.shape[0]):
+        b, pin, pout, x, y, wi, wo = _film_at(u, m, bx, ftab, omega)
+        ok = film_model_jacobian(ftab[m, FI_MODEL], fpar, ftab[m, FI_PAR], x, y, 0.0, 0.0, wi,
+                                 wo, arc, rmode, work)
         if not ok:
             return False
-        sx = sidx[b]
-        wcol = 6 if f == 0 else 5  # the surface that is the ring
+        sx = bx[b, BX_SPIN]
+        # the ring-speed unknown moves the surface(s) that are the ring: d(omega_s)/d(ratio)
+        # = omega, column 5 (inner surface) or 6 (outer surface) of the film Jacobian
+        ring_in = ftab[m, FI_SPEED_INNER] == _SPEED_RING
+        ring_out = ftab[m, FI_SPEED_OUTER] == _SPEED_RING
         for i in range(2):
-            r[pin + i] -= work[i, 0]
+            if pin >= 0:
+                r[pin + i] -= work[i, 0]
             if pout >= 0:
                 r[pout + i] += work[i, 0]
             for j in range(2):
                 kij = work[i, 1 + j]
-                J[pin + i, pin + j] -= kij
-                if pout >= 0:
+                if pin >= 0:
+                    J[pin + i, pin + j] -= kij
+                if pin >= 0 and pout >= 0:
                     J[pin + i, pout + j] += kij
                     J[pout + i, pin + j] += kij
+                if pout >= 0:
                     J[pout + i, pout + j] -= kij
             if sx >= 0:
-                J[pin + i, sx] -= work[i, wcol] * omega
+                dws = 0.0
+                if ring_in:
+                    dws += work[i, 5] * omega
+                if ring_out:
+                    dws += work[i, 6] * omega
+                if pin >= 0:
+                    J[pin + i, sx] -= dws
                 if pout >= 0:
-                    J[pout + i, sx] += work[i, wcol] * omega
-        if sx >= 0:
-            trow = 3 if f == 0 else 2  # torque on the ring: outer body of the inner film
-            r[sx] += work[trow, 0]
-            for j in range(2):
-                J[sx, pin + j] += work[trow, 1 + j]
-                if pout >= 0:
-                    J[sx, pout + j] -= work[trow, 1 + j]
-            J[sx, sx] += work[trow, wcol] * omega
-    for b in range(btype.shape[0]):
-        if btype[b] != B_FRB_SEMI:
+                    J[pout + i, sx] += dws
+        if sx >= 0:  # torque on the ring: row 2 if it is the film's inner body, 3 if the outer
+            for side in range(2):
+                kind = ftab[m, FI_INNER] if side == 0 else ftab[m, FI_OUTER]
+                if kind != _BODY_RING:
+                    continue
+                trow = 2 + side
+                r[sx] += work[trow, 0]
+                for j in range(2):
+                    if pin >= 0:
+                        J[sx, pin + j] += work[trow, 1 + j]
+                    if pout >= 0:
+                        J[sx, pout + j] -= work[trow, 1 + j]
+                dwt = 0.0
+                if ring_in:
+                    dwt += work[trow, 5] * omega
+                if ring_out:
+                    dwt += work[trow, 6] * omega
+                J[sx, sx] += dwt
+    for b in range(bx.shape[0]):
+        if bx[b, BX_KIND] != B_FRB_SEMI:
             continue
-        rx = ridx[b]
+        rx = bx[b, BX_RING]
         for i in range(2):
             r[rx + i] = u[rx + i] - ring_fix[b, i]
             for j in range(n):
@@ -260,8 +283,8 @@ def _merit(r, row_scale):
 
 
 @njit(cache=True)
-def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
-                       arc, rmode, ring_fix, row_scale, col_scale, tol, maxit, eps_cap):
+def newton_equilibrium(u0, Kc, fc, bx, ftab, fpar, ring_mass, klin, g, omega, arc, rmode,
+                       ring_fix, row_scale, col_scale, tol, maxit, eps_cap):
     """Damped Newton on the condensed static equilibrium.
 
     Returns (u, status, iterations, scaled residual inf-norm). The step is solved on the
@@ -287,11 +310,11 @@ def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, kl
     while True:
         for i in range(n):
             ut[i] = u[i] + step * d[i]
-        worst, wb, wf = max_eccentricity(ut, btype, jidx, ridx, sidx, films)
+        worst, wb, wf = max_eccentricity(ut, bx, ftab, fpar)
         ok = worst < eps_cap
         if ok:
-            ok = equilibrium_residual(ut, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, klin,
-                                      g, omega, arc, rmode, ring_fix, rt, Jt, work)
+            ok = equilibrium_residual(ut, Kc, fc, bx, ftab, fpar, ring_mass, klin, g, omega, arc,
+                                      rmode, ring_fix, rt, Jt, work)
         if first:
             if not ok:
                 return u, ST_NONFINITE, 0, np.inf
@@ -335,7 +358,7 @@ def newton_equilibrium(u0, Kc, fc, btype, jidx, ridx, sidx, films, ring_mass, kl
 
 
 @njit(cache=True)
-def initial_guess(fc, master_share, btype, jidx, ridx, sidx, films, ring_mass, klin, g, omega,
+def initial_guess(fc, master_share, bx, films, ring_mass, klin, g, omega,
                   ratio_guess, rmode, ring_fix):
     """Starting point from the pinned-support bearing loads and the Ocvirk law per film.
 
@@ -347,17 +370,17 @@ def initial_guess(fc, master_share, btype, jidx, ridx, sidx, films, ring_mass, k
     must carry load with zero surface-speed sum.
     """
     n = 0
-    for b in range(btype.shape[0]):
-        n = max(n, jidx[b] + 2)
-        if ridx[b] >= 0:
-            n = max(n, ridx[b] + 2)
-        if sidx[b] >= 0:
-            n = max(n, sidx[b] + 1)
+    for b in range(bx.shape[0]):
+        n = max(n, bx[b, BX_JOURNAL] + 2)
+        if bx[b, BX_RING] >= 0:
+            n = max(n, bx[b, BX_RING] + 2)
+        if bx[b, BX_SPIN] >= 0:
+            n = max(n, bx[b, BX_SPIN] + 1)
     n = max(n, fc.shape[0])
     u = np.zeros(n)
-    for b in range(btype.shape[0]):
-        bt = btype[b]
-        jx = jidx[b]
+    for b in range(bx.shape[0]):
+        bt = bx[b, BX_KIND]
+        jx = bx[b, BX_JOURNAL]
         wx = -fc[jx] / master_share[b]
         wy = -fc[jx + 1] / master_share[b]
         if bt == B_LINEAR:
@@ -377,8 +400,8 @@ def initial_guess(fc, master_share, btype, jidx, ridx, sidx, films, ring_mass, k
             ok, pix, piy = _place_film(wx, wy, omega, films[b, 0])
             if not ok:
                 return u, ST_NO_CAPACITY, b, 0
-            u[ridx[b]] = ring_fix[b, 0]
-            u[ridx[b] + 1] = ring_fix[b, 1]
+            u[bx[b, BX_RING]] = ring_fix[b, 0]
+            u[bx[b, BX_RING] + 1] = ring_fix[b, 1]
             u[jx] += ring_fix[b, 0] + pix
             u[jx + 1] += ring_fix[b, 1] + piy
             continue
@@ -403,15 +426,15 @@ def initial_guess(fc, master_share, btype, jidx, ridx, sidx, films, ring_mass, k
                 gi = films[b, 0, 3] * ri ** 3 * films[b, 0, 1] / (films[b, 0, 2] * ki)
                 go = films[b, 1, 3] * ro ** 3 * films[b, 1, 1] / (films[b, 1, 2] * ko)
                 ratio = gi / (gi + go)
-            u[sidx[b]] = ratio
+            u[bx[b, BX_SPIN]] = ratio
         ok, pix, piy = _place_film(wx, wy, omega * (1.0 + ratio), films[b, 0])
         if not ok:
             return u, ST_NO_CAPACITY, b, 0
         ok, pox, poy = _place_film(ox, oy, omega * ratio, films[b, 1])
         if not ok:
             return u, ST_NO_CAPACITY, b, 1
-        u[ridx[b]] = pox
-        u[ridx[b] + 1] = poy
+        u[bx[b, BX_RING]] = pox
+        u[bx[b, BX_RING] + 1] = poy
         u[jx] += pox + pix
         u[jx + 1] += poy + piy
     return u, ST_OK, -1, -1
@@ -440,7 +463,7 @@ def _place_film(wx, wy, wsum, film):
 
 
 @njit(cache=True)
-def film_states(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, out):
+def film_states(u, bx, ftab, fpar, omega, arc, rmode, out):
     """Per bearing and film: (x, y, fx, fy, torque_inner, torque_outer, omega_i, omega_o).
 
     ``out`` has shape (nb, 2, 8); the outer film of a single-film bearing is NaN.
@@ -449,38 +472,29 @@ def film_states(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, out):
         for f in range(out.shape[1]):
             for j in range(out.shape[2]):
                 out[b, f, j] = np.nan
-    for b in range(btype.shape[0]):
-        bt = btype[b]
-        if bt == B_LINEAR:
-            continue
-        xj, yj, xr, yr, ratio = _unpack(u, b, bt, jidx, ridx, sidx)
-        nf = 1 if bt == B_PLAIN else 2
-        for f in range(nf):
-            wi, wo = _film_speeds(bt, omega, ratio, f)
-            if bt == B_PLAIN:
-                x, y = xj, yj
-            elif f == 0:
-                x, y = xj - xr, yj - yr
-            else:
-                x, y = xr, yr
-            fx, fy, ti, to = film_forces(x, y, 0.0, 0.0, wi, wo, films[b, f, 0], films[b, f, 1],
-                                         films[b, f, 2], films[b, f, 3], arc, rmode)
-            out[b, f, 0] = x
-            out[b, f, 1] = y
-            out[b, f, 2] = fx
-            out[b, f, 3] = fy
-            out[b, f, 4] = ti
-            out[b, f, 5] = to
-            out[b, f, 6] = wi
-            out[b, f, 7] = wo
+    for m in range(ftab.shape[0]):
+        b, pin, pout, x, y, wi, wo = _film_at(u, m, bx, ftab, omega)
+        f = ftab[m, FI_SLOT]
+        fx, fy, ti, to = film_model_forces(ftab[m, FI_MODEL], fpar, ftab[m, FI_PAR], x, y, 0.0,
+                                           0.0, wi, wo, arc, rmode)
+        out[b, f, 0] = x
+        out[b, f, 1] = y
+        out[b, f, 2] = fx
+        out[b, f, 3] = fy
+        out[b, f, 4] = ti
+        out[b, f, 5] = to
+        out[b, f, 6] = wi
+        out[b, f, 7] = wo
 
 
 @njit(cache=True)
-def film_coefficients(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, K, Cd):
+def film_coefficients(u, bx, ftab, fpar, omega, arc, rmode, K, Cd):
     """Linearised K = -dF/dq, C = -dF/dqdot of every film at u (ring speed frozen).
 
     K, Cd have shape (nb, 2, 2, 2): [bearing, film (0 inner, 1 outer), i, j]; zero where a
-    bearing has no such film.
+    bearing has no such film. A film whose surfaces are both held still (both speed sources
+    zero: the outer film of a semi-floating ring) is linearised about rest as the
+    direction-averaged squeeze-film damper (`film_model_squeeze_coefficients`).
     """
     work = np.empty((4, 7))
     for b in range(K.shape[0]):
@@ -490,39 +504,28 @@ def film_coefficients(u, btype, jidx, ridx, sidx, films, omega, arc, rmode, K, C
                     K[b, f, i, j] = 0.0
                     Cd[b, f, i, j] = 0.0
     ok_all = True
-    for b in range(btype.shape[0]):
-        bt = btype[b]
-        if bt == B_LINEAR:
-            continue
-        xj, yj, xr, yr, ratio = _unpack(u, b, bt, jidx, ridx, sidx)
-        nf = 1 if bt == B_PLAIN else 2
-        for f in range(nf):
-            wi, wo = _film_speeds(bt, omega, ratio, f)
-            if bt == B_PLAIN:
-                x, y = xj, yj
-            elif f == 0:
-                x, y = xj - xr, yj - yr
-            else:
-                x, y = xr, yr
-            if bt == B_FRB_SEMI and f == 1:
-                ok = squeeze_film_coefficients(x, y, films[b, f, 0], films[b, f, 1],
-                                               films[b, f, 2], films[b, f, 3], K[b, f], Cd[b, f])
-                if not ok:
-                    ok_all = False
-                continue
-            ok = film_jacobian(x, y, 0.0, 0.0, wi, wo, films[b, f, 0], films[b, f, 1],
-                               films[b, f, 2], films[b, f, 3], arc, rmode, work)
+    for m in range(ftab.shape[0]):
+        b, pin, pout, x, y, wi, wo = _film_at(u, m, bx, ftab, omega)
+        f = ftab[m, FI_SLOT]
+        model = ftab[m, FI_MODEL]
+        o = ftab[m, FI_PAR]
+        if ftab[m, FI_SPEED_INNER] == _SPEED_ZERO and ftab[m, FI_SPEED_OUTER] == _SPEED_ZERO:
+            ok = film_model_squeeze_coefficients(model, fpar, o, x, y, K[b, f], Cd[b, f])
             if not ok:
                 ok_all = False
-            for i in range(2):
-                for j in range(2):
-                    K[b, f, i, j] = -work[i, 1 + j]
-                    Cd[b, f, i, j] = -work[i, 3 + j]
+            continue
+        ok = film_model_jacobian(model, fpar, o, x, y, 0.0, 0.0, wi, wo, arc, rmode, work)
+        if not ok:
+            ok_all = False
+        for i in range(2):
+            for j in range(2):
+                K[b, f, i, j] = -work[i, 1 + j]
+                Cd[b, f, i, j] = -work[i, 3 + j]
     return ok_all
 
 
 @njit(cache=True)
-def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx, ridx, sidx, films,
+def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, bx, ftab, fpar, films,
                              ring_mass, klin_s, g, arc, rmode, ratio_guess, ring_fix, col_len, tol,
                              maxit, eps_cap, U, status, iters, resid, fail_bf, states, K, Cd):
     """Equilibrium and film coefficients at many speeds, continuing from speed to speed.
@@ -544,7 +547,7 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
             prev[j] = u_start[j]
     for i in range(ns):
         om = omegas[i]
-        _scales(om, fc, btype, jidx, ridx, sidx, films, ring_mass, g, col_len, row_scale,
+        _scales(om, fc, bx, films, ring_mass, g, col_len, row_scale,
                 col_scale)
         status[i] = ST_NO_CAPACITY
         iters[i] = 0
@@ -560,7 +563,7 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
                     continue
                 start = prev
             else:
-                start, st0, bb, ff = initial_guess(fc, master_share, btype, jidx, ridx, sidx,
+                start, st0, bb, ff = initial_guess(fc, master_share, bx,
                                                    films, ring_mass, klin_s[i], g, om,
                                                    ratio_guess, rmode, ring_fix)
                 if st0 != ST_OK:
@@ -568,7 +571,7 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
                     fail_bf[i, 0] = bb
                     fail_bf[i, 1] = ff
                     break
-            u, st, it, res = newton_equilibrium(start, Kc, fc, btype, jidx, ridx, sidx, films,
+            u, st, it, res = newton_equilibrium(start, Kc, fc, bx, ftab, fpar,
                                                 ring_mass, klin_s[i], g, om, arc, rmode,
                                                 ring_fix, row_scale, col_scale, tol, maxit,
                                                 eps_cap)
@@ -584,19 +587,19 @@ def equilibrium_sweep_kernel(omegas, u_start, Kc, fc, master_share, btype, jidx,
             for j in range(n):
                 prev[j] = U[i, j]
             have_prev = True
-        film_states(U[i], btype, jidx, ridx, sidx, films, om, arc, rmode, states[i])
-        film_coefficients(U[i], btype, jidx, ridx, sidx, films, om, arc, rmode, K[i], Cd[i])
+        film_states(U[i], bx, ftab, fpar, om, arc, rmode, states[i])
+        film_coefficients(U[i], bx, ftab, fpar, om, arc, rmode, K[i], Cd[i])
 
 
 @njit(cache=True)
-def _scales(omega, fc, btype, jidx, ridx, sidx, films, ring_mass, g, col_len, row_scale,
+def _scales(omega, fc, bx, films, ring_mass, g, col_len, row_scale,
             col_scale):
     """Row scales (1/N for force rows, 1/(N m) for torque rows) and column scales."""
     fref = 0.0
     for i in range(fc.shape[0]):
         fref = max(fref, abs(fc[i]))
     gm = math.sqrt(g[0] * g[0] + g[1] * g[1])
-    for b in range(btype.shape[0]):
+    for b in range(bx.shape[0]):
         fref = max(fref, ring_mass[b] * gm)
     if fref == 0.0:
         fref = 1.0
@@ -604,11 +607,11 @@ def _scales(omega, fc, btype, jidx, ridx, sidx, films, ring_mass, g, col_len, ro
     for i in range(n):
         row_scale[i] = 1.0 / fref
         col_scale[i] = col_len[i]
-    for b in range(btype.shape[0]):
-        if btype[b] == B_FRB_SEMI:  # position-constraint rows [m]
-            row_scale[ridx[b]] = 1.0 / films[b, 1, 2]
-            row_scale[ridx[b] + 1] = 1.0 / films[b, 1, 2]
-        if sidx[b] >= 0:
+    for b in range(bx.shape[0]):
+        if bx[b, BX_KIND] == B_FRB_SEMI:  # position-constraint rows [m]
+            row_scale[bx[b, BX_RING]] = 1.0 / films[b, 1, 2]
+            row_scale[bx[b, BX_RING] + 1] = 1.0 / films[b, 1, 2]
+        if bx[b, BX_SPIN] >= 0:
             R, L, C, mu = films[b, 0, 0], films[b, 0, 1], films[b, 0, 2], films[b, 0, 3]
             tref = mu * R ** 3 * L * abs(omega) / C * TWO_PI
-            row_scale[sidx[b]] = 1.0 / tref if tref > 0.0 else 1.0
+            row_scale[bx[b, BX_SPIN]] = 1.0 / tref if tref > 0.0 else 1.0

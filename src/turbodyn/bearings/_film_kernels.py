@@ -409,3 +409,16 @@ def film_model_clearance(model, par, o):
     if model == FM_SHORT:
         return par[o + SP_CLEARANCE]
     return np.nan
+
+
+@njit(cache=True)
+def film_model_squeeze_coefficients(model, par, o, x, y, K, Cd):
+    """`squeeze_film_coefficients` of a film of the film table whose surfaces are both still."""
+    if model == FM_SHORT:
+        return squeeze_film_coefficients(x, y, par[o + SP_RADIUS], par[o + SP_LENGTH],
+                                         par[o + SP_CLEARANCE], par[o + SP_VISCOSITY], K, Cd)
+    for i in range(2):
+        for j in range(2):
+            K[i, j] = np.nan
+            Cd[i, j] = np.nan
+    return False

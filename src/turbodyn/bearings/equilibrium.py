@@ -54,7 +54,7 @@ from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load
 from ..model.components import FloatingRingBearing, Model
 from . import _equilibrium_kernels as _k
 from .film import FilmOptions
-from .film_table import film_table
+from .film_table import FilmTable, film_table
 from .ring import petroff_ring_speed_ratio
 
 __all__ = ["FilmState", "BearingState", "Equilibrium", "EquilibriumSweep", "static_equilibrium",
@@ -316,6 +316,8 @@ class _Prepared:
     ridx: np.ndarray
     sidx: np.ndarray
     films: np.ndarray
+    table: FilmTable  # the film table; its packed rows drive every film loop of the kernels
+    bx: np.ndarray    # (nb, BX_N): kind, journal / ring / ring-speed index in the unknowns
     ring_mass: np.ndarray
     ring_fix: np.ndarray  # (nb, 2) prescribed position of semi-floating rings [m]
     g: np.ndarray
@@ -420,7 +422,8 @@ def _build(model: Model) -> _Prepared:
         names=tuple(b.name for b in bearings),
         types=tuple(_TYPE_NAME[int(t)] for t in btype),
         nodes=tuple(int(b.node) for b in bearings), bearings=bearings,
-        btype=btype, jidx=jidx, ridx=ridx, sidx=sidx, films=films, ring_mass=ring_mass,
+        btype=btype, jidx=jidx, ridx=ridx, sidx=sidx, films=films, table=table,
+        bx=np.ascontiguousarray(np.stack([btype, jidx, ridx, sidx], axis=1)), ring_mass=ring_mass,
         ring_fix=ring_fix, g=np.asarray(model.gravity.vector_m_s2, dtype=float),
         master_dofs=master_dofs, slave_dofs=slave_dofs, Kc=np.ascontiguousarray(Kc),
         fc=np.ascontiguousarray(fc), S=S, qs0=qs0, master_share=master_share, col_len=col_len, n_unknowns=len(col_len),
@@ -477,7 +480,7 @@ def _solve_raw(prep: _Prepared, speeds: np.ndarray, u_start: np.ndarray | None, 
     u0 = np.zeros(0) if u_start is None else np.asarray(u_start, dtype=float)
     _k.equilibrium_sweep_kernel(
         np.ascontiguousarray(speeds, dtype=float), u0, prep.Kc, prep.fc, prep.master_share,
-        prep.btype, prep.jidx, prep.ridx, prep.sidx, prep.films, prep.ring_mass,
+        prep.bx, prep.table.ints, prep.table.params, prep.films, prep.ring_mass,
         _klin(prep, speeds), prep.g, int(options.couette_arc), int(options.torque_radius),
         _ratio_guess(prep, options), prep.ring_fix, prep.col_len, float(tol),
         int(max_iterations), _EPS_CAP,

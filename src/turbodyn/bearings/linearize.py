@@ -137,8 +137,8 @@ def bearing_coefficients(model: Model, speed_rad_s: float,
     nb = len(prep.names)
     K = np.empty((nb, 2, 2, 2))
     Cd = np.empty((nb, 2, 2, 2))
-    _k.film_coefficients(np.asarray(equilibrium.unknowns, dtype=float), prep.btype, prep.jidx,
-                         prep.ridx, prep.sidx, prep.films, float(speed_rad_s),
+    _k.film_coefficients(np.asarray(equilibrium.unknowns, dtype=float), prep.bx,
+                         prep.table.ints, prep.table.params, float(speed_rad_s),
                          int(options.couette_arc), int(options.torque_radius), K, Cd)
     return _as_dict(prep.names, prep.types, K, Cd)
 

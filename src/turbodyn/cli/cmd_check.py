@@ -94,7 +94,7 @@ def summary(model: Model) -> dict[str, Any]:
                    "transverse_inertia_kg_m2": d.transverse_inertia_kg_m2} for d in model.disks],
         "point_masses": [{"name": p.name, "node": p.node, "mass_kg": p.mass_kg}
                          for p in model.point_masses],
-        "bearings": [_bearing(b) for b in model.bearings],
+        "bearings": [_bearing(model.bearing(b.name)) for b in model.bearings],  # viscosity resolved
         "unbalances": [{"name": u.name, "disk": u.disk, "node": disks_by_name[u.disk].node,
                         "magnitude_g_mm": u.magnitude_kg_m * 1e6,
                         "phase_deg": math.degrees(u.phase_rad)} for u in model.unbalances],

@@ -30,7 +30,7 @@ import numpy as np
 import xarray as xr
 
 from .. import __version__
-from ..model.components import Model
+from ..model.components import Model, film_viscosity
 from ..model.io import load_model
 from .compare import TableMatch, match_table
 from .dissertation_tables import TABLES, DissertationTable
@@ -156,9 +156,9 @@ def _provenance(model: Model, case: Case, analysis: str, extra_overrides: Sequen
         "turbodyn_version": __version__,
         "analysis": analysis,
     }
-    for b in model.floating_ring_bearings:
-        attrs[f"{b.name}_inner_viscosity_pa_s"] = float(b.inner.viscosity_pa_s)
-        attrs[f"{b.name}_outer_viscosity_pa_s"] = float(b.outer.viscosity_pa_s)
+    for b in model.floating_ring_bearings:  # film_viscosity: its own, or the oil's
+        attrs[f"{b.name}_inner_viscosity_pa_s"] = film_viscosity(b.inner, model.oil)
+        attrs[f"{b.name}_outer_viscosity_pa_s"] = film_viscosity(b.outer, model.oil)
         attrs[f"{b.name}_ring_polar_inertia_kg_m2"] = float(b.ring_polar_inertia_kg_m2)
     return attrs
 
