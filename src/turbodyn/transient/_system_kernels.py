@@ -168,18 +168,6 @@ def _journal(pf, pi, b, y, ng):
 
 
 @njit(cache=True, inline="always")
-def _body(kind, b, ring, pf, pi, y, ng, nring, hx, hy, hvx, hvy):
-    """(x, y, vx, vy) of a body: the journal of bearing b, ring `ring`, or the housing."""
-    if kind == BODY_JOURNAL:
-        return _journal(pf, pi, b, y, ng)
-    if kind == BODY_RING:
-        c = ng + 2 * ring
-        cv = 2 * ng + 2 * nring + 2 * ring
-        return y[c], y[c + 1], y[cv], y[cv + 1]
-    return hx, hy, hvx, hvy
-
-
-@njit(cache=True, inline="always")
 def _surface_speed(src, om, y, spin, s0):
     if src == SPEED_ROTOR:
         return om
@@ -189,17 +177,37 @@ def _surface_speed(src, om, y, spin, s0):
 
 
 @njit(cache=True, inline="always")
+def _pick(kind, jv, rv, hv):
+    if kind == BODY_JOURNAL:
+        return jv
+    if kind == BODY_RING:
+        return rv
+    return hv
+
+
+@njit(cache=True, inline="always")
 def _film_kinematics(pf, pi, m, y, ng, nring, hx, hy, hvx, hvy, om, s0):
     """Film m of the table: relative (x, y, vx, vy) of the inner body and the surface speeds."""
     r = pi[O_FILMS] + FI_N * m
     b = pi[r + FI_BEARING]
     ring = pi[r + FI_RING]
-    xi, yi, vxi, vyi = _body(pi[r + FI_INNER], b, ring, pf, pi, y, ng, nring, hx, hy, hvx, hvy)
-    xo, yo, vxo, vyo = _body(pi[r + FI_OUTER], b, ring, pf, pi, y, ng, nring, hx, hy, hvx, hvy)
+    ki = pi[r + FI_INNER]
+    ko = pi[r + FI_OUTER]
+    xj = yj = vxj = vyj = 0.0
+    if ki == BODY_JOURNAL or ko == BODY_JOURNAL:  # one journal evaluation per film
+        xj, yj, vxj, vyj = _journal(pf, pi, b, y, ng)
+    xr = yr = vxr = vyr = 0.0
+    if ring >= 0:
+        c = ng + 2 * ring
+        cv = 2 * ng + 2 * nring + 2 * ring
+        xr, yr, vxr, vyr = y[c], y[c + 1], y[cv], y[cv + 1]
     spin = pi[r + FI_SPIN]
     wi = _surface_speed(pi[r + FI_SPEED_INNER], om, y, spin, s0)
     wo = _surface_speed(pi[r + FI_SPEED_OUTER], om, y, spin, s0)
-    return xi - xo, yi - yo, vxi - vxo, vyi - vyo, wi, wo
+    return (_pick(ki, xj, xr, hx) - _pick(ko, xj, xr, hx),
+            _pick(ki, yj, yr, hy) - _pick(ko, yj, yr, hy),
+            _pick(ki, vxj, vxr, hvx) - _pick(ko, vxj, vxr, hvx),
+            _pick(ki, vyj, vyr, hvy) - _pick(ko, vyj, vyr, hvy), wi, wo)
 
 
 @njit(RHS_SIG, cache=True, fastmath={"reassoc", "contract"})
