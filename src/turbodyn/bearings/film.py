@@ -264,6 +264,18 @@ def film_forces_reference(x, y, vx, vy, omega_inner, omega_outer, radius, length
     return fx * nan, fy * nan, t_in * nan, t_out * nan
 
 
+def film_model_forces_reference(film, x, y, vx, vy, omega_inner, omega_outer,
+                                couette_arc: int = CouetteArc.FULL,
+                                torque_radius: int = TorqueRadius.FILM):
+    """Numpy twin of `_film_kernels.film_model_forces` for a row of the film table
+    (`film_table.FilmEntry`): the dispatch on its film model (broadcasts over arrays)."""
+    from .film_table import FilmModel
+    if film.model == FilmModel.SHORT:
+        return film_forces_reference(x, y, vx, vy, omega_inner, omega_outer, *film.geometry,
+                                     couette_arc, torque_radius)
+    raise NotImplementedError(f"film model {film.model!r} has no numpy twin")
+
+
 def ocvirk_load(eps, omega_sum: float, film: FilmGeometry):
     """Static short-bearing load capacity [N] at eccentricity ratio `eps`:
     W = mu |w| R L^3/(4 C^2) eps/(1-eps^2)^2 sqrt(pi^2 (1-eps^2) + 16 eps^2) (Friswell 5.5)."""

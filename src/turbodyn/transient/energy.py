@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..bearings.film import film_forces_reference
+from ..bearings.film import film_model_forces_reference
 from ..bearings.film_table import BearingKind, Body
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load, rotor_mass_properties
 
@@ -103,7 +103,7 @@ def energy_balance(result, film_options=None, angular_acceleration_term: bool | 
     zero = np.zeros(t.size)
     for f in s.films.films:  # every film of the film table
         x, y, vx, vy, wi, wo = s.film_motion(f, (q, v), Y, omega, (zero, zero, zero, zero))
-        fx, fy, ti, to = film_forces_reference(x, y, vx, vy, wi, wo, *f.geometry, arc, rmode)
+        fx, fy, ti, to = film_model_forces_reference(f, x, y, vx, vy, wi, wo, arc, rmode)
         p_film += fx * vx + fy * vy + ti * wi + to * wo
         if f.inner_body == Body.JOURNAL:
             p_journal += ti * omega
