@@ -289,31 +289,35 @@ def rotor_rhs(t, y, pf, pi, seg, out):
     # every film of the film table: force F on its inner body, -F on its outer body, the
     # torques on the two bodies (only a spinning ring has a spin equation)
     opar = pi[O_FPAR]
+    of = pi[O_FILMS]
     for m in range(pi[P_NFILM]):
-        r = pi[O_FILMS] + FI_N * m
-        x, yy, vx, vy, wi, wo = _film_kinematics(pf, pi, m, y, ng, nring, hx, hy, hvx, hvy,
-                                                 om, s0)
-        fx, fy, ti, to = film_model_forces(pi[r + FI_MODEL], pf, opar + pi[r + FI_PAR], x, yy,
-                                           vx, vy, wi, wo, arc, rmode)
+        r = of + FI_N * m
         b = pi[r + FI_BEARING]
         ring = pi[r + FI_RING]
         spin = pi[r + FI_SPIN]
-        for side in range(2):
-            kind = pi[r + FI_INNER] if side == 0 else pi[r + FI_OUTER]
-            sgn = 1.0 if side == 0 else -1.0
-            if kind == BODY_JOURNAL:  # into the rotor equations
-                om_ = np.uint64(pi[O_MTB] + 2 * ng * b)
-                gfx = sgn * fx
-                gfy = sgn * fy
-                for i in range(ung):
-                    out[uv0 + i] += pf[om_ + 2 * i] * gfx + pf[om_ + 2 * i + 1] * gfy
-            elif kind == BODY_RING:
-                im = sgn * pf[orp + NRPAR * ring + RP_INV_MASS]
-                out[rv0 + 2 * ring] += im * fx
-                out[rv0 + 2 * ring + 1] += im * fy
-                if spin >= 0:
-                    out[s0 + spin] += (ti if side == 0 else to) * pf[orp + NRPAR * ring
-                                                                      + RP_INV_INERTIA]
+        ki = pi[r + FI_INNER]
+        ko = pi[r + FI_OUTER]
+        model = pi[r + FI_MODEL]
+        po = opar + pi[r + FI_PAR]
+        x, yy, vx, vy, wi, wo = _film_kinematics(pf, pi, m, y, ng, nring, hx, hy, hvx, hvy,
+                                                 om, s0)
+        fx, fy, ti, to = film_model_forces(model, pf, po, x, yy, vx, vy, wi, wo, arc, rmode)
+        # journal: +F if it is the inner body, -F if the outer one (into the rotor equations)
+        gj = (1.0 if ki == BODY_JOURNAL else 0.0) - (1.0 if ko == BODY_JOURNAL else 0.0)
+        if gj != 0.0:
+            om_ = np.uint64(pi[O_MTB] + 2 * ng * b)
+            gfx = gj * fx
+            gfy = gj * fy
+            for i in range(ung):
+                out[uv0 + i] += pf[om_ + 2 * i] * gfx + pf[om_ + 2 * i + 1] * gfy
+        if ring >= 0:  # ring: the same signs; its spin gets the torque on the ring's surface
+            gr = (1.0 if ki == BODY_RING else 0.0) - (1.0 if ko == BODY_RING else 0.0)
+            im = gr * pf[orp + NRPAR * ring + RP_INV_MASS]
+            out[rv0 + 2 * ring] += im * fx
+            out[rv0 + 2 * ring + 1] += im * fy
+            if spin >= 0:
+                tq = (ti if ki == BODY_RING else 0.0) + (to if ko == BODY_RING else 0.0)
+                out[s0 + spin] += tq * pf[orp + NRPAR * ring + RP_INV_INERTIA]
 
 
 @njit(cache=True, inline="always")
