@@ -17,6 +17,7 @@ import xarray as xr
 from .. import __version__
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE
+from ..bearings.film_table import BearingKind
 from ..model.components import Model
 from . import rosenbrock as rb
 from .profile import ConstantSpeed, SpeedProfile, TableProfile
@@ -120,14 +121,12 @@ def derived_outputs(system: RotorSystem, t: np.ndarray, Y: np.ndarray, omega: np
     names = ("ring_x_m", "ring_y_m", "journal_rel_x_m", "journal_rel_y_m", "ring_speed_ratio",
              "inner_eccentricity_ratio", "outer_eccentricity_ratio")
     arrs = {k: np.full((m, nb), np.nan) for k in names}
-    zero = np.zeros(m)
-    rotor = (rot, np.zeros_like(rot))  # positions only (velocities unused here)
-    housing_motion = (ux, uy, zero, zero)
     with np.errstate(invalid="ignore", divide="ignore"):
-        for b, br in enumerate(model.bearings):  # journal relative to the housing; overwritten below
-            row = DOFS_PER_NODE * (br.node - 1)
-            arrs["journal_rel_x_m"][:, b] = rot[:, row] - ux
-            arrs["journal_rel_y_m"][:, b] = rot[:, row + 1] - uy
+        for b, br in enumerate(model.bearings):  # a bearing without film: relative to the housing
+            if system.films.kinds[b] == BearingKind.LINEAR:
+                row = DOFS_PER_NODE * (br.node - 1)
+                arrs["journal_rel_x_m"][:, b] = rot[:, row] - ux
+                arrs["journal_rel_y_m"][:, b] = rot[:, row + 1] - uy
         for k, r in enumerate(system.films.rings):
             cx, cy = system.ring_pos_cols(k)
             arrs["ring_x_m"][:, r.bearing_index] = Y[:, cx]
@@ -139,7 +138,7 @@ def derived_outputs(system: RotorSystem, t: np.ndarray, Y: np.ndarray, omega: np
             else:
                 arrs["ring_speed_ratio"][:, r.bearing_index] = 0.0
         for f in system.films.films:  # every film: its eccentricity ratio
-            x, y, _, _, _, _ = system.film_motion(f, rotor, Y, omega, housing_motion)
+            x, y = system.film_position(f, rot, Y, ux, uy)
             arrs[f"{f.film}_eccentricity_ratio"][:, f.bearing_index] = np.hypot(x, y) / f.clearance_m
             if f.slot == 0:  # the inner (or only) film: journal relative to its outer body
                 arrs["journal_rel_x_m"][:, f.bearing_index] = x

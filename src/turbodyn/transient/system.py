@@ -155,6 +155,22 @@ class RotorSystem:
             return Y[:, cx], Y[:, cy], Y[:, vx], Y[:, vy]
         return housing
 
+    def film_position(self, film: FilmEntry, rotor_q, Y, ux, uy) -> tuple:
+        """Relative (x, y) of a film's inner body over samples (positions only: `rotor_q` the
+        physical rotor DOFs (m, 4N), `Y` the states, (ux, uy) the housing)."""
+        xy = []
+        for body in (film.inner_body, film.outer_body):
+            if body == Body.JOURNAL:
+                row = DOFS_PER_NODE * (film.node - 1)
+                xy.append((rotor_q[:, row], rotor_q[:, row + 1]))
+            elif body == Body.RING:
+                c = self.ng + 2 * film.ring
+                xy.append((Y[:, c], Y[:, c + 1]))
+            else:
+                xy.append((ux, uy))
+        (xi, yi), (xo, yo) = xy
+        return xi - xo, yi - yo
+
     def film_motion(self, film: FilmEntry, rotor, Y, omega, housing) -> tuple:
         """Film of the table over samples: relative (x, y, vx, vy) of its inner body, and its
         surface speeds (omega_inner, omega_outer); see `body_motion` for the arguments."""
