@@ -35,23 +35,15 @@ PLOTTING_LAYER = 5  # matplotlib from here up only
 #: cycles that exist today in files other engineers are changing; each entry is removed when
 #: its fix is merged (the test then fails until it is: a stale exception is an error)
 KNOWN_CYCLES = {
-    # bearings/linearize imports the coefficient types from analysis/linear_system, which
-    # linearises film bearings through bearings/linearize: fixed by moving the coefficient
-    # types into bearings (branch filmtable)
-    frozenset({"turbodyn.analysis.linear_system", "turbodyn.bearings.linearize"}),
     # the W-method reuses Rodas4P's loop pieces and rosenbrock picks the method by name
     # (branch integrator owns both files)
     frozenset({"turbodyn.transient.rosenbrock", "turbodyn.transient.ros34pw2"}),
 }
 #: imports against the layers, with the same reasons as the cycles above
-KNOWN_LAYER_BREAKS = {
-    ("turbodyn.bearings.linearize", "turbodyn.analysis.linear_system"),
-}
+KNOWN_LAYER_BREAKS: set = set()
 #: modules over 600 lines owned by other branches today (their split is their issue)
 KNOWN_LONG = {
-    "turbodyn/bearings/_kernels.py",   # every numba kernel in one file (bearings/__init__)
     "turbodyn/bearings/equilibrium.py",  # filmtable
-    "turbodyn/transient/system.py",    # filmtable
     "turbodyn/transient/rosenbrock.py",  # integrator
 }
 MAX_LINES = 600

@@ -6,6 +6,11 @@ over the rows of the film table (`film_table.FilmTable.ints`, parameter blocks i
 `_film_kernels` (`film_model_forces`, `film_model_jacobian`, `film_model_squeeze_coefficients`);
 the starting guess uses the Ocvirk law per bearing. Bearing kind codes: `film_table.BearingKind`. The Python side (unknown layout, condensation, results) is
 `turbodyn.bearings.equilibrium`; docs/film_model.md section 3 has the method.
+
+This module is kept whole on purpose: one compiled solver (residual and Jacobian over the film table, the
+condensation onto the ring and rotor unknowns, the damped Newton step and the sweep loop that
+continues it from speed to speed) whose parts share the packed layout and only make sense
+together.
 """
 from __future__ import annotations
 
