@@ -6,6 +6,8 @@ from __future__ import annotations
 import json
 import math
 
+import numpy as np
+
 import pytest
 
 from turbodyn.bearings.equilibrium import static_equilibrium
@@ -152,3 +154,27 @@ def test_invalid_override_is_input_error(capsys):
     assert main(["equilibrium", "seed", "--speed-rpm", "1000",
                  "--set", "bearings.FRB1.inner.viscosity_pa_s=-1"]) == 2
     assert "bearings.FRB1.inner.viscosity_pa_s" in capsys.readouterr().err
+
+
+def test_signed_loads_match_hand_statics(capsys):
+    """load_vector_n = minus the bearing's force on the journal; by moments about the bearings
+    (statically determinate), the overhung turbine lifts the compressor end: FRB1 is pulled up."""
+    from turbodyn.cli.main import main
+    from turbodyn.model.io import load_model
+
+    m = load_model("seed")
+    z = m.node_positions_m
+    g = m.gravity.acceleration_m_s2
+    shaft = 7860.0 * np.pi / 4 * 0.011**2 * z[-1]
+    masses = [(0.118, z[0]), (0.326, z[3]), (shaft, z[-1] / 2)]
+    r2 = sum(mm * g * (zz - z[1]) for mm, zz in masses) / (z[2] - z[1])  # support force up
+    r1 = sum(mm * g for mm, _ in masses) - r2
+    assert main(["equilibrium", "seed", "--speed-rpm", "100000", "--json"]) == 0
+    d = {b["name"]: b for b in json.loads(capsys.readouterr().out)["bearings"]}
+    for name, r in (("FRB1", r1), ("FRB2", r2)):
+        lx, ly = d[name]["load_vector_n"]
+        assert ly == pytest.approx(-r, rel=1e-9) and abs(lx) < 1e-9 * abs(r)
+        assert d[name]["load_n"] == pytest.approx(abs(r), rel=1e-9)
+    assert d["FRB1"]["load_direction"] == "up" and d["FRB2"]["load_direction"] == "down"
+    assert main(["equilibrium", "seed", "--speed-rpm", "100000"]) == 0
+    assert "pulled up: the journal presses on the top of FRB1" in capsys.readouterr().out

@@ -55,12 +55,24 @@ def result_dict(model, eq, speed_rpm: float) -> dict[str, Any]:
                                  else float(st.ring_speed_ratio)),
             "power_loss_w": float(st.power_loss_w),
             "load_n": float(st.load_n),
+            # the force the journal puts on the bearing [N], x horizontal, y up
+            "load_vector_n": [float(-v) for v in st.force_n],
+            "load_direction": _direction(-st.force_n),
             "inner": _film(st.inner),
             "outer": _film(st.outer),
         })
     return {"model": model.name, "speed_rpm": float(speed_rpm),
             "iterations": int(eq.iterations), "residual": float(eq.residual),
             "bearings": bearings}
+
+
+def _direction(load) -> str:
+    """'down' / 'up' when the journal's load is mostly vertical (|y| >= |x|), else
+    'horizontal'."""
+    x, y = (float(v) for v in load)
+    if abs(y) >= abs(x):
+        return "up" if y > 0 else "down"
+    return "horizontal"
 
 
 def _g(x, digits: int = 4) -> str:
@@ -86,6 +98,11 @@ def format_result(d: dict[str, Any]) -> str:
                 lines.append(left + f"   {name:<6}{f['eccentricity_ratio']:>13.4f}"
                              f"{f['attitude_angle_deg']:>16.2f}"
                              f"{f['min_film_thickness_um']:>12.3f}")
+    up = [b["name"] for b in d["bearings"] if b["load_direction"] == "up"]
+    if up:
+        lines += ["", f"pulled up: the journal presses on the top of {', '.join(up)} (the load "
+                      f"on the bearing points up; e.g. a centre of mass outboard of the other "
+                      f"bearing)"]
     lines += ["",
               "ring speed: ring speed / journal speed; power: film power loss of the bearing;",
               "eccentricity ratio e / C; attitude angle: from the load line to the line of "
