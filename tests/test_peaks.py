@@ -145,3 +145,34 @@ def test_unbalance_json_gives_peaks_verdicts_and_stability(capsys):
             assert p["required_separation_margin_pct"] == pytest.approx(req)
         if "film" in p:
             assert 0 < p["fraction_of_clearance"] < 1
+
+
+def test_balance_grade_sets_the_iso_21940_permissible_unbalance(capsys):
+    """G 2.5 mm/s at the seed's top service speed 200 000 rpm: e_per = G / Omega_max =
+    0.1194 um (the ISO 21940-11 chart value), U_per = m e_per per disk (0.118 and 0.326 kg)."""
+    code = main(["unbalance", "seed", "--speeds-rpm", "20000:200000:20", "--balance-grade",
+                 "2.5", "--json"])
+    assert code == 0
+    d = json.loads(capsys.readouterr().out)
+    e_um = 2.5e-3 / (200e3 * math.pi / 30) * 1e6
+    assert e_um == pytest.approx(0.1194, abs=1e-4)
+    got = {u["disk"]: u["amount_g_mm"] for u in d["unbalances_g_mm"]}
+    assert got == pytest.approx({"compressor": 0.118 * e_um, "turbine": 0.326 * e_um})
+    assert d["balance_grade_mm_s"] == 2.5
+    # the response is linear in the unbalance: 5 um offset / e_per times the model's response
+    assert main(["unbalance", "seed", "--speeds-rpm", "20000:200000:20", "--json"]) == 0
+    d5 = json.loads(capsys.readouterr().out)
+    ratio = np.array(d5["nodes"][1]["semi_major_m"]) / np.array(d["nodes"][1]["semi_major_m"])
+    np.testing.assert_allclose(ratio, 5.0 / e_um, rtol=1e-9)
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["plain_bearing_rotor", "--balance-grade", "2.5"], "--balance-grade: needs the maximum "
+                                                         "service speed"),
+    (["seed", "--balance-grade", "-1"], "--balance-grade: must be finite and > 0 mm/s"),
+    (["seed", "--balance-grade", "fine"], "--balance-grade: expected a number (got 'fine')"),
+])
+def test_balance_grade_errors(capsys, argv, needle):
+    code = main(["unbalance", argv[0], "--speeds-rpm", "20000:30000:3", *argv[1:]])
+    err = capsys.readouterr().err
+    assert code == 2 and needle in err and "Traceback" not in err

@@ -21,8 +21,31 @@ def register(subparsers) -> None:
     add_model_arguments(p)
     p.add_argument("--speeds-rpm", required=True, metavar="START:STOP:COUNT",
                    help="rotor speeds [rpm]: START:STOP:COUNT (inclusive) or a list A,B,C")
+    p.add_argument("--balance-grade", metavar="G", default=None,
+                   help="replace the model's unbalances by the permissible residual unbalance "
+                        "of balance quality grade G [mm/s] (ISO 21940-11: U = G m / Omega_max "
+                        "on every disk, Omega_max the top of the model's operating range; "
+                        "each disk keeps its unbalance phase)")
     add_output_arguments(p)
     p.set_defaults(func=run)
+
+
+def balance_grade_unbalances(model, grade_mm_s: float):
+    """Every disk's permissible residual unbalance for balance grade G [mm/s] (ISO 21940-11):
+    e_per = G / Omega_max, U_per = m_disk e_per [kg m], at the phase the model gives that
+    disk (0 where it has none). Omega_max: the top of the model's operating range."""
+    from ..errors import AnalysisInputError
+    from ..model.components import Unbalance
+
+    op = model.operating_speed_range_rad_s
+    if op is None:
+        raise AnalysisInputError(
+            f"--balance-grade: needs the maximum service speed: give the model an [operating] "
+            f"speed_range_rpm = [min, max] (model {model.name!r} has none)")
+    phase = {u.disk: u.phase_rad for u in model.unbalances}
+    e = grade_mm_s * 1e-3 / op[1]  # [m]
+    return tuple(Unbalance(d.name, d.name, d.mass_kg * e, phase.get(d.name, 0.0))
+                 for d in model.disks)
 
 
 def summary(ds, model=None, stable=None) -> dict:
@@ -92,8 +115,17 @@ def run(args: argparse.Namespace) -> int:
     require_turning_speed(model, rpm, "--speeds-rpm", args.speeds_rpm)
     from ..analysis.campbell import system_stable
 
+    if args.balance_grade is not None:
+        from dataclasses import replace
+
+        from .common import finite_option
+        grade = finite_option(_number(args.balance_grade, "--balance-grade"), "--balance-grade",
+                              above=0, maximum=4000, unit="mm/s")
+        model = replace(model, unbalances=balance_grade_unbalances(model, grade))
     ds = unbalance_response(model, rad_s_of_rpm(rpm))
     doc = summary(ds, model, system_stable(model, rad_s_of_rpm(rpm)))
+    if args.balance_grade is not None:
+        doc["balance_grade_mm_s"] = float(args.balance_grade)
     if args.out:
         peak = max(doc["nodes"], key=lambda n: n["peak_semi_major_m"] or 0.0)["peak_speed_rpm"]
         write_outputs(args.out, "unbalance", ds, model,
@@ -112,6 +144,14 @@ def run(args: argparse.Namespace) -> int:
                   f"{n['peak_speed_rpm']:>10.1f}")
         print(format_peaks(doc))
     return 0
+
+
+def _number(text: str, option: str) -> float:
+    from ..errors import AnalysisInputError
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        raise AnalysisInputError(f"{option}: expected a number (got {text!r})") from None
 
 
 def _f(v, fmt: str) -> str:
