@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
 CI = (ROOT / ".ci" / "run").read_text()
 FENCE = re.compile(r"^```(\w*)([^\n]*)\n(.*?)^```[ \t]*$", re.M | re.S)
-LANGS = {"python", "bash", "console", ""}
+LANGS = {"python", "bash", "console", "toml", ""}
 SLOW_COMMANDS = ("turbodyn study",)
 
 
@@ -103,6 +103,22 @@ def test_every_block_has_a_known_language():
     # the runner really finds the blocks it is meant to run
     assert any(p.values[0] == "README.md" for p in PY_CASES)
     assert sum(1 for p in SH_CASES if p.values[3] is not None) >= 10
+
+
+def test_toml_blocks_are_the_example_files_they_show():
+    """A ```toml block that is a whole model equals the example file of the same name (its
+    [model] name), so the docs show what the commands run."""
+    shown = 0
+    for path in DOCS:
+        for lang, code, line in _blocks(path):
+            if lang != "toml":
+                continue
+            m = re.search(r'^name = "([^"]+)"', code, re.M)
+            if m and (ROOT / "examples" / f"{m.group(1)}.toml").is_file():
+                assert code == (ROOT / "examples" / f"{m.group(1)}.toml").read_text(), (
+                    f"{path.name}:{line}: differs from examples/{m.group(1)}.toml")
+                shown += 1
+    assert shown >= 1
 
 
 def test_quick_start_commands_are_the_ones_ci_runs():

@@ -165,7 +165,8 @@ def format_peaks(doc: dict) -> str:
                  "factor; SM: separation margin, API 684)"
              + (f"; operating range {op[0]:g}..{op[1]:g} rpm" if op else
                 "; no operating range in the model ([operating] speed_range_rpm)")]
-    head = (f"{'location':<18}{'speed [rpm]':>12}{'amp [um]':>10}{'of C':>7}{'AF':>7}"
+    wl = max([18] + [len(p["location"]) + 2 for p in doc.get("peaks", [])])
+    head = (f"{'location':<{wl}}{'speed [rpm]':>12}{'amp [um]':>10}{'of C':>7}{'AF':>7}"
             f"{'SM [%]':>8}{'req [%]':>9}  verdict")
     lines += [head, "-" * len(head)]
     for p in doc.get("peaks", []):
@@ -173,7 +174,7 @@ def format_peaks(doc: dict) -> str:
                    is False else "-")
         if p.get("linear_system_stable") is False:
             verdict += " *"
-        lines.append(f"{p['location']:<18}{p['speed_rpm']:>12.6g}{p['amplitude_um']:>10.4g}"
+        lines.append(f"{p['location']:<{wl}}{p['speed_rpm']:>12.6g}{p['amplitude_um']:>10.4g}"
                      f"{_f(p['fraction_of_clearance'], '.3f'):>7}"
                      f"{_f(p['amplification_factor'], '.3g'):>7}"
                      f"{_f(p.get('separation_margin_pct'), '.1f'):>8}"
