@@ -8,7 +8,8 @@ import pytest
 from numba import njit
 from scipy.integrate import solve_ivp
 
-from turbodyn.transient.rosenbrock import EVENT_SIG, JAC_SIG, RHS_SIG, solve
+from turbodyn.transient.integrate import solve
+from turbodyn.transient.term import EVENT_SIG, JAC_SIG, RHS_SIG
 
 
 @njit(RHS_SIG, cache=True)

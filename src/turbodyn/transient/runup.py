@@ -20,7 +20,9 @@ from .. import __version__
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE
 from ..model.components import Model
-from . import rosenbrock as rb
+from . import integrate as rb
+from .options import (OUTPUT_FIELDS, SOLVER_FIELDS, STOP_FIELDS, OutputOptions, SolverOptions,
+                      StopConditions)
 from .interrupts import DeferredInterrupts
 from .profile import ConstantSpeed, SpeedProfile, TableProfile
 from .stream import NetCDFStream, SampleSink
@@ -223,18 +225,15 @@ def _profile_or_error(profile) -> SpeedProfile:
         f"speed in Hz or a (times_s, speeds_hz) pair (got {type(profile).__name__})")
 
 
-def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 20_000.0,
-           rtol: float = 1e-5, atol: float = 1e-10, modal_reduction: float | None = None,
+def run_up(model: Model, profile, *, duration_s: float,
+           solver: SolverOptions | str | None = None, output: OutputOptions | None = None,
+           stop: StopConditions | None = None, modal_reduction: float | None = None,
            unbalance_offset_m: float | None = None,
            housing_excitation: HousingExcitation | None = None,
-           eccentricity_limit: float | None = 0.95, initial_state: np.ndarray | None = None,
-           progress: Callable[[dict], None] | None = None, out_path=None,
-           max_steps: int = 50_000_000, chunk_s: float = 2e-3, film_options=None,
-           store_state: bool = False, h_max_s: float | None = None,
-           spool_dir=None, chunk_wall_s: float | None = 0.2,
-           keep_in_memory: bool = True, method: str = "rodas4p",
-           jac_reuse=(1, 2.0, 1.0), angular_acceleration_term: bool = True,
-           interrupts: DeferredInterrupts | None = None) -> RunUpResult:
+           initial_state: np.ndarray | None = None, film_options=None,
+           angular_acceleration_term: bool = True,
+           progress: Callable[[dict], None] | None = None,
+           interrupts: DeferredInterrupts | None = None, **flat) -> RunUpResult:
     """Integrate the nonlinear rotor-bearing equations along a speed profile.
 
     Parameters
@@ -244,11 +243,17 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         Prescribed rotor speed; the integrator lands exactly on every knot.
     duration_s : float
         Simulated time [s].
-    sample_rate_hz : float
-        Output samples per second (from the dense output; independent of the steps).
-    rtol, atol : float
-        Relative tolerance; absolute tolerance as a displacement [m] (scaled for velocities,
-        angles, modal coordinates and ring speeds, see `absolute_tolerances`).
+    solver : SolverOptions, method name or RosenbrockMethod, optional
+        Method ('rodas4p' default, 'ros34pw2'), rtol, atol [m], max_steps, h_max_s,
+        jac_reuse, chunking (`transient.options.SolverOptions`).
+    output : OutputOptions, optional
+        What to save: sample_rate_hz, store_state, out_path (stream into this NetCDF file
+        while integrating: after every chunk the file is valid and holds all samples so far;
+        at the end its attributes carry the final status), keep_in_memory (False: memory
+        stays flat, `.dataset` reads the file lazily), spool_dir.
+    stop : StopConditions, optional
+        eccentricity_limit (default 0.95; None: no event): stop (status 'event') when a film
+        eccentricity ratio first exceeds it.
     modal_reduction : float, optional
         Keep the free-free rotor modes up to this frequency [Hz] (None: all FE DOFs). Check
         convergence with `modal_convergence`.
@@ -256,32 +261,10 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         None: the model's unbalances. A number e: every disk gets m_disk e, at the phase the
         model gives that disk (0 otherwise) — the same offset on every disk, in phase.
     housing_excitation : HousingExcitation, optional
-    eccentricity_limit : float or None
-        Stop (status 'event') when a film eccentricity ratio first exceeds it; None: no event.
     initial_state : array, optional
         Full state vector; default: static equilibrium at the starting speed.
     progress : callable(dict), optional
         Called after each chunk with t_s, duration_s, speed_hz, fraction, wall_s, eta_s.
-    out_path : path, optional
-        Stream the samples into this NetCDF file while integrating (netCDF-3, record dimension
-        `time`; see `stream.NetCDFStream`): after every chunk the file is valid and holds all
-        samples so far; at the end its attributes carry the final status (also 'interrupted'
-        or 'failed').
-    keep_in_memory : bool
-        Also keep the samples in memory (default). False (needs `out_path`): memory stays flat
-        however long the run; `.dataset` then reads the file lazily.
-    chunk_wall_s : float or None
-        Chunks of simulated time grow from `chunk_s` while one takes less than half of this
-        wall time (fewer Python round trips; the results do not depend on it). None: fixed.
-    store_state : bool
-        Add the raw state vector ('state', dims time x state) to the dataset.
-    method : 'rodas4p' | 'ros34pw2'
-        Rodas4P (order 4, default) or the W-method ROS34PW2 (order 3, 4 stages: ~20 % faster on
-        the seed at rtol 2e-3; docs/runup.md).
-    jac_reuse : (max_age, keep_lo, keep_hi)
-        ROS34PW2 only: keep the Jacobian up to max_age steps and freeze the step (keeping the
-        LU) while the proposed step factor lies in [keep_lo, keep_hi]. Default (1, 2, 1): none
-        (with film bearings reuse costs more steps than it saves).
     angular_acceleration_term : bool
         Include the Omega' Ga q term of the rotor equation (default; docs/runup.md, "The
         Omega' term"). False gives the equations without it, for comparison only.
@@ -293,6 +276,10 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         last chunk is re-delivered on return. The `turbodyn
         runup` command passes its own, entered before the model is loaded, for SIGINT, SIGTERM
         and SIGHUP. A KeyboardInterrupt raised by `progress` also stops the run (SIGINT).
+    **flat
+        The fields of the option objects as keywords (`rtol=1e-6`, `method='ros34pw2'`,
+        `sample_rate_hz=...`, `eccentricity_limit=...`, ...), applied on top of `solver`,
+        `output` and `stop`: the older flat call style, kept for compatibility.
 
     Returns
     -------
@@ -302,20 +289,16 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
         `.wall_time_s`.
     """
     from ..bearings.film import FilmOptions
+    solver, output, stop = _options(solver, output, stop, flat)
+    rtol, atol = solver.rtol, solver.atol
+    sample_rate_hz = output.sample_rate_hz
+    eccentricity_limit = stop.eccentricity_limit
+    method = solver.method_name
     film_options = film_options or FilmOptions()
     prof = _profile_or_error(profile)
     duration_s = float(duration_s)
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise AnalysisInputError(f"duration_s: must be > 0 s (got {duration_s})")
-    if not (math.isfinite(sample_rate_hz) and sample_rate_hz > 0):
-        raise AnalysisInputError(f"sample_rate_hz: must be > 0 Hz (got {sample_rate_hz})")
-    if not (0 < rtol < 1) or not (atol > 0):
-        raise AnalysisInputError(f"rtol must lie in (0, 1) and atol be > 0 (got {rtol}, {atol})")
-    if method not in ("rodas4p", "ros34pw2"):
-        raise AnalysisInputError(f"method: expected 'rodas4p' or 'ros34pw2' (got {method!r})")
-    if eccentricity_limit is not None and not (0 < eccentricity_limit < 1):
-        raise AnalysisInputError(
-            f"eccentricity_limit: must lie in (0, 1) or be None (got {eccentricity_limit})")
     tk, wk, pk = prof.arrays(duration_s)
     system = build_system(model, modal_cutoff_hz=modal_reduction,
                           unbalance_offset_m=unbalance_offset_m, housing=housing_excitation,
@@ -340,14 +323,14 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
     it = rb.Integration(rotor_rhs, rotor_jac, y0, 0.0, duration_s, pf=system.pf, pi=system.pi,
                         event=eccentricity_event if eccentricity_limit else None,
                         tstops=tk[1:-1], rtol=rtol, atol=atol_vec, sample_dt=sample_dt,
-                        h0=min(1e-7, sample_dt), h_max=h_max_s, max_steps=max_steps,
-                        chunk_s=min(chunk_s, duration_s), chunk_wall_s=chunk_wall_s,
-                        n_second_order=system.n_positions, jac_dt=True, method=method,
-                        jac_reuse=jac_reuse)
+                        h0=min(1e-7, sample_dt), h_max=solver.h_max_s,
+                        max_steps=solver.max_steps, chunk_s=min(solver.chunk_s, duration_s),
+                        chunk_wall_s=solver.chunk_wall_s, n_second_order=system.n_positions,
+                        jac_dt=True, method=solver.rosenbrock_method, jac_reuse=solver.jac_reuse)
+    out_path, spool_dir = output.out_path, output.spool_dir
+    keep_in_memory, store_state = output.keep_in_memory, output.store_state
     base_attrs = _base_attrs(model, system, prof, sample_rate_hz, rtol, atol, modal_reduction,
                              duration_s, eccentricity_limit, housing_excitation, method)
-    if out_path is None and not keep_in_memory:
-        raise AnalysisInputError("keep_in_memory=False needs out_path (the samples go there)")
     own_guard = interrupts is None
     guard = DeferredInterrupts() if own_guard else interrupts
     # within `guard`, SIGINT (and the caller's signals) only set guard.received: the loop
@@ -365,6 +348,27 @@ def run_up(model: Model, profile, *, duration_s: float, sample_rate_hz: float = 
     res.path = path
     res.interrupt_signal = sig
     return res
+
+
+def _options(solver, output, stop, flat):
+    """The option objects of `run_up`, with the flat keywords (`rtol=...`) applied on top."""
+    import dataclasses
+    unknown = set(flat) - set(SOLVER_FIELDS) - set(OUTPUT_FIELDS) - set(STOP_FIELDS)
+    if unknown:
+        raise TypeError(f"run_up() got unexpected keyword argument(s) {sorted(unknown)}")
+    solver = SolverOptions.of(solver)
+    output = OutputOptions() if output is None else output
+    stop = StopConditions() if stop is None else stop
+    for name, obj, cls in (("solver", solver, SolverOptions), ("output", output, OutputOptions),
+                           ("stop", stop, StopConditions)):
+        if not isinstance(obj, cls):
+            raise AnalysisInputError(f"{name}: expected a {cls.__name__} (got {obj!r})")
+    sk = {k: v for k, v in flat.items() if k in SOLVER_FIELDS}
+    ok = {k: v for k, v in flat.items() if k in OUTPUT_FIELDS}
+    tk = {k: v for k, v in flat.items() if k in STOP_FIELDS}
+    return (dataclasses.replace(solver, **sk) if sk else solver,
+            dataclasses.replace(output, **ok) if ok else output,
+            dataclasses.replace(stop, **tk) if tk else stop)
 
 
 def _integrate(it, system, model, prof, duration_s, base_attrs, out_path, spool_dir,
