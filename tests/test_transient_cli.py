@@ -55,3 +55,25 @@ def test_cli_can_leave_the_angular_acceleration_term_out(tmp_path):
     ds = xr.open_dataset(out / "runup.nc", engine="scipy")
     assert ds.attrs["angular_acceleration_term"] == "off"
     ds.close()
+
+
+def test_cli_method_selects_the_integrator(tmp_path, capsys):
+    """`--method ros34pw2` runs the W-method (recorded in the file); an unknown method is an
+    input error (exit 2) that lists the choices."""
+    out = tmp_path / "w"
+    rc = main(["runup", "seed", "--from-hz", "1000", "--to-hz", "1100", "--duration-s", "0.002",
+               "--out", str(out), "--rtol", "1e-3", "--method", "ros34pw2", "--no-figures",
+               "--json"])
+    assert rc == 0
+    doc = json.loads(capsys.readouterr().out)
+    with xr.open_dataset(out / "runup.nc", engine="scipy") as ds:
+        assert ds.attrs["method"] == "ros34pw2" and ds.attrs["status"] == "completed"
+        # 3 stages per attempted step, f at the end of each accepted one, f at the start
+        st = doc["step_statistics"]
+        assert st["n_rhs"] == 3 * (st["n_accepted"] + st["n_rejected"]) + st["n_accepted"] + 1
+    try:
+        main(["runup", "seed", "--from-hz", "1000", "--to-hz", "1100", "--duration-s", "0.002",
+              "--out", str(tmp_path / "x"), "--method", "rk45"])
+    except SystemExit as exc:
+        assert exc.code == 2
+    assert "rodas4p" in capsys.readouterr().err

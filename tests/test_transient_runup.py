@@ -1,6 +1,8 @@
 """Nonlinear run-up: equations and API on the seed (issue 4, validations (a), (b), (f))."""
 from __future__ import annotations
 
+import re
+
 
 import numpy as np
 import pytest
@@ -228,8 +230,42 @@ def test_bad_input_messages(seed):
         run_up(seed, PROFILE, duration_s=1e-3, eccentricity_limit=1.5)
     with pytest.raises(AnalysisInputError, match="starts at 0 Hz"):
         run_up(seed, LinearProfile(0.0, 100.0, 1.0), duration_s=1e-3)
-    with pytest.raises(AnalysisInputError, match="method: expected 'rodas4p' or 'ros34pw2'"):
+    with pytest.raises(AnalysisInputError,
+                       match="SolverOptions.method: expected one of 'rodas4p', 'ros34pw2'"):
         run_up(seed, PROFILE, duration_s=1e-3, method="rk45")
+
+
+def test_option_objects_validate_at_construction(seed):
+    """Frozen option objects; each bad value is named with its field, value and rule; the
+    flat keywords and the objects give the same run."""
+    from turbodyn.transient.options import (JacobianReuse, OutputOptions, SolverOptions,
+                                            StopConditions)
+    cases = [(lambda: SolverOptions(rtol=2.0), "SolverOptions.rtol: must lie in (0, 1) (got 2.0)"),
+             (lambda: SolverOptions(atol=-1.0), "SolverOptions.atol: must be finite and > 0"),
+             (lambda: SolverOptions(max_steps=0), "SolverOptions.max_steps: must be an integer"),
+             (lambda: SolverOptions(method="rodas4p", jac_reuse=(5, 1.0, 1.5)),
+              "SolverOptions.jac_reuse: Jacobian reuse needs a W-method"),
+             (lambda: JacobianReuse(max_age=0), "JacobianReuse.max_age: must be an integer >= 1"),
+             (lambda: OutputOptions(sample_rate_hz=0), "OutputOptions.sample_rate_hz: must be"),
+             (lambda: OutputOptions(keep_in_memory=False),
+              "OutputOptions.keep_in_memory: False needs out_path"),
+             (lambda: StopConditions(eccentricity_limit=1.5),
+              "StopConditions.eccentricity_limit: must lie in (0, 1) or be None (got 1.5)")]
+    for make, msg in cases:
+        with pytest.raises(AnalysisInputError, match=re.escape(msg)):
+            make()
+    s = SolverOptions(method="ros34pw2", jac_reuse=(10, 1.0, 1.5))
+    assert s.jac_reuse == JacobianReuse(10, 1.0, 1.5) and s.method_name == "ros34pw2"
+    with pytest.raises(Exception):
+        s.rtol = 1e-3  # frozen
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        run_up(seed, PROFILE, duration_s=1e-3, rtoll=1e-3)
+    a = run_up(seed, PROFILE, duration_s=5e-4, rtol=1e-4, sample_rate_hz=1e4,
+               eccentricity_limit=None, method="ros34pw2")
+    b = run_up(seed, PROFILE, duration_s=5e-4, solver=SolverOptions(method="ros34pw2", rtol=1e-4),
+               output=OutputOptions(sample_rate_hz=1e4), stop=StopConditions(None))
+    assert a.stats == b.stats
+    np.testing.assert_array_equal(a.dataset.x_m.values, b.dataset.x_m.values)
 
 
 @pytest.mark.parametrize("reuse", [(1, 2.0, 1.0), (10, 1.0, 1.5)], ids=["fresh", "reuse"])

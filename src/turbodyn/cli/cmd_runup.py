@@ -43,6 +43,9 @@ def register(subparsers) -> None:
     p.add_argument("--sample-rate-hz", type=float, default=20_000.0)
     p.add_argument("--rtol", type=float, default=1e-5)
     p.add_argument("--atol", type=float, default=1e-10, help="absolute tolerance [m]")
+    p.add_argument("--method", default="rodas4p", choices=["rodas4p", "ros34pw2"],
+                   help="integrator: rodas4p (order 4, default) or the W-method ros34pw2 "
+                        "(order 3, ~20 %% faster at --rtol 2e-3; docs/runup.md)")
     p.add_argument("--eccentricity-limit", type=float, default=0.95,
                    help="stop when a film eccentricity ratio exceeds this (default 0.95)")
     p.add_argument("--modal-reduction-hz", type=float, default=None,
@@ -303,6 +306,7 @@ def run(args) -> int:
 def _run(args, guard) -> int:
     from ..transient import LinearProfile, run_up
     from ..transient.interrupts import signal_name
+    from ..transient.options import OutputOptions, SolverOptions, StopConditions
     from .runup_streamed import summarize_file
     check_options(args)
     model = load_model_from_args(args)  # also creates the --out folder (or exit 2)
@@ -310,11 +314,13 @@ def _run(args, guard) -> int:
     e = None if args.unbalance_offset_um is None else args.unbalance_offset_um * 1e-6
     # streamed, nothing kept in memory: the summary and the figures read the file in slices
     res = run_up(model, LinearProfile(args.from_hz, args.to_hz, args.duration_s),
-                 duration_s=args.duration_s, sample_rate_hz=args.sample_rate_hz,
-                 rtol=args.rtol, atol=args.atol, unbalance_offset_m=e,
-                 modal_reduction=args.modal_reduction_hz,
-                 eccentricity_limit=args.eccentricity_limit, progress=ProgressBar(),
-                 out_path=out_dir / "runup.nc", keep_in_memory=False, interrupts=guard,
+                 duration_s=args.duration_s,
+                 solver=SolverOptions(method=args.method, rtol=args.rtol, atol=args.atol),
+                 output=OutputOptions(sample_rate_hz=args.sample_rate_hz,
+                                      out_path=out_dir / "runup.nc", keep_in_memory=False),
+                 stop=StopConditions(eccentricity_limit=args.eccentricity_limit),
+                 unbalance_offset_m=e, modal_reduction=args.modal_reduction_hz,
+                 progress=ProgressBar(), interrupts=guard,
                  angular_acceleration_term=not args.no_angular_acceleration_term)
     _say("")
     res.dataset.close()
