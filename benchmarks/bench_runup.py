@@ -92,10 +92,10 @@ def numpy_rhs(model, angular_acceleration_term=True):
 MEM_SCRIPT = """
 import resource, sys, tempfile, os
 from turbodyn.model.io import load_model
-from turbodyn.transient import LinearProfile, run_up
+from turbodyn.transient import LinearProfile, hz, run_up
 m = load_model('seed')
 d = tempfile.mkdtemp()
-r = run_up(m, LinearProfile(1000.0, 3000.0, 10.0), duration_s=10.0, rtol={rtol}, atol={atol},
+r = run_up(m, LinearProfile(hz(1000.0), hz(3000.0), 10.0), duration_s=10.0, rtol={rtol}, atol={atol},
            unbalance_offset_m=5e-6, sample_rate_hz={fs}, eccentricity_limit=None,
            out_path=os.path.join(d, 'ru.nc'), keep_in_memory={keep})
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, r.status, r.wall_time_s,
@@ -121,9 +121,9 @@ def main(argv=None):
     a = ap.parse_args(argv)
 
     from turbodyn.model.io import load_model
-    from turbodyn.transient import LinearProfile, run_up
+    from turbodyn.transient import LinearProfile, hz, run_up
     model = load_model("seed")
-    prof = LinearProfile(1000.0, 3000.0, 0.5)
+    prof = LinearProfile(hz(1000.0), hz(3000.0), 0.5)
     kw = dict(duration_s=0.5, unbalance_offset_m=5e-6, sample_rate_hz=a.sample_rate_hz,
               eccentricity_limit=None,  # the seed passes 0.95 (outer film, ~2600 Hz)
               angular_acceleration_term=a.angular_acceleration_term == "on")

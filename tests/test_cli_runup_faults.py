@@ -22,6 +22,7 @@ from turbodyn.cli.cmd_runup import summarize
 from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
 from turbodyn.transient.stream import RecordReader
+from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
 
 CMD = [sys.executable, "-m", "turbodyn.cli.main", "runup", "seed", "--from-hz", "1000",
        "--to-hz", "1100", "--rtol", "1e-3", "--unbalance-offset-um", "2"]
@@ -181,13 +182,13 @@ def test_streamed_summary_of_an_event_or_empty_run(case, tmp_path):
     path = tmp_path / f"{case}.nc"
     kw = dict(duration_s=0.01, rtol=1e-3, unbalance_offset_m=5e-6, out_path=path)
     if case == "event":
-        res = run_up(load_model("seed"), LinearProfile(1000.0, 3000.0, 0.5),
+        res = run_up(load_model("seed"), LinearProfile(hz(1000.0), hz(3000.0), 0.5),
                      eccentricity_limit=0.5, **kw)
     else:
         with DeferredInterrupts([signal.SIGUSR1]) as guard:
             os.kill(os.getpid(), signal.SIGUSR1)
             time.sleep(0.01)
-            res = run_up(load_model("seed"), LinearProfile(1000.0, 3000.0, 0.5),
+            res = run_up(load_model("seed"), LinearProfile(hz(1000.0), hz(3000.0), 0.5),
                          interrupts=guard, **kw)
     assert res.status == ("event" if case == "event" else "interrupted")
     _same(summarize(res.dataset, 0.002), rs.summarize_file(path, 0.002))
@@ -201,7 +202,7 @@ def test_streamed_summary_equals_the_in_memory_summary(tmp_path, monkeypatch):
     monkeypatch.setattr(rs, "SLICE", 257)
     monkeypatch.setattr(rs, "BATCH_BYTES", 1.0)
     path = tmp_path / "eq.nc"
-    res = run_up(load_model("seed"), LinearProfile(1000.0, 1400.0, 0.12), duration_s=0.12,
+    res = run_up(load_model("seed"), LinearProfile(hz(1000.0), hz(1400.0), 0.12), duration_s=0.12,
                  rtol=1e-3, unbalance_offset_m=2e-6, out_path=path)
     mem = res.dataset
     _same(summarize(mem, 0.005), rs.summarize_file(path, 0.005))

@@ -20,6 +20,7 @@ import pytest
 from turbodyn.cli.main import main
 from turbodyn.model import schema
 from turbodyn.model.io import load_model, loads_model, read_builtin_text
+from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
 
 SEED = read_builtin_text("seed")
 SIZE_RULE = "must be >= 0.001 mm (1 um) and <= 100000 mm (100 m)"
@@ -561,10 +562,10 @@ def test_library_profile_states_the_finite_rule():
     from turbodyn.errors import AnalysisInputError
     from turbodyn.transient.profile import LinearProfile
     with pytest.raises(AnalysisInputError, match=r"^ramp_s: must be finite and > 0 s \(got inf\)$"):
-        LinearProfile(10.0, 20.0, math.inf)
+        LinearProfile(hz(10.0), hz(20.0), math.inf)
     with pytest.raises(AnalysisInputError,
                        match=r"^t_start_s: must be finite and >= 0 s \(got nan"):
-        LinearProfile(10.0, 20.0, 1.0, math.nan)
+        LinearProfile(hz(10.0), hz(20.0), 1.0, math.nan)
 
 
 def test_unwritable_output_folder(tmp_path, capsys, monkeypatch):

@@ -26,6 +26,7 @@ from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
 from turbodyn.transient.runup import equilibrium_state
 from turbodyn.transient.system import build_system, rotor_jac, rotor_rhs
+from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
 
 XZ = [0, 3, 4, 7]   # (x1, beta1, x2, beta2)
 YZ = [1, 2, 5, 6]   # (y1, alpha1, y2, alpha2)
@@ -138,7 +139,7 @@ def test_free_rotor_spin_ramp_conserves_the_cyclic_momentum(seed):
     rtol = 1e-5
     drift = {}
     for on in (True, False):
-        r = run_up(free, LinearProfile(1000.0, 3000.0, 0.01), duration_s=0.01, rtol=rtol,
+        r = run_up(free, LinearProfile(hz(1000.0), hz(3000.0), 0.01), duration_s=0.01, rtol=rtol,
                    atol=1e-12, initial_state=y0, store_state=True, eccentricity_limit=None,
                    sample_rate_hz=1e5, angular_acceleration_term=on)
         assert r.status == "completed"
@@ -165,7 +166,7 @@ def test_jacobian_with_the_term_matches_central_differences(seed, ramp_s):
     difference 2.9e-8 of a row's scale."""
     s = build_system(seed, n_knots=3, unbalance_offset_m=5e-6)
     off = build_system(seed, n_knots=3, unbalance_offset_m=5e-6, angular_acceleration_term=False)
-    tk, wk, pk = LinearProfile(1000.0, 3000.0, ramp_s).arrays(ramp_s)
+    tk, wk, pk = LinearProfile(hz(1000.0), hz(3000.0), ramp_s).arrays(ramp_s)
     s.set_profile(tk, wk, pk)
     off.set_profile(tk, wk, pk)
     y = equilibrium_state(s, wk[0])

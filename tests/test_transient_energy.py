@@ -6,6 +6,7 @@ import pytest
 from turbodyn.model.io import load_model
 from turbodyn.transient import ConstantSpeed, LinearProfile, run_up
 from turbodyn.transient.energy import energy_balance
+from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
 
 
 @pytest.fixture(scope="module")
@@ -13,7 +14,8 @@ def seed():
     return load_model("seed")
 
 
-@pytest.mark.parametrize("profile", [ConstantSpeed(1500.0), LinearProfile(1000.0, 3000.0, 0.5)],
+@pytest.mark.parametrize("profile", [ConstantSpeed(hz(1500.0)),
+                                     LinearProfile(hz(1000.0), hz(3000.0), 0.5)],
                          ids=["constant", "ramp"])
 def test_energy_balance_closes_and_shrinks_with_tolerance(seed, profile):
     """Seed, 2 ms from the static equilibrium with 5 um unbalance (a transient: every term
@@ -51,7 +53,7 @@ def test_energy_balance_closes_and_shrinks_with_tolerance(seed, profile):
 
 
 def test_energy_balance_needs_stored_state(seed):
-    r = run_up(seed, ConstantSpeed(1500.0), duration_s=1e-4, rtol=1e-3,
+    r = run_up(seed, ConstantSpeed(hz(1500.0)), duration_s=1e-4, rtol=1e-3,
                unbalance_offset_m=5e-6, eccentricity_limit=None)
     with pytest.raises(ValueError, match="store_state=True"):
         energy_balance(r)

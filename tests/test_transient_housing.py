@@ -23,6 +23,7 @@ from turbodyn.model.io import load_model
 from turbodyn.transient import ConstantSpeed, HousingExcitation, run_up
 from turbodyn.transient.runup import equilibrium_state
 from turbodyn.transient.system import build_system
+from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
 
 
 def _harmonic_fit(t, w, x):
@@ -76,7 +77,7 @@ def test_steady_housing_response_matches_linear_base_excitation():
                           engine_speed_hz=16.0, phase_x_rad=0.4, phase_y_rad=-1.1)
     w = h.omega_rad_s
     T = 1.2
-    res = run_up(m, ConstantSpeed(f_rot), duration_s=T, rtol=1e-7, atol=1e-12,
+    res = run_up(m, ConstantSpeed(hz(f_rot)), duration_s=T, rtol=1e-7, atol=1e-12,
                  sample_rate_hz=2000.0, unbalance_offset_m=0.0, housing_excitation=h,
                  eccentricity_limit=None)
     assert res.status == "completed"
@@ -118,7 +119,7 @@ def test_film_bearing_housing_excitation_runs_and_is_relative():
     kw = dict(duration_s=1e-3, rtol=1e-6, atol=1e-11, sample_rate_hz=50e3,
               unbalance_offset_m=2e-6)
     h = HousingExcitation(4e-6, 3e-6, frequency_hz=700.0, phase_y_rad=0.5)
-    res = run_up(seed, ConstantSpeed(f), housing_excitation=h, **kw)
+    res = run_up(seed, ConstantSpeed(hz(f)), housing_excitation=h, **kw)
     assert res.status == "completed"
     ds = res.dataset
     t = ds.time_s.values
@@ -136,7 +137,7 @@ def test_film_bearing_housing_excitation_runs_and_is_relative():
                                    rtol=1e-12)
         assert np.abs(ecc - np.hypot(rx, ry) / b.outer.clearance_m).max() > 0.02
     # the excitation changes the motion (4 um against C_outer)
-    ref = run_up(seed, ConstantSpeed(f), **kw)
+    ref = run_up(seed, ConstantSpeed(hz(f)), **kw)
     assert np.abs(ds.x_m.values - ref.dataset.x_m.values).max() > 1e-7
 
     # (2) static offset of the housings, rotor and rings shifted with them
@@ -152,8 +153,8 @@ def test_film_bearing_housing_excitation_runs_and_is_relative():
         y1[cx] += d[0]
         y1[cy] += d[1]
     h0 = HousingExcitation(d[0], d[1], frequency_hz=0.0)
-    a = run_up(seed, ConstantSpeed(f), initial_state=y0, **kw).dataset
-    b = run_up(seed, ConstantSpeed(f), initial_state=y1, housing_excitation=h0, **kw).dataset
+    a = run_up(seed, ConstantSpeed(hz(f)), initial_state=y0, **kw).dataset
+    b = run_up(seed, ConstantSpeed(hz(f)), initial_state=y1, housing_excitation=h0, **kw).dataset
     np.testing.assert_allclose(b.housing_x_m.values, d[0], rtol=0, atol=0)
     scale = np.abs(a.journal_rel_x_m.values).max()
     for var in ("journal_rel_x_m", "journal_rel_y_m", "outer_eccentricity_ratio",

@@ -15,10 +15,11 @@ import xarray as xr
 from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
 from turbodyn.transient.interrupts import TERMINATING, DeferredInterrupts
+from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
 
 # a short run with many small chunks at a high sample rate: the sample buffer and the file
 # are being updated for a large part of the wall time (there the old race struck)
-PROFILE = LinearProfile(1000.0, 1100.0, 0.02)
+PROFILE = LinearProfile(hz(1000.0), hz(1100.0), 0.02)
 KW = dict(duration_s=0.02, rtol=1e-3, unbalance_offset_m=2e-6, sample_rate_hz=200e3,
           chunk_s=2e-4, chunk_wall_s=None)
 RECORD_VARS = ("x_m", "y_m", "ring_x_m", "ring_y_m", "journal_rel_x_m", "ring_speed_ratio",

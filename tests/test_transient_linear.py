@@ -13,6 +13,7 @@ from turbodyn.model.io import load_model
 from turbodyn.transient import ConstantSpeed, HousingExcitation, LinearProfile, run_up
 from turbodyn.transient.runup import equilibrium_state
 from turbodyn.transient.system import build_system, rotor_jac, rotor_rhs
+from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
 
 
 def _harmonic_fit(t, phi, x):
@@ -34,7 +35,7 @@ def test_steady_unbalance_response_matches_linear_model():
     m = dataclasses.replace(m, bearings=brs, unbalances=unb)
     f = 25.0
     T = 1.2  # slowest mode decays at 7.8 1/s: exp(-7.8 * 1.0) = 4e-4
-    res = run_up(m, ConstantSpeed(f), duration_s=T, rtol=1e-7, atol=1e-12,
+    res = run_up(m, ConstantSpeed(hz(f)), duration_s=T, rtol=1e-7, atol=1e-12,
                  sample_rate_hz=2000.0, eccentricity_limit=None)
     assert res.status == "completed"
     ds = res.dataset
@@ -56,7 +57,7 @@ def test_steady_unbalance_response_matches_linear_model():
 def test_analytic_time_derivative_matches_finite_differences(housing):
     seed = load_model("seed")
     s = build_system(seed, n_knots=3, unbalance_offset_m=5e-6, housing=housing)
-    tk, wk, pk = LinearProfile(1000.0, 3000.0, 0.5).arrays(0.5)
+    tk, wk, pk = LinearProfile(hz(1000.0), hz(3000.0), 0.5).arrays(0.5)
     s.set_profile(tk, wk, pk)
     y = equilibrium_state(s, wk[0])
     y[s.sl_v] = 1e-3
@@ -123,7 +124,7 @@ def test_whirl_onset_matches_linear_unstable_mode():
     y0 = equilibrium_state(s, w)
     for node in (2, 3):  # journal x DOFs
         y0[4 * (node - 1)] += 0.2e-6
-    res = run_up(m, ConstantSpeed(w / (2 * math.pi)), duration_s=0.3, rtol=1e-7, atol=1e-12,
+    res = run_up(m, ConstantSpeed(w), duration_s=0.3, rtol=1e-7, atol=1e-12,
                  unbalance_offset_m=0.0, initial_state=y0, sample_rate_hz=2000.0,
                  eccentricity_limit=None)
     assert res.status == "completed"

@@ -15,8 +15,9 @@ from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
 from turbodyn.transient.runup import equilibrium_state
 from turbodyn.transient.system import build_system, rotor_jac, rotor_rhs
+from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
 
-PROFILE = LinearProfile(1000.0, 3000.0, 0.5)
+PROFILE = LinearProfile(hz(1000.0), hz(3000.0), 0.5)
 
 
 @pytest.fixture(scope="module")
@@ -229,7 +230,7 @@ def test_bad_input_messages(seed):
     with pytest.raises(AnalysisInputError, match="eccentricity_limit"):
         run_up(seed, PROFILE, duration_s=1e-3, eccentricity_limit=1.5)
     with pytest.raises(AnalysisInputError, match="starts at 0 Hz"):
-        run_up(seed, LinearProfile(0.0, 100.0, 1.0), duration_s=1e-3)
+        run_up(seed, LinearProfile(hz(0.0), hz(100.0), 1.0), duration_s=1e-3)
     with pytest.raises(AnalysisInputError,
                        match="SolverOptions.method: expected one of 'rodas4p', 'ros34pw2'"):
         run_up(seed, PROFILE, duration_s=1e-3, method="rk45")

@@ -305,6 +305,7 @@ def run(args) -> int:
 
 def _run(args, guard) -> int:
     from ..transient import LinearProfile, run_up
+    from ..transient.profile import hz  # (turbodyn.units.hz once the api branch is merged)
     from ..transient.interrupts import signal_name
     from ..transient.options import OutputOptions, SolverOptions, StopConditions
     from .runup_streamed import summarize_file
@@ -313,7 +314,7 @@ def _run(args, guard) -> int:
     out_dir = Path(args.out)
     e = None if args.unbalance_offset_um is None else args.unbalance_offset_um * 1e-6
     # streamed, nothing kept in memory: the summary and the figures read the file in slices
-    res = run_up(model, LinearProfile(args.from_hz, args.to_hz, args.duration_s),
+    res = run_up(model, LinearProfile(hz(args.from_hz), hz(args.to_hz), args.duration_s),
                  duration_s=args.duration_s,
                  solver=SolverOptions(method=args.method, rtol=args.rtol, atol=args.atol),
                  output=OutputOptions(sample_rate_hz=args.sample_rate_hz,

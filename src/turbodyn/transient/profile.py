@@ -3,6 +3,10 @@
 Every profile reduces to knots (t_k [s], Omega_k [rad/s]); the integrator lands exactly on each
 knot (the angular acceleration jumps there). The rotor angle phi(t) = integral of Omega is exact
 (piecewise quadratic).
+
+Speeds are angular speeds in rad/s (the Python API is SI throughout); from Hz or rpm convert
+with `hz(f)` / `rpm(n)`: ``LinearProfile(hz(1000.0), hz(3000.0), 0.5)``. Only `describe()` (a
+label) shows Hz.
 """
 from __future__ import annotations
 
@@ -15,6 +19,24 @@ import numpy as np
 from ..errors import AnalysisInputError
 
 TWO_PI = 2.0 * math.pi
+
+
+# Local conversions until turbodyn.units (the `api` branch: rpm() / hz(), same definitions)
+# is merged; then these become `from ..units import hz, rpm, to_hz`.
+def hz(f):
+    """Rotor speed `f` in Hz as rad/s (2 pi f)."""
+    return float(f) * TWO_PI if np.ndim(f) == 0 else np.asarray(f, dtype=float) * TWO_PI
+
+
+def rpm(n):
+    """Rotor speed `n` in rpm as rad/s (pi n / 30)."""
+    k = math.pi / 30.0
+    return float(n) * k if np.ndim(n) == 0 else np.asarray(n, dtype=float) * k
+
+
+def to_hz(w):
+    """Angular speed `w` [rad/s] in Hz (labels)."""
+    return float(w) / TWO_PI if np.ndim(w) == 0 else np.asarray(w, dtype=float) / TWO_PI
 
 
 class SpeedProfile(ABC):
@@ -63,40 +85,40 @@ class SpeedProfile(ABC):
 def _check_speed(v, name):
     v = float(v)
     if not math.isfinite(v) or v < 0:
-        raise AnalysisInputError(f"{name}: rotor speed must be finite and >= 0 Hz (got {v})")
+        raise AnalysisInputError(f"{name}: rotor speed must be finite and >= 0 rad/s (got {v})")
     return v
 
 
 @dataclass(frozen=True)
 class ConstantSpeed(SpeedProfile):
-    """Constant rotor speed [Hz]."""
+    """Constant rotor speed `speed_rad_s` [rad/s]."""
 
-    speed_hz: float
+    speed_rad_s: float
 
     def __post_init__(self):
-        _check_speed(self.speed_hz, "speed_hz")
+        _check_speed(self.speed_rad_s, "speed_rad_s")
 
     def knots(self, duration_s):
-        w = TWO_PI * self.speed_hz
+        w = float(self.speed_rad_s)
         return np.array([0.0, max(duration_s, 1e-12)]), np.array([w, w])
 
     def describe(self):
-        return f"constant {self.speed_hz:g} Hz"
+        return f"constant {to_hz(self.speed_rad_s):g} Hz"
 
 
 @dataclass(frozen=True)
 class LinearProfile(SpeedProfile):
-    """Linear run-up (or run-down) from `start_hz` to `end_hz` over `ramp_s` seconds, starting
-    at `t_start_s` (constant before and after)."""
+    """Linear run-up (or run-down) from `start_rad_s` to `end_rad_s` [rad/s] over `ramp_s`
+    seconds, starting at `t_start_s` (constant before and after)."""
 
-    start_hz: float
-    end_hz: float
+    start_rad_s: float
+    end_rad_s: float
     ramp_s: float
     t_start_s: float = 0.0
 
     def __post_init__(self):
-        _check_speed(self.start_hz, "start_hz")
-        _check_speed(self.end_hz, "end_hz")
+        _check_speed(self.start_rad_s, "start_rad_s")
+        _check_speed(self.end_rad_s, "end_rad_s")
         if not (math.isfinite(self.ramp_s) and self.ramp_s > 0):
             raise AnalysisInputError(f"ramp_s: must be finite and > 0 s (got {self.ramp_s})")
         if not (math.isfinite(self.t_start_s) and self.t_start_s >= 0):
@@ -104,48 +126,49 @@ class LinearProfile(SpeedProfile):
 
     def knots(self, duration_s):
         t = [0.0]
-        w = [TWO_PI * self.start_hz]
+        w = [float(self.start_rad_s)]
         if self.t_start_s > 0:
             t.append(self.t_start_s)
-            w.append(TWO_PI * self.start_hz)
+            w.append(float(self.start_rad_s))
         t.append(self.t_start_s + self.ramp_s)
-        w.append(TWO_PI * self.end_hz)
+        w.append(float(self.end_rad_s))
         return np.array(t), np.array(w)
 
     def describe(self):
-        return (f"linear {self.start_hz:g} Hz -> {self.end_hz:g} Hz over {self.ramp_s:g} s"
+        return (f"linear {to_hz(self.start_rad_s):g} Hz -> {to_hz(self.end_rad_s):g} Hz over "
+                f"{self.ramp_s:g} s"
                 + (f" from t = {self.t_start_s:g} s" if self.t_start_s else ""))
 
 
 @dataclass(frozen=True)
 class TableProfile(SpeedProfile):
-    """Piecewise-linear table of (time [s], speed [Hz]); times strictly increasing from 0."""
+    """Piecewise-linear table of (time [s], speed [rad/s]); times strictly increasing from 0."""
 
     times_s: tuple
-    speeds_hz: tuple
+    speeds_rad_s: tuple
 
     def __post_init__(self):
         t = np.asarray(self.times_s, dtype=float)
-        w = np.asarray(self.speeds_hz, dtype=float)
+        w = np.asarray(self.speeds_rad_s, dtype=float)
         if t.ndim != 1 or t.shape != w.shape or t.size < 1:
-            raise AnalysisInputError("TableProfile: times_s and speeds_hz must be 1-D of equal "
+            raise AnalysisInputError("TableProfile: times_s and speeds_rad_s must be 1-D of equal "
                                      f"length >= 1 (got {t.shape} and {w.shape})")
         if t[0] != 0.0:
             raise AnalysisInputError(f"TableProfile: the first time must be 0 s (got {t[0]})")
         if np.any(np.diff(t) <= 0):
             raise AnalysisInputError("TableProfile: times_s must be strictly increasing")
         for v in w:
-            _check_speed(v, "TableProfile.speeds_hz")
+            _check_speed(v, "TableProfile.speeds_rad_s")
         object.__setattr__(self, "times_s", tuple(float(x) for x in t))
-        object.__setattr__(self, "speeds_hz", tuple(float(x) for x in w))
+        object.__setattr__(self, "speeds_rad_s", tuple(float(x) for x in w))
 
     def knots(self, duration_s):
         t = np.asarray(self.times_s)
-        w = TWO_PI * np.asarray(self.speeds_hz)
+        w = np.asarray(self.speeds_rad_s)
         if t.size == 1:
             return np.array([0.0, max(duration_s, 1e-12)]), np.array([w[0], w[0]])
         return t, w
 
     def describe(self):
-        return "table " + ", ".join(f"({t:g} s, {w:g} Hz)" for t, w in zip(self.times_s,
-                                                                          self.speeds_hz))
+        return "table " + ", ".join(f"({t:g} s, {to_hz(w):g} Hz)"
+                                    for t, w in zip(self.times_s, self.speeds_rad_s))

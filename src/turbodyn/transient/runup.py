@@ -217,12 +217,12 @@ def _profile_or_error(profile) -> SpeedProfile:
     if isinstance(profile, SpeedProfile):
         return profile
     if isinstance(profile, (int, float)):
-        return ConstantSpeed(float(profile))
+        return ConstantSpeed(float(profile))  # rad/s
     if isinstance(profile, (tuple, list)) and len(profile) == 2:
         return TableProfile(tuple(profile[0]), tuple(profile[1]))
     raise AnalysisInputError(
         "profile: expected a SpeedProfile (ConstantSpeed, LinearProfile, TableProfile), a "
-        f"speed in Hz or a (times_s, speeds_hz) pair (got {type(profile).__name__})")
+        f"speed in rad/s or a (times_s, speeds_rad_s) pair (got {type(profile).__name__})")
 
 
 def run_up(model: Model, profile, *, duration_s: float,
@@ -239,7 +239,7 @@ def run_up(model: Model, profile, *, duration_s: float,
     Parameters
     ----------
     model : Model
-    profile : SpeedProfile, float [Hz] or (times_s, speeds_hz)
+    profile : SpeedProfile, float [rad/s] or (times_s, speeds_rad_s)
         Prescribed rotor speed; the integrator lands exactly on every knot.
     duration_s : float
         Simulated time [s].
