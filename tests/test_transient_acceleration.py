@@ -210,8 +210,8 @@ def test_switch_is_recorded_and_off_reproduces_the_old_equations(seed):
     on = build_system(seed)
     off = build_system(seed, angular_acceleration_term=False)
     assert on.angular_acceleration_term and not off.angular_acceleration_term
-    r = run_up(seed, 1500.0, duration_s=2e-4, rtol=1e-6, sample_rate_hz=2e4)
-    r_off = run_up(seed, 1500.0, duration_s=2e-4, rtol=1e-6, sample_rate_hz=2e4,
+    r = run_up(seed, hz(1500.0), duration_s=2e-4, rtol=1e-6, sample_rate_hz=2e4)
+    r_off = run_up(seed, hz(1500.0), duration_s=2e-4, rtol=1e-6, sample_rate_hz=2e4,
                    angular_acceleration_term=False)
     assert r.dataset.attrs["angular_acceleration_term"] == "on"
     assert r_off.dataset.attrs["angular_acceleration_term"] == "off"

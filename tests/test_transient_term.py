@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from numba import njit, types
+from numba import njit
 
 from turbodyn.transient import rosenbrock
 from turbodyn.transient.integrate import solve
@@ -30,9 +30,7 @@ def test_wrapper_address_is_the_dispatchers_code():
     assert isinstance(w, CompiledFunction) and compiled(w, EVENT_SIG) is w
     assert compiled(no_event, EVENT_SIG) is w
     assert w.signature() == EVENT_SIG and isinstance(w.__wrapper_address__(), int)
-    ftype = types.FunctionType(EVENT_SIG)
     assert call_event(w, np.zeros(1)) == call_event(no_event, np.zeros(1)) == -1.0
-    assert ftype is not None
 
 
 def test_generic_step_reproduces_the_method_properties():

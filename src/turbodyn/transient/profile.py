@@ -91,19 +91,19 @@ def _check_speed(v, name):
 
 @dataclass(frozen=True)
 class ConstantSpeed(SpeedProfile):
-    """Constant rotor speed `speed_rad_s` [rad/s]."""
+    """Constant rotor speed `omega_rad_s` [rad/s]."""
 
-    speed_rad_s: float
+    omega_rad_s: float
 
     def __post_init__(self):
-        _check_speed(self.speed_rad_s, "speed_rad_s")
+        _check_speed(self.omega_rad_s, "omega_rad_s")
 
     def knots(self, duration_s):
-        w = float(self.speed_rad_s)
+        w = float(self.omega_rad_s)
         return np.array([0.0, max(duration_s, 1e-12)]), np.array([w, w])
 
     def describe(self):
-        return f"constant {to_hz(self.speed_rad_s):g} Hz"
+        return f"constant {to_hz(self.omega_rad_s):g} Hz"
 
 
 @dataclass(frozen=True)
