@@ -17,8 +17,8 @@ f(t0, y0): first same as last). `RosenbrockMethod.from_standard_form` transforms
 one such object (docs/runup.md, "Integrator").
 
 `rosenbrock_step` evaluates the stages from the packed tableau (`RosenbrockMethod.packed`) with
-the same arithmetic order as the hand-unrolled kernels it replaced, so Rodas4P reproduces them
-bit for bit; the coefficient loops run over the stages with the state loop innermost (vectorised).
+the same arithmetic order as the hand-unrolled kernels it replaced (each combination summed left
+to right in one pass over the state), so both methods reproduce them bit for bit.
 """
 from __future__ import annotations
 
@@ -144,56 +144,31 @@ def rosenbrock_step(rhs, J, pf, pi, seg, t, y0, h, coef, info, W, piv, f0, ft, t
             for i in range(n):
                 u[i] = f0[i] + hd * ft[i]
         else:
-            for i in range(n):
-                ys[i] = y0[i]
-            for j in range(st):
-                aij = coef[ra + st, j]
-                if aij != 0.0:
-                    uj = U[j]
-                    for i in range(n):
-                        ys[i] += aij * uj[i]
+            for i in range(n):  # y0 + a_st0 u_0 + a_st1 u_1 + ... (left to right)
+                acc = y0[i]
+                for j in range(st):
+                    acc += coef[ra + st, j] * U[j, i]
+                ys[i] = acc
             rhs(t + coef[ral, st] * h, ys, pf, pi, seg, u)
-            if hd != 0.0:
-                for i in range(n):
-                    u[i] += hd * ft[i]
-            first = True
-            for j in range(st):
-                cij = coef[rc + st, j]
-                if cij != 0.0:
-                    uj = U[j]
-                    if first:
-                        for i in range(n):
-                            tmp[i] = cij * uj[i]
-                        first = False
-                    else:
-                        for i in range(n):
-                            tmp[i] += cij * uj[i]
-            if not first:
-                for i in range(n):
-                    u[i] += ih * tmp[i]
+            for i in range(n):
+                acc = coef[rc + st, 0] * U[0, i]
+                for j in range(1, st):
+                    acc += coef[rc + st, j] * U[j, i]
+                if hd != 0.0:
+                    u[i] = (u[i] + hd * ft[i]) + ih * acc
+                else:
+                    u[i] = u[i] + ih * acc
         w_solve(J, fac, n2, W, piv, u, scratch)
     stats[N_RHS] += s - 1
     for i in range(n):
-        y1[i] = y0[i]
-    first = True
-    for j in range(s):
-        mj = coef[rm, j]
-        ej = coef[re_, j]
-        uj = U[j]
-        if mj != 0.0:
-            for i in range(n):
-                y1[i] += mj * uj[i]
-        if ej != 0.0:
-            if first:
-                for i in range(n):
-                    err[i] = ej * uj[i]
-                first = False
-            else:
-                for i in range(n):
-                    err[i] += ej * uj[i]
-    if first:
-        for i in range(n):
-            err[i] = 0.0
+        acc = y0[i]
+        e = coef[re_, 0] * U[0, i]
+        for j in range(s):
+            acc += coef[rm, j] * U[j, i]
+        for j in range(1, s):
+            e += coef[re_, j] * U[j, i]
+        y1[i] = acc
+        err[i] = e
     return True
 
 
@@ -204,18 +179,13 @@ def dense_coefficients(coef, U, k1, k2):
     s = U.shape[0]
     r0 = 2 * s + 4
     for i in range(n):
-        k1[i] = 0.0
-        k2[i] = 0.0
-    for j in range(s):
-        c1 = coef[r0, j]
-        c2 = coef[r0 + 1, j]
-        uj = U[j]
-        if c1 != 0.0:
-            for i in range(n):
-                k1[i] += c1 * uj[i]
-        if c2 != 0.0:
-            for i in range(n):
-                k2[i] += c2 * uj[i]
+        a1 = coef[r0, 0] * U[0, i]
+        a2 = coef[r0 + 1, 0] * U[0, i]
+        for j in range(1, s):
+            a1 += coef[r0, j] * U[j, i]
+            a2 += coef[r0 + 1, j] * U[j, i]
+        k1[i] = a1
+        k2[i] = a2
 
 
 @njit(cache=True)
