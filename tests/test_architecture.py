@@ -20,7 +20,7 @@ PKG = "turbodyn"
 
 #: layer of each package (or module), lowest first; docs/DEVELOPING.md draws the same
 LAYERS = {
-    "turbodyn.errors": 0, "turbodyn.units": 0,
+    "turbodyn.errors": 0, "turbodyn.units": 0, "turbodyn.numerics": 0,
     "turbodyn.model": 1,
     "turbodyn.fe": 2, "turbodyn.results_io": 2,
     "turbodyn.model.summary": 2.5,  # a report on the model: its masses come from the mesh (fe)
@@ -34,11 +34,7 @@ PLOTTING_LAYER = 5  # matplotlib from here up only
 
 #: cycles that exist today in files other engineers are changing; each entry is removed when
 #: its fix is merged (the test then fails until it is: a stale exception is an error)
-KNOWN_CYCLES = {
-    # the W-method reuses Rodas4P's loop pieces and rosenbrock picks the method by name
-    # (branch integrator owns both files)
-    frozenset({"turbodyn.transient.rosenbrock", "turbodyn.transient.ros34pw2"}),
-}
+KNOWN_CYCLES: set = set()
 #: imports against the layers, with the same reasons as the cycles above
 KNOWN_LAYER_BREAKS: set = set()
 #: modules over 600 lines owned by other branches today (their split is their issue)

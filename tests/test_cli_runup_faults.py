@@ -22,7 +22,7 @@ from turbodyn.cli.cmd_runup import summarize
 from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
 from turbodyn.transient.stream import RecordReader
-from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
+from turbodyn.units import hz
 
 CMD = [sys.executable, "-m", "turbodyn.cli.main", "runup", "seed", "--from-hz", "1000",
        "--to-hz", "1100", "--rtol", "1e-3", "--unbalance-offset-um", "2"]

@@ -20,7 +20,7 @@ import pytest
 from turbodyn.cli.main import main
 from turbodyn.model import schema
 from turbodyn.model.io import load_model, loads_model, read_builtin_text
-from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
+from turbodyn.units import hz
 
 SEED = read_builtin_text("seed")
 SIZE_RULE = "must be >= 0.001 mm (1 um) and <= 100000 mm (100 m)"

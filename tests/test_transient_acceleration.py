@@ -26,7 +26,7 @@ from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
 from turbodyn.transient.runup import equilibrium_state
 from turbodyn.transient.system import build_system, rotor_jac, rotor_rhs
-from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
+from turbodyn.units import hz
 
 XZ = [0, 3, 4, 7]   # (x1, beta1, x2, beta2)
 YZ = [1, 2, 5, 6]   # (y1, alpha1, y2, alpha2)

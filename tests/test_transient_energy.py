@@ -6,7 +6,7 @@ import pytest
 from turbodyn.model.io import load_model
 from turbodyn.transient import ConstantSpeed, LinearProfile, run_up
 from turbodyn.transient.energy import energy_balance
-from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
+from turbodyn.units import hz
 
 
 @pytest.fixture(scope="module")

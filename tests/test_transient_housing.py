@@ -23,7 +23,7 @@ from turbodyn.model.io import load_model
 from turbodyn.transient import ConstantSpeed, HousingExcitation, run_up
 from turbodyn.transient.runup import equilibrium_state
 from turbodyn.transient.system import build_system
-from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
+from turbodyn.units import hz
 
 
 def _harmonic_fit(t, w, x):

@@ -15,7 +15,7 @@ import xarray as xr
 from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
 from turbodyn.transient.interrupts import TERMINATING, DeferredInterrupts
-from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
+from turbodyn.units import hz
 
 # a short run with many small chunks at a high sample rate: the sample buffer and the file
 # are being updated for a large part of the wall time (there the old race struck)

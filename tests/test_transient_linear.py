@@ -13,7 +13,7 @@ from turbodyn.model.io import load_model
 from turbodyn.transient import ConstantSpeed, HousingExcitation, LinearProfile, run_up
 from turbodyn.transient.runup import equilibrium_state
 from turbodyn.transient.system import build_system, rotor_jac, rotor_rhs
-from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
+from turbodyn.units import hz
 
 
 def _harmonic_fit(t, phi, x):

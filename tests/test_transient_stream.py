@@ -7,7 +7,7 @@ import xarray as xr
 
 from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
-from turbodyn.transient.profile import hz  # (turbodyn.units.hz after the api merge)
+from turbodyn.units import hz
 
 PROFILE = LinearProfile(hz(1000.0), hz(3000.0), 0.5)
 KW = dict(unbalance_offset_m=5e-6, sample_rate_hz=20e3, chunk_s=1e-3, chunk_wall_s=None)

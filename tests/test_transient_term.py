@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from turbodyn.transient import rosenbrock
+from turbodyn.transient import methods as rosenbrock  # the registry of methods by name
 from turbodyn.transient.integrate import solve
 from turbodyn.transient.rodas4p import RODAS4P
 from turbodyn.transient.ros34pw2 import ROS34PW2

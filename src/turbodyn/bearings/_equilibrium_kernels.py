@@ -19,6 +19,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ..numerics.lu import solve_dense
+
 from ._film_kernels import (RADIUS_SURFACE, TWO_PI, film_model_clearance, film_model_forces,
                             film_model_jacobian, film_model_squeeze_coefficients,
                             ocvirk_eccentricity)
@@ -223,52 +225,6 @@ def equilibrium_residual(u, Kc, fc, bx, ftab, fpar, ring_mass, klin, g, omega, a
 
 
 @njit(cache=True)
-def _solve_dense(A, b):
-    """Solve A x = b in place (x overwrites b) by Gaussian elimination with partial pivoting.
-
-    A small dense solver keeps the compiled solver free of LAPACK (compile time); returns
-    False for a numerically singular matrix.
-    """
-    n = b.shape[0]
-    amax = 0.0
-    for i in range(n):
-        for j in range(n):
-            amax = max(amax, abs(A[i, j]))
-    if not amax > 0.0:
-        return False
-    for c in range(n):
-        p = c
-        big = abs(A[c, c])
-        for i in range(c + 1, n):
-            if abs(A[i, c]) > big:
-                big = abs(A[i, c])
-                p = i
-        if not big > 1e-300 + 1e-15 * amax:
-            return False
-        if p != c:
-            for j in range(n):
-                tmp = A[c, j]
-                A[c, j] = A[p, j]
-                A[p, j] = tmp
-            tmp = b[c]
-            b[c] = b[p]
-            b[p] = tmp
-        inv = 1.0 / A[c, c]
-        for i in range(c + 1, n):
-            f = A[i, c] * inv
-            if f != 0.0:
-                for j in range(c + 1, n):
-                    A[i, j] -= f * A[c, j]
-                b[i] -= f * b[c]
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, n):
-            s -= A[i, j] * b[j]
-        b[i] = s / A[i, i]
-    return True
-
-
-@njit(cache=True)
 def _scaled_norm(r, row_scale):
     m = 0.0
     for i in range(r.shape[0]):
@@ -303,6 +259,7 @@ def newton_equilibrium(u0, Kc, fc, bx, ftab, fpar, ring_mass, klin, g, omega, ar
     rt = np.empty(n)
     Jt = np.empty((n, n))
     A = np.empty((n, n))
+    piv = np.empty(n, dtype=np.int64)  # pivots of the shared dense LU
     d = np.zeros(n)
     ut = np.empty(n)
     work = np.empty((4, 7))
@@ -354,7 +311,7 @@ def newton_equilibrium(u0, Kc, fc, bx, ftab, fpar, ring_mass, klin, g, omega, ar
                 A[i, j] = row_scale[i] * J[i, j] * col_scale[j]
                 if not math.isfinite(A[i, j]):
                     return u, ST_NONFINITE, it, res
-        if not _solve_dense(A, d):
+        if not solve_dense(A, d, piv, 1e-15):  # the shared LU (turbodyn.numerics.lu)
             return u, ST_SINGULAR, it, res
         for i in range(n):
             d[i] *= col_scale[i]

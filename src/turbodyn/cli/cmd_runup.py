@@ -297,7 +297,7 @@ def run(args) -> int:
 
 def _run(args, guard) -> int:
     from ..transient import LinearProfile, run_up
-    from ..transient.profile import hz  # (turbodyn.units.hz once the api branch is merged)
+    from ..units import hz
     from ..transient.interrupts import signal_name
     from ..transient.options import OutputOptions, SolverOptions, StopConditions
     from .runup_streamed import summarize_file

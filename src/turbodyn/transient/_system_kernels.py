@@ -27,7 +27,7 @@ from ..bearings._film_kernels import film_model_clearance, film_model_forces, fi
 from ..bearings.film_table import (FI_BEARING, FI_INNER, FI_MODEL, FI_N, FI_OUTER, FI_PAR,
                                    FI_RING, FI_SLOT, FI_SPEED_INNER, FI_SPEED_OUTER, FI_SPIN,
                                    BearingKind, Body, Speed)
-from .rosenbrock import EVENT_SIG, JAC_SIG, RHS_SIG
+from .term import EVENT_SIG, JAC_SIG, RHS_SIG
 
 # --- layout of the int parameter array pi -------------------------------------------------
 # counts and options

@@ -30,7 +30,8 @@ from numba import njit, types
 
 from .control import error_norm, pi_controller
 from .rosenbrock import (DENSE_HERMITE, N_ACCEPTED, N_JAC, N_REJECTED, N_RHS, STAT_NAMES,
-                         dense_coefficients, dense_eval, get_method, rosenbrock_step)
+                         dense_coefficients, dense_eval, rosenbrock_step)
+from .methods import get_method
 from .term import EVENT_SIG, EVENT_T, JAC_SIG, JAC_T, RHS_SIG, RHS_T, compiled, no_event
 
 __all__ = ["CONTINUE", "FINISHED", "EVENT", "MAX_STEPS", "STEP_TOO_SMALL", "STATUS_TEXT",

@@ -102,7 +102,7 @@ class SolverOptions:
     chunk_wall_s: float | None = 0.2
 
     def __post_init__(self):
-        from .rosenbrock import get_method
+        from .methods import get_method
         c = "SolverOptions"
         try:
             m = get_method(self.method)
@@ -129,7 +129,7 @@ class SolverOptions:
 
     @property
     def rosenbrock_method(self):
-        from .rosenbrock import get_method
+        from .methods import get_method
         return get_method(self.method)
 
     @property

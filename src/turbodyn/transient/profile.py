@@ -21,22 +21,7 @@ from ..errors import AnalysisInputError
 TWO_PI = 2.0 * math.pi
 
 
-# Local conversions until turbodyn.units (the `api` branch: rpm() / hz(), same definitions)
-# is merged; then these become `from ..units import hz, rpm, to_hz`.
-def hz(f):
-    """Rotor speed `f` in Hz as rad/s (2 pi f)."""
-    return float(f) * TWO_PI if np.ndim(f) == 0 else np.asarray(f, dtype=float) * TWO_PI
-
-
-def rpm(n):
-    """Rotor speed `n` in rpm as rad/s (pi n / 30)."""
-    k = math.pi / 30.0
-    return float(n) * k if np.ndim(n) == 0 else np.asarray(n, dtype=float) * k
-
-
-def to_hz(w):
-    """Angular speed `w` [rad/s] in Hz (labels)."""
-    return float(w) / TWO_PI if np.ndim(w) == 0 else np.asarray(w, dtype=float) / TWO_PI
+from ..units import hz, rpm, to_hz  # noqa: F401  (re-exported: turbodyn.transient.hz)
 
 
 class SpeedProfile(ABC):

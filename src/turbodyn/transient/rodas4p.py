@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .rosenbrock import RosenbrockMethod, register
+from .rosenbrock import RosenbrockMethod
 
 _A = np.zeros((6, 6))
 _A[1, 0] = 3.0
@@ -31,7 +31,7 @@ _C[5, :5] = (34.62605830930532, 15.30084976114473, 56.99955578662667, 18.4080700
              -5.714285714285717)
 _E = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
 
-RODAS4P = register(RosenbrockMethod(
+RODAS4P = (RosenbrockMethod(
     name="rodas4p", gamma=0.25, a=_A, c=_C,
     alpha=np.array([0.0, 0.75, 0.21, 0.63, 1.0, 1.0]),
     d=np.array([0.25, -0.5, -0.023504, -0.0362, 0.0, 0.0]),

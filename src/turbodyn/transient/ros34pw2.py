@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .rosenbrock import RosenbrockMethod, register
+from .rosenbrock import RosenbrockMethod
 
 _G = 0.435866521508459
 _ALPHA = np.zeros((4, 4))
@@ -25,6 +25,6 @@ _GAMMA[3, :3] = 0.24212380706095346, -1.2232505839045147, 0.54526025533510214
 _B = np.array([0.24212380706095346, -1.2232505839045147, 1.5452602553351020, _G])
 _BHAT = np.array([0.37810903145819369, -0.096042292212423178, 0.5, 0.2179332607542295])
 
-ROS34PW2 = register(RosenbrockMethod.from_standard_form(
+ROS34PW2 = (RosenbrockMethod.from_standard_form(
     "ros34pw2", _G, _ALPHA, _GAMMA, _B, _BHAT, error_order=3, order=3, dense="hermite",
     w_method=True, reference="Rang & Angermann, BIT 45 (2005) 761-787"))

@@ -204,28 +204,3 @@ def dense_eval(kind, theta, h, y0, y1, k1, k2, f0, f1, out):
         h11 = t3 - t2
         for i in range(np.uint64(y0.shape[0])):
             out[i] = h00 * y0[i] + h01 * y1[i] + h * (h10 * f0[i] + h11 * f1[i])
-
-
-_REGISTRY: dict = {}
-
-
-def register(method: RosenbrockMethod) -> RosenbrockMethod:
-    """Make `method` available by name (`get_method`, `SolverOptions(method=name)`)."""
-    _REGISTRY[method.name] = method
-    return method
-
-
-def get_method(method) -> RosenbrockMethod:
-    """A `RosenbrockMethod` from itself or its name ('rodas4p', 'ros34pw2', registered ones)."""
-    if isinstance(method, RosenbrockMethod):
-        return method
-    from . import rodas4p, ros34pw2  # noqa: F401  (register the built-in methods)
-    if isinstance(method, str) and method in _REGISTRY:
-        return _REGISTRY[method]
-    raise ValueError(f"method: expected one of {', '.join(repr(k) for k in _REGISTRY)} or a "
-                     f"RosenbrockMethod (got {method!r})")
-
-
-def method_names() -> tuple:
-    from . import rodas4p, ros34pw2  # noqa: F401
-    return tuple(_REGISTRY)
