@@ -1,11 +1,11 @@
-"""Benchmarks of the floating-ring linear analyses (issue 3): the seed rotor on its two
+"""Benchmarks of the floating-ring linear analyses: the seed rotor on its two
 full-floating ring bearings, every speed with its own static equilibrium and linearisation.
 
     .venv/bin/python benchmarks/bench_frb.py                       # 5 rounds, table + JSON
     .venv/bin/python benchmarks/bench_frb.py --rounds 3 --json out.json
     .venv/bin/python benchmarks/bench_frb.py --before /tmp/before/src   # also time another tree
 
-Cases (goals of issue 3):
+Cases (and their speed goals):
   campbell   `campbell(seed, speeds, n_modes=12)` over 1,000..200,000 rpm at 401 speeds
              (defaults: harmonics (1,), refine=True: critical speeds refined by Brent's method,
              instability onset located): goal <= 0.5 s.

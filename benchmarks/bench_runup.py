@@ -1,4 +1,4 @@
-"""Benchmark of the nonlinear run-up (issue 4).
+"""Benchmark of the nonlinear run-up.
 
 Seed rotor, 1000 -> 3000 Hz in 0.5 s, e = 5 um on both disks in phase, 6.4 mPa s, starting at
 the static equilibrium. Reports

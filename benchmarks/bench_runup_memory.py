@@ -1,4 +1,4 @@
-"""Peak memory of `turbodyn runup` against the simulated time (issue 7, section 4).
+"""Peak memory of `turbodyn runup` against the simulated time.
 
 Runs the command as a child process for each duration (seed model, 1000 -> 1500 Hz ramp over
 the duration, below the eccentricity stop (1869 Hz on an 8 s ramp to 2000 Hz); 20 kHz samples,

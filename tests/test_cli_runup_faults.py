@@ -1,4 +1,4 @@
-"""`turbodyn runup` under faults (issue 7, section 4): SIGINT/SIGTERM/SIGHUP at random moments,
+"""`turbodyn runup` under faults: SIGINT/SIGTERM/SIGHUP at random moments,
 SIGKILL, memory that does not grow with the run, and the streamed summary equal to the
 in-memory one. The subprocess tests run the installed command (warm numba cache)."""
 from __future__ import annotations

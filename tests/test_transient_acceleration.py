@@ -1,4 +1,4 @@
-"""The angular-acceleration term Omega' Ga q of the run-up equations (issue 7 section 2).
+"""The angular-acceleration term Omega' Ga q of the run-up equations.
 
 Derivation and convention: docs/runup.md, "The Omega' term". The checks are independent of the
 implementation: a closed-form element matrix, the Lagrangian consistency condition

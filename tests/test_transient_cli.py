@@ -1,4 +1,4 @@
-"""`turbodyn runup` (issue 4, validation (g))."""
+"""`turbodyn runup`."""
 from __future__ import annotations
 
 import json

@@ -1,4 +1,4 @@
-"""The Rodas4P integrator itself, against known problems (issue 4, validation (e))."""
+"""The Rodas4P integrator itself, against known problems."""
 from __future__ import annotations
 
 import math

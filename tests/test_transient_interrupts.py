@@ -1,4 +1,4 @@
-"""Signals during a run-up (issue 7, section 4): deferred to the chunk boundary, never in the
+"""Signals during a run-up: deferred to the chunk boundary, never in the
 middle of a buffer or file update; the reported stop time is the last sample's."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Nonlinear run-up vs the linear model (issue 4, validation (d)), and the analytic df/dt."""
+"""Nonlinear run-up vs the linear model, and the analytic df/dt."""
 from __future__ import annotations
 
 import dataclasses

@@ -1,4 +1,4 @@
-"""Nonlinear run-up: equations and API on the seed (issue 4, validations (a), (b), (f))."""
+"""Nonlinear run-up: equations and API on the seed."""
 from __future__ import annotations
 
 import re

@@ -1,4 +1,4 @@
-"""Streaming of run-up samples to NetCDF and interrupted runs (issue 4, requirement 4)."""
+"""Streaming of run-up samples to NetCDF and interrupted runs."""
 from __future__ import annotations
 
 import numpy as np

@@ -90,23 +90,6 @@ class ProgressBar:
             self.min_interval = math.inf
 
 
-def _own_dominant_subsync(ds, fraction: float = 0.2):
-    """Fallback: FFT of the journal x of the first bearing over the last `fraction`."""
-    t = ds["time_s"].values
-    n = max(int(fraction * t.size), 8)
-    x = ds["journal_rel_x_m"].values[-n:, 0]
-    x = (x - x.mean()) * np.hanning(n)
-    fs = ds.attrs["sample_rate_hz"]
-    spec = np.abs(np.fft.rfft(x, 8 * n))
-    f = np.fft.rfftfreq(8 * n, 1.0 / fs)
-    sp = float(np.mean(ds["speed_hz"].values[-n:]))
-    band = (f > 0.05 * sp) & (f < 0.95 * sp)
-    if not band.any():
-        return {"frequency_hz": None, "fraction_of_speed": None}
-    i = np.argmax(np.where(band, spec, -1))
-    return {"frequency_hz": float(f[i]), "fraction_of_speed": float(f[i] / sp)}
-
-
 def summarize(ds, final_window_s: float = 0.01) -> dict:
     """The summary.json document of a run-up dataset."""
     names = [str(b) for b in ds["bearing"].values]
@@ -115,35 +98,22 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
     out = {"status": ds.attrs.get("status"), "message": ds.attrs.get("message"),
            "duration_simulated_s": float(t[-1] - t[0]) if t.size else 0.0,
            "final_speed_hz": float(ds["speed_hz"].values[-1]) if t.size else None}
+    from ..post import detect_total_instability, dominant_subsynchronous, orbit_radius
+
     radii = {}
-    try:
-        from ..post import orbit_radius
-    except ImportError:  # pragma: no cover
-        orbit_radius = None
     for name, node in zip(names, nodes):
-        r = None
-        if t.size >= 2:
-            if orbit_radius is not None:
-                r = orbit_radius(ds, node=node, window_s=final_window_s)
-            else:  # pragma: no cover
-                m = t >= t[-1] - final_window_s
-                x = ds["x_m"].sel(node=node).values[m]
-                y = ds["y_m"].sel(node=node).values[m]
-                r = float(np.max(np.hypot(x - x.mean(), y - y.mean())))
+        r = orbit_radius(ds, node=node, window_s=final_window_s) if t.size >= 2 else None
         radii[name] = {"node": node, "orbit_radius_um": finite_or_none(r * 1e6 if r is not None else None)}
     out["orbit_radius_um"] = radii
     out["final_window_ms"] = final_window_s * 1e3
     out["ring_speed_ratio_end"] = {n: finite_or_none(ds["ring_speed_ratio"].values[-1, i])
                                    if t.size else None for i, n in enumerate(names)}
     try:
-        from ..post import dominant_subsynchronous
         d = dominant_subsynchronous(ds, fraction_of_run=0.2, node=nodes[0])
         dom = {"frequency_hz": finite_or_none(d.get("frequency_hz")),
                "fraction_of_speed": finite_or_none(d.get("fraction_of_speed")),
                "amplitude_um": finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
                "method": "turbodyn.post.dominant_subsynchronous (last 20 %)"}
-    except ImportError:  # pragma: no cover
-        dom = _own_dominant_subsync(ds) | {"method": "FFT of the first journal x (last 20 %)"}
     except Exception as exc:
         log.warning("dominant sub-synchronous component: %s", exc)
         dom = {"frequency_hz": None, "fraction_of_speed": None, "error": str(exc)}
@@ -157,11 +127,8 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
     out["max_eccentricity"] = ecc
     onset = None
     try:
-        from ..post import detect_total_instability
         ti = detect_total_instability(ds)
         onset = finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
-    except ImportError:  # pragma: no cover
-        pass
     except Exception as exc:
         log.warning("Total Instability detection: %s", exc)
     out["total_instability_onset_hz"] = onset

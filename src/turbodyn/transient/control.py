@@ -1,4 +1,4 @@
-"""The *controller* (STYLE.md section 3): weighted RMS error norm and the PI step-size factor."""
+"""The *controller* (diffrax's separation of concerns): weighted RMS error norm and the PI step-size factor."""
 from __future__ import annotations
 
 import math

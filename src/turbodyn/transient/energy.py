@@ -1,4 +1,4 @@
-"""Energy balance of a run-up (validation (c) of issue 4; docs/runup.md, "Energy balance").
+"""Energy balance of a run-up (docs/runup.md, "Energy balance"): a conservation-law validation.
 
 For the equations of `turbodyn.transient.system` (all FE DOFs, T = I) the balance over [t0, t1]
 

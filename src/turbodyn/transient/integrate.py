@@ -1,4 +1,4 @@
-"""The one integration loop (STYLE.md section 3): term, solver, controller, saveat and event meet
+"""The one integration loop (shaped like diffrax: Kidger 2021): term, solver, controller, saveat and event meet
 only in `integrate_chunk`.
 
 * term: `rhs`, `jac`, `event` (`term.py`), compiled, over the packed parameters pf, pi;

@@ -525,14 +525,10 @@ def netcdf_ready(ds: xr.Dataset, model=None, settings=None) -> xr.Dataset:
 
 
 def save_runup(ds: xr.Dataset, path, model=None) -> Path:
-    """Write a run-up dataset to NetCDF (turbodyn.results_io.save_dataset when available)."""
+    """Write a run-up dataset to NetCDF with provenance (`turbodyn.results_io.save_dataset`)."""
+    from ..results_io import save_dataset
+
     path = Path(path)
-    try:
-        from ..results_io import save_dataset
-    except ImportError:  # pragma: no cover
-        path.parent.mkdir(parents=True, exist_ok=True)
-        ds.to_netcdf(path, engine="scipy")
-        return path
     settings = {k: ds.attrs[k] for k in ("sample_rate_hz", "rtol", "atol", "profile",
                                          "modal_reduction", "duration_s") if k in ds.attrs}
     return save_dataset(ds, path, model, settings=settings)

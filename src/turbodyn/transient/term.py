@@ -1,4 +1,4 @@
-"""The *term* of an integration (STYLE.md section 3): three compiled functions with fixed
+"""The *term* of an integration (diffrax's separation of concerns): three compiled functions with fixed
 first-class signatures over a flat float array `pf` and an int array `pi` of parameters
 
     rhs(t, y, pf, pi, seg, out)          out = f(t, y) on the smooth piece `seg`
