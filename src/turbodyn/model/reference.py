@@ -239,5 +239,7 @@ def render() -> str:
     return "\n".join(out)
 
 
-if __name__ == "__main__":  # pragma: no cover
-    print(render(), end="")
+if __name__ == "__main__":  # pragma: no cover  (the regeneration command above)
+    import sys
+
+    sys.stdout.write(render())
