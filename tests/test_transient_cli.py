@@ -77,3 +77,18 @@ def test_cli_method_selects_the_integrator(tmp_path, capsys):
     except SystemExit as exc:
         assert exc.code == 2
     assert "rodas4p" in capsys.readouterr().err
+
+
+def test_progress_is_plain_lines_off_a_terminal_and_a_stop_is_said_once(tmp_path, capsys):
+    """stderr captured by pytest is not a terminal: plain 'run-up NN %' lines, no carriage
+    returns; the eccentricity stop is reported once (the library logs it at INFO only)."""
+    from turbodyn.cli.main import main
+
+    code = main(["runup", "seed", "--from-hz", "1000", "--to-hz", "3000", "--duration-s", "0.02",
+                 "--rtol", "1e-3", "--eccentricity-limit", "0.5", "--out", str(tmp_path / "r"),
+                 "--no-figures"])
+    err = capsys.readouterr().err
+    assert code == 0 and "\r" not in err
+    assert "run-up  10 %  t = 0.0020 / 0.02 s" in err
+    assert err.count("film eccentricity limit 0.5 reached") == 1
+    assert "Total Instability detection" not in err  # a short run is no fault

@@ -62,32 +62,62 @@ def register(subparsers) -> None:
 
 
 class ProgressBar:
-    """Progress on stderr: simulated time, rotor speed, estimated time left."""
+    """Progress on stderr: simulated time, rotor speed, estimated time left.
 
-    def __init__(self, stream=None, width: int = 28, min_interval_s: float = 0.2):
+    On a terminal a bar redrawn in place (carriage return); otherwise (a log file, a pipe,
+    CI) plain lines, one per `line_fraction` of the run (10 %), so logs hold no \\r junk."""
+
+    def __init__(self, stream=None, width: int = 28, min_interval_s: float = 0.2,
+                 line_fraction: float = 0.1):
         self.stream = stream or sys.stderr
         self.width = width
         self.min_interval = min_interval_s
         self._last = 0.0
+        try:
+            self.tty = bool(self.stream.isatty())
+        except (AttributeError, ValueError, OSError):
+            self.tty = False
+        self.line_fraction = line_fraction
+        self._next_line = 0.0
+        self.open_line = False  # a bar line without its newline yet (tty)
 
     def __call__(self, info: dict) -> None:
         now = time.monotonic()
+        frac = min(max(info["fraction"], 0.0), 1.0)
         done = info["fraction"] >= 1.0
-        if not done and now - self._last < self.min_interval:
-            return
-        self._last = now
-        n = int(round(self.width * min(max(info["fraction"], 0.0), 1.0)))
         eta = info.get("eta_s", float("nan"))
         eta_txt = f"{eta:6.0f} s left" if math.isfinite(eta) else "   ... left"
+        state = (f"t = {info['t_s']:.4f} / {info['duration_s']:.4g} s  "
+                 f"{info['speed_hz']:8.1f} Hz  {eta_txt}")
         try:
-            self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] t = {info['t_s']:.4f} / "
-                              f"{info['duration_s']:.4g} s  {info['speed_hz']:8.1f} Hz  "
-                              f"{eta_txt}")
+            if not self.tty:
+                if done or frac >= self._next_line:
+                    self.stream.write(f"run-up {100 * frac:3.0f} %  {state}\n")
+                    self.stream.flush()
+                    self._next_line = (int(frac / self.line_fraction) + 1) * self.line_fraction
+                return
+            if not done and now - self._last < self.min_interval:
+                return
+            self._last = now
+            n = int(round(self.width * frac))
+            self.stream.write(f"\r[{'#' * n}{'.' * (self.width - n)}] {state}")
+            self.open_line = not done
             if done:
                 self.stream.write("\n")
             self.stream.flush()
         except OSError:  # the terminal went away (EIO): the run goes on, without a bar
             self.min_interval = math.inf
+            self.tty, self._next_line = True, math.inf
+
+    def end_line(self) -> None:
+        """Finish a bar line left open (a run stopped early), so later messages start clean."""
+        if self.tty and self.open_line:
+            try:
+                self.stream.write("\n")
+                self.stream.flush()
+            except OSError:
+                pass
+            self.open_line = False
 
 
 def summarize(ds, final_window_s: float = 0.01) -> dict:
@@ -130,7 +160,9 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
         ti = detect_total_instability(ds)
         onset = finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
     except Exception as exc:
-        log.warning("Total Instability detection: %s", exc)
+        # a run shorter than the detection window is no fault: the summary says null
+        (log.info if "longer than the run" in str(exc) else log.warning)(
+            "Total Instability detection: %s", exc)
     out["total_instability_onset_hz"] = onset
     out["wall_time_s"] = float(ds.attrs.get("wall_time_s", float("nan")))
     out["step_statistics"] = {k[len("stats_"):]: int(v) for k, v in ds.attrs.items()
@@ -273,6 +305,7 @@ def _run(args, guard) -> int:
     out_dir = Path(args.out)
     e = None if args.unbalance_offset_um is None else args.unbalance_offset_um * 1e-6
     # streamed, nothing kept in memory: the summary and the figures read the file in slices
+    bar = ProgressBar()
     res = run_up(model, LinearProfile(hz(args.from_hz), hz(args.to_hz), args.duration_s),
                  duration_s=args.duration_s,
                  solver=SolverOptions(method=args.method, rtol=args.rtol, atol=args.atol),
@@ -280,9 +313,9 @@ def _run(args, guard) -> int:
                                       out_path=out_dir / "runup.nc", keep_in_memory=False),
                  stop=StopConditions(eccentricity_limit=args.eccentricity_limit),
                  unbalance_offset_m=e, modal_reduction=args.modal_reduction_hz,
-                 progress=ProgressBar(), interrupts=guard,
+                 progress=bar, interrupts=guard,
                  angular_acceleration_term=not args.no_angular_acceleration_term)
-    _say("")
+    bar.end_line()
     res.dataset.close()
     summary = summarize_file(res.path, args.final_window_ms * 1e-3)
     summary["figures"] = ([] if args.no_figures or guard.received is not None

@@ -288,7 +288,9 @@ def summarize_file(path, final_window_s: float = 0.01) -> dict:
         ti = detect_total_instability(head, film_source=StreamedFilms(run))
         onset = finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
     except Exception as exc:
-        log.warning("Total Instability detection: %s", exc)
+        # a run shorter than the detection window is no fault: the summary says null
+        (log.info if "longer than the run" in str(exc) else log.warning)(
+            "Total Instability detection: %s", exc)
     out["total_instability_onset_hz"] = onset
     out["wall_time_s"] = float(attrs.get("wall_time_s", float("nan")))
     out["step_statistics"] = {k[len("stats_"):]: int(v) for k, v in attrs.items()

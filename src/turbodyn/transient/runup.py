@@ -444,8 +444,10 @@ def _integrate(it, system, model, prof, duration_s, base_attrs, out_path, spool_
         if t_last < tev:  # the state at the event as the last sample
             emit(np.array([tev]), y_ev[None, :].copy())
     sink.close()
-    if status != "completed":
+    if status == "failed":
         log.warning("run-up %s: %s", status, message)
+    elif status != "completed":  # an outcome (event, interrupt): in the result, said once by callers
+        log.info("run-up %s: %s", status, message)
     stats = it.stats_dict()
     attrs = base_attrs | {"status": status, "message": message, "wall_time_s": float(wall)}
     attrs.update({f"stats_{k}": v for k, v in stats.items()})
