@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 import xarray as xr
 
 from turbodyn.cli.main import main
@@ -92,3 +94,20 @@ def test_progress_is_plain_lines_off_a_terminal_and_a_stop_is_said_once(tmp_path
     assert "run-up  10 %  t = 0.0020 / 0.02 s" in err
     assert err.count("film eccentricity limit 0.5 reached") == 1
     assert "Total Instability detection" not in err  # a short run is no fault
+
+
+def test_speeds_in_rpm_like_every_other_command(tmp_path, capsys):
+    import json as _json
+
+    from turbodyn.cli.main import main
+
+    code = main(["runup", "seed", "--from-rpm", "60000", "--to-rpm", "120000", "--duration-s",
+                 "0.004", "--rtol", "1e-3", "--out", str(tmp_path / "r"), "--no-figures",
+                 "--json"])
+    out = capsys.readouterr()
+    assert code == 0
+    assert _json.loads(out.out)["final_speed_hz"] == pytest.approx(2000.0, rel=1e-12)
+    code = main(["runup", "seed", "--from-rpm", "-5", "--to-rpm", "1e5", "--duration-s", "0.01",
+                 "--out", str(tmp_path / "bad")])
+    err = capsys.readouterr().err
+    assert code == 2 and "--from-rpm: must be finite and > 0 rpm" in err and "(got -5)" in err

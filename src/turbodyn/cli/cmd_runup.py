@@ -32,10 +32,15 @@ def register(subparsers) -> None:
     p = subparsers.add_parser(
         "runup", help="nonlinear run-up (time integration) along a linear speed ramp",
         description="Integrate the nonlinear rotor / floating-ring-bearing equations while the "
-                    "rotor speed ramps linearly from --from-hz to --to-hz over --duration-s.")
+                    "rotor speed ramps linearly from --from-rpm to --to-rpm (or --from-hz to "
+                    "--to-hz) over --duration-s.")
     add_model_arguments(p)
-    p.add_argument("--from-hz", type=float, required=True, help="start speed [Hz]")
-    p.add_argument("--to-hz", type=float, required=True, help="end speed [Hz]")
+    start = p.add_mutually_exclusive_group(required=True)
+    start.add_argument("--from-rpm", type=float, help="start speed [rpm]")
+    start.add_argument("--from-hz", type=float, help="start speed [Hz] (alias: --from-rpm / 60)")
+    end = p.add_mutually_exclusive_group(required=True)
+    end.add_argument("--to-rpm", type=float, help="end speed [rpm]")
+    end.add_argument("--to-hz", type=float, help="end speed [Hz] (alias: --to-rpm / 60)")
     p.add_argument("--duration-s", type=float, required=True, help="simulated time [s]")
     p.add_argument("--out", metavar="DIR", required=True, help="output folder")
     p.add_argument("--unbalance-offset-um", type=float, default=None, metavar="E",
@@ -248,10 +253,18 @@ def check_options(args) -> None:
     """Every numeric option, checked before the model is loaded; errors name the option (not
     the library's parameter), the rule and the value."""
     max_hz = round(MAX_SPEED_RPM / RPM_PER_HZ)
-    finite_option(args.from_hz, "--from-hz", above=0, maximum=max_hz, unit="Hz",
-                  why="the run starts from the static equilibrium of the films, which needs a "
-                      "turning journal")
-    finite_option(args.to_hz, "--to-hz", minimum=0, maximum=max_hz, unit="Hz")
+    why = "the run starts from the static equilibrium of the films, which needs a turning journal"
+    if args.from_rpm is not None:  # rpm like every other command; the run-up works in Hz labels
+        finite_option(args.from_rpm, "--from-rpm", above=0, maximum=MAX_SPEED_RPM, unit="rpm",
+                      why=why)
+        args.from_hz = args.from_rpm / RPM_PER_HZ
+    else:
+        finite_option(args.from_hz, "--from-hz", above=0, maximum=max_hz, unit="Hz", why=why)
+    if args.to_rpm is not None:
+        finite_option(args.to_rpm, "--to-rpm", minimum=0, maximum=MAX_SPEED_RPM, unit="rpm")
+        args.to_hz = args.to_rpm / RPM_PER_HZ
+    else:
+        finite_option(args.to_hz, "--to-hz", minimum=0, maximum=max_hz, unit="Hz")
     finite_option(args.duration_s, "--duration-s", above=0, unit="s")
     finite_option(args.sample_rate_hz, "--sample-rate-hz", above=0, unit="Hz")
     finite_option(args.rtol, "--rtol", above=0, below=1)
