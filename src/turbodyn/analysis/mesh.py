@@ -15,7 +15,7 @@ import dataclasses
 import numpy as np
 import xarray as xr
 
-from ..model.components import Model
+from ..model.components import Model, trusted_construction
 
 __all__ = ["refined", "mesh_convergence", "CONVERGED_CHANGE"]
 
@@ -31,8 +31,8 @@ def refined(model: Model, factor: int = 2) -> Model:
         raise ValueError(f"factor: must be an integer >= 1 (got {factor!r})")
     z_old = model.node_positions_m
     sections = tuple(dataclasses.replace(s, elements=s.elements * factor) for s in model.sections)
-    z_new = np.concatenate([[0.0], np.cumsum(np.repeat(
-        [s.length_m / s.elements for s in sections], [s.elements for s in sections]))])
+    with trusted_construction():  # only the mesh of the refined sections (the model's own rule)
+        z_new = Model("mesh", sections).node_positions_m
 
     def node(n: int) -> int:
         return int(np.argmin(np.abs(z_new - z_old[n - 1]))) + 1

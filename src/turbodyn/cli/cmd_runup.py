@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import AnalysisInputError
 from ..units import RPM_PER_HZ
 from .common import (MAX_SPEED_RPM, add_model_arguments, emit_json, finite_option, finite_or_none,
-                     load_model_from_args)
+                     load_model_from_args, log_detection_failure, subsynchronous_entry)
 
 log = logging.getLogger(__name__)
 
@@ -145,13 +145,10 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
                                    if t.size else None for i, n in enumerate(names)}
     try:
         d = dominant_subsynchronous(ds, fraction_of_run=0.2, node=nodes[0])
-        dom = {"frequency_hz": finite_or_none(d.get("frequency_hz")),
-               "fraction_of_speed": finite_or_none(d.get("fraction_of_speed")),
-               "amplitude_um": finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
-               "method": "turbodyn.post.dominant_subsynchronous (last 20 %)"}
+        dom = subsynchronous_entry(d)
     except Exception as exc:
         log.warning("dominant sub-synchronous component: %s", exc)
-        dom = {"frequency_hz": None, "fraction_of_speed": None, "error": str(exc)}
+        dom = subsynchronous_entry(None, exc)
     out["dominant_subsynchronous"] = dom
     ecc = {}
     for i, n in enumerate(names):
@@ -165,9 +162,7 @@ def summarize(ds, final_window_s: float = 0.01) -> dict:
         ti = detect_total_instability(ds)
         onset = finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
     except Exception as exc:
-        # a run shorter than the detection window is no fault: the summary says null
-        (log.info if "longer than the run" in str(exc) else log.warning)(
-            "Total Instability detection: %s", exc)
+        log_detection_failure(log, exc)
     out["total_instability_onset_hz"] = onset
     out["wall_time_s"] = float(ds.attrs.get("wall_time_s", float("nan")))
     out["step_statistics"] = {k[len("stats_"):]: int(v) for k, v in ds.attrs.items()

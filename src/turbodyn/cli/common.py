@@ -255,3 +255,22 @@ def finite_or_none(v):
     except (TypeError, ValueError):
         return None
     return v if math.isfinite(v) else None
+
+
+def subsynchronous_entry(d, exc=None) -> dict:
+    """summary.json's `dominant_subsynchronous` from `post.dominant_subsynchronous`'s dict `d`
+    (or, when it raised `exc`, the nulls and the error): one definition for the in-memory and
+    the streamed summaries."""
+    if d is None:
+        return {"frequency_hz": None, "fraction_of_speed": None, "error": str(exc)}
+    return {"frequency_hz": finite_or_none(d.get("frequency_hz")),
+            "fraction_of_speed": finite_or_none(d.get("fraction_of_speed")),
+            "amplitude_um": finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
+            "method": "turbodyn.post.dominant_subsynchronous (last 20 %)"}
+
+
+def log_detection_failure(log, exc) -> None:
+    """A failed Total Instability detection: a run shorter than the detection window is no
+    fault (INFO; the summary says null), anything else a warning."""
+    (log.info if "longer than the run" in str(exc) else log.warning)(
+        "Total Instability detection: %s", exc)

@@ -31,7 +31,7 @@ import xarray as xr
 from ..errors import AnalysisInputError
 from ..post import _dataset as _d
 from ..transient.stream import RecordReader
-from .common import finite_or_none
+from .common import finite_or_none, log_detection_failure, subsynchronous_entry
 
 log = logging.getLogger(__name__)
 
@@ -260,13 +260,10 @@ def summarize_file(path, final_window_s: float = 0.01) -> dict:
         else:  # too short: the plain call raises its own message
             d = dominant_subsynchronous(run.load(0, n, ["x_m", "y_m"]), fraction_of_run=0.2,
                                         node=nodes[0])
-        dom = {"frequency_hz": finite_or_none(d.get("frequency_hz")),
-               "fraction_of_speed": finite_or_none(d.get("fraction_of_speed")),
-               "amplitude_um": finite_or_none(d.get("amplitude_m", float("nan")) * 1e6),
-               "method": "turbodyn.post.dominant_subsynchronous (last 20 %)"}
+        dom = subsynchronous_entry(d)
     except Exception as exc:
         log.warning("dominant sub-synchronous component: %s", exc)
-        dom = {"frequency_hz": None, "fraction_of_speed": None, "error": str(exc)}
+        dom = subsynchronous_entry(None, exc)
     out["dominant_subsynchronous"] = dom
     nb = len(names)
     mx = {"inner": np.full(nb, -np.inf), "outer": np.full(nb, -np.inf)}
@@ -288,9 +285,7 @@ def summarize_file(path, final_window_s: float = 0.01) -> dict:
         ti = detect_total_instability(head, film_source=StreamedFilms(run))
         onset = finite_or_none(ti.get("onset_hz")) if ti.get("detected") else None
     except Exception as exc:
-        # a run shorter than the detection window is no fault: the summary says null
-        (log.info if "longer than the run" in str(exc) else log.warning)(
-            "Total Instability detection: %s", exc)
+        log_detection_failure(log, exc)
     out["total_instability_onset_hz"] = onset
     out["wall_time_s"] = float(attrs.get("wall_time_s", float("nan")))
     out["step_statistics"] = {k[len("stats_"):]: int(v) for k, v in attrs.items()
