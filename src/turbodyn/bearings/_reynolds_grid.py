@@ -130,7 +130,7 @@ def jfo_sigma(eps, theta):
     (there the surfaces no longer carry the fill of the cavitated zone round); sigma resolves
     it (d sigma / d theta = (1 + 1/lam) / 2 there, (1 + lam) / 2 at theta = 0, pi) and, in
     (eps, sigma), the layer sits still as eps changes. Odd in theta, sigma(theta + pi) =
-    sigma(theta) + pi; broadcasts. The compiled twin is `_reynolds_kernels._sigma`."""
+    sigma(theta) + pi; broadcasts. The compiled twin is `_reynolds_patches._sigma`."""
     theta = np.asarray(theta, dtype=float)
     lam = JFO_KAPPA * np.maximum(np.asarray(eps, dtype=float), JFO_EPS_MIN)
     c, s = np.cos(theta), np.sin(theta)

@@ -4,7 +4,7 @@ the run-up pays for it, and a regularisation that is not the default").
 
 `jfo_node_data(table, z_reg)`: value, d/du, d/dsigma and d2/(du dsigma) of every output at
 every node of a half table (`reynolds_table.ReynoldsTable` with `half`), the packed data of the
-compiled bicubic Hermite patches (`_reynolds_kernels`); `_hermite_values`: those patches in
+compiled bicubic Hermite patches (`_reynolds_patches`); `_hermite_values`: those patches in
 numpy (the twin's evaluation); `_spline_data`: the tensor cubic spline's node data of any
 table (not-a-knot in u; periodic in theta, or not-a-knot on the half table's [-pi/2, pi/2]).
 Without regularisation (`JFO_Z_REG` = 0, the default) the node data are the tensor spline's.

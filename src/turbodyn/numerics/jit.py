@@ -50,6 +50,7 @@ INTERPRETABLE = frozenset({
     "turbodyn.numerics.lu",
     "turbodyn.bearings._film_kernels",
     "turbodyn.bearings._equilibrium_kernels",
+    "turbodyn.bearings._reynolds_patches",
     "turbodyn.bearings._reynolds_kernels",
 })
 
