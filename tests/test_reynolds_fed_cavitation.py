@@ -42,7 +42,8 @@ def direct(st, cav, feed, ps, mesh=MESH):
     (the line of centres at angle ph: the positions relative to it)."""
     ph = math.atan2(st[1], st[0])
     angles = ([0.0] if feed.kind == "groove" else
-              [a + ph - feed.hole_angle_rad for a in hole_positions(feed, rt.N_HOLE_AVG_CAV)])
+              [a + ph - feed.hole_angle_rad
+               for a in hole_positions(feed, rt.N_HOLE_AVG_CAV, mesh[0])])
     F = 0.0
     for a in angles:
         s = solve_reynolds(*st, FILM, cavitation=cav, mesh=mesh, feed=feed,
@@ -226,7 +227,7 @@ def test_every_analysis_runs_with_fed_mass_conserving_films(seed_fed_jfo):
         ph = math.atan2(st[1], st[0])
         angles = ([0.0] if feed.kind == "groove" else
                   [a + ph - feed.hole_angle_rad
-                   for a in hole_positions(feed, rt.N_HOLE_AVG_CAV)])
+                   for a in hole_positions(feed, rt.N_HOLE_AVG_CAV, MESH[0])])
         F = 0.0
         for a in angles:
             s = solve_reynolds(*st, film, cavitation="mass_conserving", mesh=MESH, feed=feed,
@@ -304,3 +305,56 @@ def test_a_fed_table_does_not_depend_on_the_number_of_workers(monkeypatch, pool)
         assert np.all(np.isfinite(a.g)) and np.any(a.g != 0.0)
         for f in ("g", "kj", "q") + (("kjf",) if cav == "mass_conserving" else ()):
             assert np.array_equal(getattr(a, f), getattr(b, f)), (cav, f)
+
+
+def test_the_table_workers_follow_the_thread_variable_as_the_analyses_do(monkeypatch, caplog):
+    """TURBODYN_NUM_THREADS sets the workers of a fed table build by the rule of the analyses'
+    thread count (analysis.threads.worker_threads): an integer (at least 1), or a warning that
+    names the variable and its value and 1 worker."""
+    from turbodyn.analysis.threads import worker_threads
+    monkeypatch.setattr(rf.mp, "parent_process", lambda: None)
+    for value, n in (("3", 3), ("0", 1), ("-2", 1)):
+        monkeypatch.setenv("TURBODYN_NUM_THREADS", value)
+        assert rf._threads() == n == worker_threads()
+    monkeypatch.setenv("TURBODYN_NUM_THREADS", "many")
+    with caplog.at_level("WARNING"):
+        assert rf._threads() == 1 == worker_threads()
+    assert caplog.text.count("TURBODYN_NUM_THREADS='many' is not an integer") == 2
+
+
+def test_hole_positions_are_mirror_pairs_spread_over_the_pitch_and_the_cell():
+    """The rule of `hole_positions`: mirror pairs (a, pitch - a), pair k near
+    pitch (k + 1/2) / n, its first angle at offset (k + 1/2) / n cells from a cell centre."""
+    for holes, n, nt in ((4, 2, 96), (4, 8, 96), (3, 2, 64), (5, 4, 96), (4, 3, 96)):
+        feed = Feed("holes", 0.0, None, holes, 1.0e-3, 0.0)
+        pitch, cell = 2 * math.pi / holes, 2 * math.pi / nt
+        a = np.array(hole_positions(feed, n, nt))
+        assert a.size == n and np.all((a > 0) & (a < pitch))
+        assert np.allclose(np.sort(a), np.sort(pitch - a), atol=1e-12)   # its own mirror
+        for k in range(n // 2):
+            assert abs(a[k] - pitch * (k + 0.5) / n) <= 0.5 * cell + 1e-12
+            off = a[k] / cell - round(a[k] / cell)
+            assert off == pytest.approx((k + 0.5) / n, abs=1e-9)
+
+
+@pytest.mark.slow
+def test_hole_positions_average_the_cell_quantisation():
+    """On the default 96 x 32 mesh a 1 mm hole is a patch of cells whose shape changes with
+    the hole's offset from the cell centres. Against the passage average over 192 positions
+    per pitch (8 offsets per cell; numerical quadrature of the same direct solver) the table's
+    2 positions (`hole_positions`, offsets +-1/4 cell) are closer than 2 positions on cell
+    centres (the rule before), at each of two states (measured 2-5x closer)."""
+    feed = Feed("holes", 0.0, None, 4, 1.0e-3, 0.0)
+    mesh = (96, 32)
+    pitch = 2 * math.pi / 4
+    for st in ((0.3 * C, 0.0, 0.0, 0.0, 9000.0, 3000.0),
+               (0.6 * C, 0.0, -0.3 * C * 9000.0, 0.1 * C * 9000.0, 9000.0, 3000.0)):
+        def force(a):
+            s = solve_reynolds(*st, FILM, cavitation="mass_conserving", mesh=mesh, feed=feed,
+                               supply_pressure_pa=2.0e5, feed_angle_rad=a)
+            return complex(s.fx_n, s.fy_n)
+        ref = np.mean([force(pitch * (k + 0.5) / 192) for k in range(192)])
+        centred = np.mean([force(pitch * (k + 0.5) / 2) for k in range(2)])
+        table = np.mean([force(a) for a in hole_positions(feed, 2, mesh[0])])
+        assert abs(table - ref) < 0.6 * abs(centred - ref), st
+        assert abs(table - ref) < 0.015 * abs(ref), st

@@ -12,6 +12,7 @@ import pytest
 import turbodyn as td
 from _analyses import assert_linear_and_runup_analyses_run
 from turbodyn.bearings import reynolds_table as rt
+from turbodyn.bearings._reynolds_fed import hole_positions
 from turbodyn.bearings.film import FilmGeometry, film_model_forces_reference
 from turbodyn.bearings.film_table import FilmModel, film_table
 from turbodyn.bearings.reynolds import feed_cells, solve_reynolds
@@ -217,10 +218,9 @@ def _direct_averaged(feed, st, ps, ph):
                            supply_pressure_pa=ps)
         return complex(s.fx_n, s.fy_n)
     F = 0.0
-    for j in range(rt.N_HOLE_AVG):
-        a = 2 * math.pi * (j + 0.5) / (rt.N_HOLE_AVG * feed.holes) + ph - feed.hole_angle_rad
+    for a in hole_positions(feed, rt.N_HOLE_AVG, MESH[0]):
         s = solve_reynolds(*st, FILM, cavitation="half_sommerfeld", mesh=MESH, feed=feed,
-                           supply_pressure_pa=ps, feed_angle_rad=a)
+                           supply_pressure_pa=ps, feed_angle_rad=a + ph - feed.hole_angle_rad)
         F += complex(s.fx_n, s.fy_n) / rt.N_HOLE_AVG
     return F
 

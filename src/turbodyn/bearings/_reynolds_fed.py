@@ -4,6 +4,7 @@ of a fed half-Sommerfeld film, the local slopes in s and the supply force's inte
 and the parallel map over a table's rows (`_map_rows`). numpy and scipy only."""
 from __future__ import annotations
 
+import logging
 import math
 import multiprocessing as mp
 import os
@@ -16,6 +17,8 @@ from scipy.interpolate import CubicSpline
 from scipy.sparse.linalg import splu
 
 from ._reynolds_grid import _forces, _unit_drives, feed_cells
+
+log = logging.getLogger(__name__)
 
 N_S = 14           # supply-ratio nodes of a fed film's table (s = sigma / (|d| + sigma))
 N_HOLE_AVG = 8      # hole positions per hole pitch that a fed film's table averages over
@@ -53,15 +56,14 @@ def s_nodes_of(n_s: int) -> np.ndarray:
 
 def _nodes_half_sommerfeld_fed(g, nt, nz, beta, s_nodes, ld, feed):
     """A fed half-Sommerfeld film: per feed position (one for a groove; N_HOLE_AVG over one
-    hole pitch, averaged) the full film with the fed cells held (0 for the two unit drives
-    p_a, p_b; 1 for the supply field p_q), one LU. The pressure per (|d| + sigma) is
+    hole pitch by `hole_positions`, averaged) the full film with the fed cells held (0 for
+    the two unit drives p_a, p_b; 1 for the supply field p_q), one LU. The pressure per (|d| + sigma) is
     clip((1 - s) p_d + s p_q), p_d = cos beta p_a + sin beta p_b; returned: the supply field's
     force Phi_q and, per (beta, s), the drive part H = force of
     (clip((1 - s) p_d + s p_q) - s p_q) / (1 - s) (at s = 1 its limit, the force of p_d: the
     supply keeps every cell pressurised), and the pressurised-arc J."""
     L = 2.0 * ld
-    angles = ([0.0] if feed.kind == "groove" else
-              [2.0 * math.pi * (k + 0.5) / (N_HOLE_AVG * feed.holes) for k in range(N_HOLE_AVG)])
+    angles = hole_positions(feed, N_HOLE_AVG, nt)
     ra, rb = _unit_drives(g, nz)
     H = np.zeros((beta.size, s_nodes.size), dtype=complex)
     jp = np.zeros((beta.size, s_nodes.size))
@@ -137,12 +139,34 @@ def supply_force(t: ReynoldsTable, eps):
     return v[..., 0] + 1j * v[..., 1]
 
 
-def hole_positions(feed, n_avg: int) -> list[float]:
-    """The feed angles a table averages over: 0 for a groove; n_avg equally spaced over one
-    hole pitch (offset half a step: the set is its own mirror image t' -> -t')."""
+def hole_positions(feed, n_avg: int, n_circumferential: int) -> list[float]:
+    """The feed angles (from the line of centres, a cell centre of the grid) that a table
+    averages over: 0 for a groove; for holes n_avg positions over one hole pitch, spread over
+    the pitch and over the cell. On the grid a hole is the patch of cells whose centres lie
+    in its circle (`feed_cells`), so the film depends on where the hole's centre falls between
+    cell centres (its offset o, in cells) as much as on where it is in the pitch; positions all
+    at one offset (o = 0 or 1/2, as equally spaced positions on a matching grid fall) average
+    the pitch but not that quantisation. Here the positions come in mirror pairs (a, pitch - a):
+    pair k near pitch (k + 1/2) / n_avg, its first angle moved to the offset
+    o_k = (k + 1/2) / n_avg from the nearest cell centre (the pair's offsets are +-o_k; the
+    set is its own mirror image t' -> -t', as the half-range tables need); an odd n_avg adds
+    pitch / 2. The offsets are then the midpoints of n_avg / 2 equal parts of [0, 1/2]
+    (mirror images give the rest): against the average over 192 positions per pitch on 96 x 32
+    the 2-position set is 2-5 times closer than two positions on cell centres
+    (docs/film_model.md section 7.8; `test_hole_positions_average_the_cell_quantisation`)."""
     if feed.kind == "groove":
         return [0.0]
-    return [2.0 * math.pi * (k + 0.5) / (n_avg * feed.holes) for k in range(n_avg)]
+    n = int(n_avg)
+    pitch = 2.0 * math.pi / feed.holes
+    cell = 2.0 * math.pi / n_circumferential
+    first, second = [], []
+    for k in range(n // 2):
+        o = (k + 0.5) / n
+        a = cell * (round(pitch * (k + 0.5) / (n * cell) - o) + o)
+        first.append(a)
+        second.append(pitch - a)
+    middle = [0.5 * pitch] if n % 2 else []
+    return first + middle + second[::-1]
 
 
 def _nodes_cavitating_fed(ld, eps, nt, nz, theta, s_nodes, feed, cavitation, n_avg):
@@ -151,7 +175,7 @@ def _nodes_cavitating_fed(ld, eps, nt, nz, theta, s_nodes, feed, cavitation, n_a
     (theta, s) (at s = 1 the drive's full-film force), J and J_fill, and Phi_q
     (`_reynolds_fed_nodes.nodes_fed`)."""
     from ._reynolds_fed_nodes import nodes_fed   # numba
-    angles = hole_positions(feed, n_avg)
+    angles = hole_positions(feed, n_avg, nt)
     L = 2.0 * ld
     phi = jp = jf = 0.0
     phi_q = 0.0j
@@ -193,14 +217,15 @@ def _map_rows(fn, args, workers: int) -> list:
 
 
 def _threads() -> int:
-    """Workers of a table build: $TURBODYN_NUM_THREADS, else the cores this process may run on
-    (at most 8)."""
-    try:
-        n = int(os.environ.get("TURBODYN_NUM_THREADS", "0"))
-    except ValueError:
-        n = 0
-    if n > 0:
-        return n
+    """Workers of a table build: $TURBODYN_NUM_THREADS (at least 1; not an integer: a warning
+    and 1), else the cores this process may run on (at most 8)."""
+    env = os.environ.get("TURBODYN_NUM_THREADS", "").strip()
+    if env:   # the rule of analysis.threads.worker_threads, which reads the same variable
+        try:
+            return max(1, int(env))
+        except ValueError:
+            log.warning("TURBODYN_NUM_THREADS=%r is not an integer: using 1 thread", env)
+            return 1
     try:
         cores = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):

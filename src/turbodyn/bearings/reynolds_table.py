@@ -92,7 +92,8 @@ EPS_MAX = 0.99      # last eccentricity node
 M_REGULAR = 3.0     # the table holds (1 - eps^2)^(M/2) Psi
 TABLE_VERSION = 3   # bump when the node values or the layout change (names the cache files)
 JFO_TABLE_VERSION = 1  # the same for the mass-conserving tables (their own name and version)
-FED_CAV_TABLE_VERSION = 2  # the same for the fed Swift-Stieber and mass-conserving tables
+FED_CAV_TABLE_VERSION = 3  # the same for the fed Swift-Stieber and mass-conserving tables
+HOLE_RULE = "offsets"   # the rule of the hole positions a fed table averages over (its key)
 _MAX_ITER = 200
 
 # the layout of the block `table_block` returns (offsets TB_* from its start): _reynolds_layout
@@ -340,10 +341,10 @@ def _key(l_over_d, cavitation, mesh, feed=None):
     if feed is None:
         fed = ""
     elif cavitation == "half_sommerfeld":
-        fed = f" feed=({feed_key(feed)}) s={N_S} avg={N_HOLE_AVG}"
+        fed = f" feed=({feed_key(feed)}) s={N_S} avg={N_HOLE_AVG} {HOLE_RULE}"
     else:
         fed = (f" feed=({feed_key(feed)}) s={N_S_CAV} {S_RULE_CAV} avg={N_HOLE_AVG_CAV} "
-               f"fed-v{FED_CAV_TABLE_VERSION}")
+               f"{HOLE_RULE} fed-v{FED_CAV_TABLE_VERSION}")
     head = (f"jfo-v{JFO_TABLE_VERSION} kappa={JFO_KAPPA!r} eps_min={JFO_EPS_MIN!r}"
             if cavitation == "mass_conserving" else f"v{TABLE_VERSION}")
     return (f"{head} ld={float(l_over_d)!r} {cavitation} mesh={mesh[0]}x{mesh[1]} "
