@@ -13,6 +13,7 @@ import pytest
 
 import turbodyn as td
 from _analyses import assert_linear_and_runup_analyses_run
+from _feeds import feed_overrides
 from turbodyn.bearings import reynolds_table as rt
 from turbodyn.bearings import _reynolds_fed as rf
 from turbodyn.bearings._reynolds_fed import hole_positions
@@ -37,7 +38,7 @@ def table(cav, feed, mesh=MESH):
     return rt.reynolds_table(LD, cav, mesh, feed=rt.nondimensional_feed(feed, R))
 
 
-def direct(st, cav, feed, ps, mesh=MESH):
+def direct(st, cav, feed, ps, mesh=MESH, film=FILM):
     """The direct solver, for holes averaged over the hole positions the table averages over
     (the line of centres at angle ph: the positions relative to it)."""
     ph = math.atan2(st[1], st[0])
@@ -46,7 +47,7 @@ def direct(st, cav, feed, ps, mesh=MESH):
                for a in hole_positions(feed, rt.N_HOLE_AVG_CAV, mesh[0])])
     F = 0.0
     for a in angles:
-        s = solve_reynolds(*st, FILM, cavitation=cav, mesh=mesh, feed=feed,
+        s = solve_reynolds(*st, film, cavitation=cav, mesh=mesh, feed=feed,
                            supply_pressure_pa=ps, feed_angle_rad=a)
         F += complex(s.fx_n, s.fy_n) / len(angles)
     return F
@@ -64,13 +65,7 @@ def drive(st):
 
 
 def fed_overrides(films, feed, cavitation, mesh=MESH):
-    out = []
-    for p in films:
-        out += [f'{p}.film_model="reynolds"', f'{p}.cavitation="{cavitation}"',
-                f"{p}.mesh=[{mesh[0]}, {mesh[1]}]", f'{p}.feed="{feed}"']
-        out += ([f"{p}.feed_groove_width_mm=1.0"] if feed == "groove" else
-                [f"{p}.feed_holes=4", f"{p}.feed_hole_diameter_mm=1.0"])
-    return out
+    return feed_overrides(films, feed, cavitation, mesh)
 
 
 @pytest.mark.parametrize("cav, feed", [("mass_conserving", GROOVE), ("mass_conserving", HOLES),
@@ -224,15 +219,7 @@ def test_every_analysis_runs_with_fed_mass_conserving_films(seed_fed_jfo):
     for key, (film, feed) in films.items():
         fs = getattr(bs, key)
         st = (*fs.position_m, 0.0, 0.0, fs.omega_inner_rad_s, fs.omega_outer_rad_s)
-        ph = math.atan2(st[1], st[0])
-        angles = ([0.0] if feed.kind == "groove" else
-                  [a + ph - feed.hole_angle_rad
-                   for a in hole_positions(feed, rt.N_HOLE_AVG_CAV, MESH[0])])
-        F = 0.0
-        for a in angles:
-            s = solve_reynolds(*st, film, cavitation="mass_conserving", mesh=MESH, feed=feed,
-                               supply_pressure_pa=m.oil.supply_pressure_pa, feed_angle_rad=a)
-            F += complex(s.fx_n, s.fy_n) / len(angles)
+        F = direct(st, "mass_conserving", feed, m.oil.supply_pressure_pa, film=film)
         assert abs(F - complex(*fs.force_n)) < 0.02 * fs.load_n, key
     assert_linear_and_runup_analyses_run(m, speeds)
 

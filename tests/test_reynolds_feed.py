@@ -11,6 +11,7 @@ import pytest
 
 import turbodyn as td
 from _analyses import assert_linear_and_runup_analyses_run
+from _feeds import feed_overrides
 from turbodyn.bearings import reynolds_table as rt
 from turbodyn.bearings._reynolds_fed import hole_positions
 from turbodyn.bearings.film import FilmGeometry, film_model_forces_reference
@@ -31,13 +32,7 @@ HOLES = Feed("holes", 0.0, None, 4, 1.0e-3, 0.3)
 
 
 def fed_overrides(films, feed="groove", cavitation="half_sommerfeld", mesh=MESH):
-    out = []
-    for p in films:
-        out += [f'{p}.film_model="reynolds"', f'{p}.cavitation="{cavitation}"',
-                f"{p}.mesh=[{mesh[0]}, {mesh[1]}]", f'{p}.feed="{feed}"']
-        out += ([f"{p}.feed_groove_width_mm=1.0"] if feed == "groove" else
-                [f"{p}.feed_holes=4", f"{p}.feed_hole_diameter_mm=1.0"])
-    return out
+    return feed_overrides(films, feed, cavitation, mesh)
 
 
 FRB2 = ["bearings.FRB2.inner", "bearings.FRB2.outer"]

@@ -1,7 +1,7 @@
 """Compiled evaluation of the Reynolds film tables' bicubic Hermite patches (docs/film_model.md
 section 7.8): the table's direction coordinate (`_fold`, `_sigma`, `_direction`), the patch
 that holds a state (`_cell`) and its outputs with their derivatives (`_cell_output`,
-`_table_outputs`) or values only (`_cell_value`, `_table_values3`: the 16 Hermite weights
+`_table_outputs`) or values only (`_table_values3`: the 16 Hermite weights
 formed once for the three outputs a film needs), the supply-ratio variable of a fed film
 (`_table_patch_s`) and its supply force (`_supply_force`). The table layout (`TB_*`) is
 `_reynolds_layout`'s; the film forces and Jacobians that read these are `_reynolds_kernels`'.
@@ -271,37 +271,6 @@ def _table_patch_at(par, tb, data, u, th, q):
 
 
 @njit(cache=True)
-def _cell_value(par, data, i, j, j1, nth, h, dh, extra, du, dth, q):
-    """The value of output q on the patch of `_cell`: `_cell_output`'s first result by the
-    same arithmetic, without the theta derivatives (the forces need no more)."""
-    c00 = data + ((i * nth + j) * TB_NOUT + q) * TB_NVAL
-    c01 = data + ((i * nth + j1) * TB_NOUT + q) * TB_NVAL
-    c10 = data + (((i + 1) * nth + j) * TB_NOUT + q) * TB_NVAL
-    c11 = data + (((i + 1) * nth + j1) * TB_NOUT + q) * TB_NVAL
-    v = 0.0
-    vs = 0.0
-    for a in range(2):
-        ha, ga, dha, dga = h[a], h[2 + a], dh[a], dh[2 + a]
-        for b in range(2):
-            hb, gb = h[4 + b], h[6 + b]
-            if a == 0:
-                c = c00 if b == 0 else c01
-            else:
-                c = c10 if b == 0 else c11
-            f = par[c]
-            fu = par[c + 1] * du
-            ft = par[c + 2] * dth
-            fut = par[c + 3] * du * dth
-            v += f * ha * hb + fu * ga * hb + ft * ha * gb + fut * ga * gb
-            if extra != 0.0:  # below the first node only (eps > EPS_MAX): the slope in u
-                vs += f * dha * hb + fu * dga * hb + ft * dha * gb + fut * dga * gb
-    if extra == 0.0:
-        return v
-    vs /= du
-    return v + vs * extra
-
-
-@njit(cache=True)
 def _table_values3(par, tb, u, th, sr, qj):
     """The values of outputs 0, 1 and qj (qj < 0: 0) of a table at (u, theta, s), as
     `_table_outputs` gives them, without derivatives."""
@@ -311,9 +280,10 @@ def _table_values3(par, tb, u, th, sr, qj):
     i, j, j1, nth, h, dh, extra, du, dth = _cell(par, tb, u, th)
     data = tb + TB_DATA
     if extra != 0.0:   # below the first node: the value continued linearly in u
-        v0 = _cell_value(par, data, i, j, j1, nth, h, dh, extra, du, dth, 0)
-        v1 = _cell_value(par, data, i, j, j1, nth, h, dh, extra, du, dth, 1)
-        v2 = _cell_value(par, data, i, j, j1, nth, h, dh, extra, du, dth, qj) if qj >= 0 else 0.0
+        v0 = _cell_output(par, data, i, j, j1, nth, h, dh, extra, du, dth, 0)[0]
+        v1 = _cell_output(par, data, i, j, j1, nth, h, dh, extra, du, dth, 1)[0]
+        v2 = (_cell_output(par, data, i, j, j1, nth, h, dh, extra, du, dth, qj)[0]
+              if qj >= 0 else 0.0)
         return v0, v1, v2
     # inside the table: the 16 Hermite weights once, for the three outputs
     v0 = v1 = v2 = 0.0
