@@ -165,6 +165,7 @@ def test_fed_kernel_is_its_twin_and_its_jacobian_is_the_interpolants_derivative(
     (stretched direction coordinate) and the Swift-Stieber one (not stretched)."""
     t, f, o = _entry(cav, feed)
     assert f.tabulated and f.supply_pressure_pa > 0.0
+    assert f.centrifugal_head_kg_m > 0.0   # fed through the ring: d/d(omega_outer) has its term
     k = compiled("turbodyn.bearings._film_kernels")
     rng = np.random.default_rng(5)
     for n in range(6):   # backward Couette parts (mirrored drives) included
@@ -219,7 +220,10 @@ def test_every_analysis_runs_with_fed_mass_conserving_films(seed_fed_jfo):
     for key, (film, feed) in films.items():
         fs = getattr(bs, key)
         st = (*fs.position_m, 0.0, 0.0, fs.omega_inner_rad_s, fs.omega_outer_rad_s)
-        F = direct(st, "mass_conserving", feed, m.oil.supply_pressure_pa, film=film)
+        # the feed pressure: the oil's, less the ring's centrifugal drop for the inner film
+        p_feed = float(film_table(m).film("FRB2", key).supply_pressure_at(fs.omega_outer_rad_s))
+        assert p_feed < m.oil.supply_pressure_pa if key == "inner" else p_feed == 3.0e5
+        F = direct(st, "mass_conserving", feed, p_feed, film=film)
         assert abs(F - complex(*fs.force_n)) < 0.02 * fs.load_n, key
     assert_linear_and_runup_analyses_run(m, speeds)
 
@@ -345,3 +349,41 @@ def test_hole_positions_average_the_cell_quantisation():
         table = np.mean([force(a) for a in hole_positions(feed, 2, mesh[0])])
         assert abs(table - ref) < 0.6 * abs(centred - ref), st
         assert abs(table - ref) < 0.015 * abs(ref), st
+
+
+def test_the_ring_feeds_its_inner_film_at_the_supply_pressure_less_the_centrifugal_drop():
+    """Oil reaches a full-floating ring's inner film through passages in the turning ring: in
+    rigid rotation dp/dr = rho omega^2 r, so the feed pressure at the bore r_b is
+    p_s - rho omega^2 (r_o^2 - r_b^2) / 2 (at least 0). The kernel's fed film at ring speed
+    omega is the same film without that term fed at the closed-form pressure; above
+    omega* = sqrt(p_s / k) it is the film fed at ambient pressure. Outer films (fed from the
+    still housing) and the films of a semi-floating ring have no such term."""
+    import dataclasses
+    m = load_model("seed", overrides=fed_overrides(["bearings.FRB1.inner", "bearings.FRB1.outer"],
+                                                   "holes", "mass_conserving"))
+    br = m.bearing("FRB1")
+    t = film_table(m)
+    f = t.film("FRB1", "inner")
+    r_b = br.journal_radius_m + br.inner.clearance_m
+    k_closed = 0.5 * m.oil.density_kg_m3 * (br.ring_outer_radius_m ** 2 - r_b ** 2)
+    assert f.centrifugal_head_kg_m == pytest.approx(k_closed, rel=1e-12)
+    assert t.film("FRB1", "outer").centrifugal_head_kg_m == 0.0
+    k = compiled("turbodyn.bearings._film_kernels")
+    ps = f.supply_pressure_pa
+    w_star = math.sqrt(ps / k_closed)
+    for w_ring, p_feed in ((0.3 * w_star, ps - k_closed * (0.3 * w_star) ** 2),
+                           (0.8 * w_star, ps - k_closed * (0.8 * w_star) ** 2),
+                           (1.2 * w_star, 0.0)):
+        assert float(f.supply_pressure_at(w_ring)) == pytest.approx(p_feed, rel=1e-12,
+                                                                    abs=1e-9)
+        plain = dataclasses.replace(f, supply_pressure_pa=p_feed, centrifugal_head_kg_m=0.0)
+        for eps, ph in ((0.3, 0.4), (0.7, 2.5)):
+            st = (eps * C * math.cos(ph), eps * C * math.sin(ph), 0.01, -0.02, 9000.0, w_ring)
+            got = np.array(k.film_model_forces(1, f.block(), 0, *st, 0, 0))
+            want = np.array(k.film_model_forces(1, plain.block(), 0, *st, 0, 0))
+            assert np.allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+    # a semi-floating ring does not turn: its inner film is fed at the supply pressure
+    semi = load_model("seed", overrides=fed_overrides(["bearings.FRB1.inner"], "holes",
+                                                      "mass_conserving")
+                      + ['bearings.FRB1.kind="semi_floating"'])
+    assert film_table(semi).film("FRB1", "inner").centrifugal_head_kg_m == 0.0

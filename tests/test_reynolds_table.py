@@ -38,8 +38,9 @@ def geometry(ld):
 
 
 def block(ld, cav, mesh):
-    return np.concatenate([[R, 2 * R * ld, C, MU, 0.0, *mesh, 1.0, 0.0],  # RP_*: no supply
-                           rt.reynolds_block(ld, cav, mesh)])
+    head = [R, 2 * R * ld, C, MU, 0.0, *mesh, 1.0, 0.0, 0.0]   # RP_*: no supply, no head
+    assert len(head) == RP_N
+    return np.concatenate([head, rt.reynolds_block(ld, cav, mesh)])
 
 
 def state(eps, theta, drive, w_inner, w_outer, phi):

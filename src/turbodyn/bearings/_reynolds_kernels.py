@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .film_table import (RP_N, RP_SUPPLY, RP_TABLE, SP_CLEARANCE, SP_LENGTH, SP_RADIUS,
+from .film_table import (RP_CENTRIFUGAL, RP_N, RP_SUPPLY, RP_TABLE, SP_CLEARANCE, SP_LENGTH, SP_RADIUS,
                          SP_VISCOSITY)
 from ._reynolds_layout import TB_FILL, TB_HALF, TB_M, TB_NS, TB_SINC
 from ._reynolds_patches import (_direction, _supply_force, _table_outputs,  # noqa: F401
@@ -77,9 +77,17 @@ def reynolds_table_jacobian(par, o, x, y, vx, vy, omega_inner, omega_outer, coue
     chi = math.acos(e)
     k = math.sqrt((1.0 - e) * (1.0 + e))
     lu = math.log(chi)
-    # a fed film: supply ratio s = sigma / (|d| + sigma), sigma = p_s C^2 / (mu R^2)
+    # a fed film: supply ratio s = sigma / (|d| + sigma), sigma = p C^2 / (mu R^2) with the
+    # feed pressure p = p_s - k omega_outer^2 >= 0 (k: the turning ring's centrifugal drop)
     fed = par[tb + TB_NS] > 1.0
-    sig = par[o + RP_SUPPLY] * C * C / (mu * R * R) if fed else 0.0
+    sig = 0.0
+    dsig_w = 0.0                            # d sigma / d omega_outer
+    if fed:
+        kc = par[o + RP_CENTRIFUGAL]
+        p_feed = par[o + RP_SUPPLY] - kc * omega_outer * omega_outer
+        if p_feed > 0.0:
+            sig = p_feed * C * C / (mu * R * R)
+            dsig_w = -2.0 * kc * omega_outer * C * C / (mu * R * R)
     sr = sig / (rd + sig) if rd + sig > 0.0 else 0.0
     # the Couette integral's output: 2 (pressurised cells), 3 (fill-weighted, mass-conserving
     # tables), none (the full arc of a full film: 2 pi / k in closed form)
@@ -173,8 +181,9 @@ def reynolds_table_jacobian(par, o, x, y, vx, vy, omega_inner, omega_outer, coue
         dperp = uer * dei - uei * der          # Im(conj(ue) d eps_c) = eps d arg(eps_c)
         dargd = (udr * ddi - udi * ddr) / rd if rd > 0.0 else 0.0
         dsr = 0.0
+        dsg = dsig_w if q == 5 else 0.0      # the feed pressure's own omega_outer term
         if fed and rd + sig > 0.0:
-            dsr = -sig * (udr * ddr + udi * ddi) / ((rd + sig) * (rd + sig))
+            dsr = (rd * dsg - sig * (udr * ddr + udi * ddi)) / ((rd + sig) * (rd + sig))
         dps_r = pe_r * de + pq_r * dperp - pt_r * dargd + ps_r * dsr
         dps_i = pe_i * de + pq_i * dperp - pt_i * dargd + ps_i * dsr
         dfx = kf * (ddr * pr - ddi * pim + dr * dps_r - di * dps_i)
@@ -182,8 +191,8 @@ def reynolds_table_jacobian(par, o, x, y, vx, vy, omega_inner, omega_outer, coue
         if fed:  # d(ue Phi_q) = ue (Phi_q' de + i (Phi_q / eps) dperp)
             ar = qdr * de - qei * dperp
             ai = qdi * de + qer * dperp
-            dfx += kf * sig * (uer * ar - uei * ai)
-            dfy += kf * sig * (uer * ai + uei * ar)
+            dfx += kf * sig * (uer * ar - uei * ai) + kf * dsg * (uer * qr - uei * qi)
+            dfy += kf * sig * (uer * ai + uei * ar) + kf * dsg * (uer * qi + uei * qr)
         if qj < 0:
             djarc = TWO_PI * e / (k * k * k) * de
         else:
@@ -235,7 +244,10 @@ def reynolds_table_forces(par, o, x, y, vx, vy, omega_inner, omega_outer, couett
     m = par[tb + TB_M]
     km = k * k * k if (m == 3.0 and par[tb + TB_HALF] == 1.0) else k ** m
     fed = par[tb + TB_NS] > 1.0
-    sig = par[o + RP_SUPPLY] * C * C / (mu * R * R) if fed else 0.0
+    sig = 0.0
+    if fed:   # the feed pressure p_s - k omega_outer^2, at least 0
+        p_feed = par[o + RP_SUPPLY] - par[o + RP_CENTRIFUGAL] * omega_outer * omega_outer
+        sig = p_feed * C * C / (mu * R * R) if p_feed > 0.0 else 0.0
     sr = sig / (rd + sig) if rd + sig > 0.0 else 0.0
     qj = 2 if couette_arc != COUETTE_FULL else (3 if par[tb + TB_FILL] == 1.0 else -1)
     v0, v1, v2 = _table_values3(par, tb, lu, th, sr, qj)

@@ -287,7 +287,8 @@ def film_model_forces_reference(film, x, y, vx, vy, omega_inner, omega_outer,
                                nondimensional_feed(getattr(film, "feed", None), film.radius_m))
         return table_forces_reference(table, x, y, vx, vy, omega_inner, omega_outer,
                                       *film.geometry, couette_arc, torque_radius,
-                                      getattr(film, "supply_pressure_pa", 0.0))
+                                      getattr(film, "supply_pressure_pa", 0.0),
+                                      getattr(film, "centrifugal_head_kg_m", 0.0))
     raise NotImplementedError(f"film model {film.model!r} ({film.cavitation}) has no numpy "
                               "twin")
 

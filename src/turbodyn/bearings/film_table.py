@@ -98,8 +98,9 @@ SP_N = 4
 # 0.0: none), then from RP_N on the table block of
 # `reynolds_table.table_block` (its own offsets TB_*) --------------------------------------------
 (RP_RADIUS, RP_LENGTH, RP_CLEARANCE, RP_VISCOSITY, RP_CAVITATION, RP_N_CIRC, RP_N_AXIAL,
- RP_TABLE, RP_SUPPLY) = range(9)
-RP_N = 9  # RP_SUPPLY: the supply pressure [Pa] of a fed film (0 without a feed)
+ RP_TABLE, RP_SUPPLY, RP_CENTRIFUGAL) = range(10)
+RP_N = 10  # RP_SUPPLY: the supply pressure [Pa] of a fed film (0 without a feed);
+# RP_CENTRIFUGAL: k [kg/m] of the feed's centrifugal drop k omega_outer^2 (`FilmEntry`)
 
 #: defaults of a reynolds film (the schema leaves them None)
 REYNOLDS_DEFAULT_CAVITATION = "mass_conserving"
@@ -133,6 +134,18 @@ class FilmEntry:
     mesh: tuple[int, int] | None = None   # (n_circumferential, n_axial) of a reynolds film
     feed: Feed | None = None              # a reynolds film's feed (groove / holes)
     supply_pressure_pa: float = 0.0       # the oil's, where the film has a feed; else 0
+    # the inner film of a full-floating ring is fed through the turning ring: its feed pressure
+    # is p_s - k omega_ring^2 (`supply_pressure_at`), k = rho (r_o^2 - r_b^2) / 2 [kg/m]
+    centrifugal_head_kg_m: float = 0.0
+
+    def supply_pressure_at(self, omega_outer_rad_s):
+        """The pressure [Pa] at the film's feed when its outer surface turns at
+        omega_outer_rad_s [rad/s]: the oil's supply pressure less the centrifugal drop across a
+        full-floating ring's wall, k omega^2 (oil turning with the ring in its radial feed
+        passages: dp/dr = rho omega^2 r from the bore r_b to the outer surface r_o), at least 0
+        (the passages then run empty: the film is fed at ambient pressure). Broadcasts."""
+        w = np.asarray(omega_outer_rad_s, dtype=float)
+        return np.maximum(self.supply_pressure_pa - self.centrifugal_head_kg_m * w * w, 0.0)
 
     @property
     def params(self) -> tuple[float, ...]:
@@ -150,7 +163,8 @@ class FilmEntry:
         tabulated = self.tabulated
         head = np.array(base + [float(Cavitation[self.cavitation.upper()]), float(self.mesh[0]),
                                 float(self.mesh[1]), 1.0 if tabulated else 0.0,
-                                float(self.supply_pressure_pa)])
+                                float(self.supply_pressure_pa),
+                                float(self.centrifugal_head_kg_m)])
         if not tabulated:
             return head
         from .reynolds_table import nondimensional_feed, reynolds_block  # scipy, numba
@@ -268,6 +282,12 @@ def film_table(model: Model) -> FilmTable:
                        Speed.ZERO)]
         for slot, (fm, radius, bi, bo, si, so) in enumerate(layout):
             reynolds = getattr(fm, "film_model", "short") == "reynolds"
+            fed = reynolds and getattr(fm, "feed", None) is not None
+            head = 0.0
+            if fed and slot == 0 and kind == BearingKind.FRB_FULL:
+                # the oil reaches the inner film through the turning ring (bore r_b to r_o)
+                r_b = br.journal_radius_m + br.inner.clearance_m
+                head = 0.5 * model.oil.density_kg_m3 * (br.ring_outer_radius_m ** 2 - r_b ** 2)
             films.append(FilmEntry(
                 br.name, b, int(br.node), SLOT_NAMES[slot], slot,
                 FilmModel.REYNOLDS if reynolds else FilmModel.SHORT, bi, bo, si,
@@ -276,8 +296,7 @@ def film_table(model: Model) -> FilmTable:
                 (fm.cavitation or REYNOLDS_DEFAULT_CAVITATION) if reynolds else "half_sommerfeld",
                 (fm.mesh or REYNOLDS_DEFAULT_MESH) if reynolds else None,
                 getattr(fm, "feed", None) if reynolds else None,
-                float(model.oil.supply_pressure_pa)
-                if reynolds and getattr(fm, "feed", None) is not None else 0.0))
+                float(model.oil.supply_pressure_pa) if fed else 0.0, float(head)))
     ints = np.zeros((len(films), FI_N), dtype=np.int64)
     blocks = []
     pos = 0

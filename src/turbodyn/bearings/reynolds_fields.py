@@ -73,7 +73,7 @@ def film_pressure_fields(model: Model, speed_rad_s: float, *, equilibrium=None,
         ring_holes = f.outer_body == Body.RING and f.outer_speed == Speed.RING
         angle = ring_angle_rad if ring_holes else 0.0
         s = solve_reynolds(x, y, 0.0, 0.0, wi, wo, geo, cavitation=f.cavitation, mesh=f.mesh,
-                           feed=f.feed, supply_pressure_pa=f.supply_pressure_pa,
+                           feed=f.feed, supply_pressure_pa=float(f.supply_pressure_at(wo)),
                            feed_angle_rad=angle, options=options)
         deg = np.mod(np.degrees(s.angle_rad), 360.0)
         order = np.argsort(deg)
@@ -116,6 +116,7 @@ def film_pressure_fields(model: Model, speed_rad_s: float, *, equilibrium=None,
             attrs={"bearing": f.bearing, "film": f.film, "cavitation": f.cavitation,
                    "mesh": list(f.mesh), "feed": "none" if f.feed is None else f.feed.kind,
                    "supply_pressure_pa": float(f.supply_pressure_pa),
+                   "feed_pressure_pa": float(f.supply_pressure_at(wo)),
                    "speed_rad_s": float(speed_rad_s), "radius_m": f.radius_m,
                    "ring_angle_rad": float(angle),
                    "cell_area_m2": f.radius_m * (2.0 * math.pi / f.mesh[0])

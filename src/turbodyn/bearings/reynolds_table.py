@@ -563,14 +563,15 @@ def table_values(t: ReynoldsTable, eps, theta, s=0.0, *, fill: bool = False,
 
 def table_forces_reference(t: ReynoldsTable, x, y, vx, vy, omega_inner, omega_outer, radius,
                            length, clearance, viscosity, couette_arc: int = 0,
-                           torque_radius: int = 0, supply_pressure_pa: float = 0.0, *,
-                           z_reg: float | None = None):
+                           torque_radius: int = 0, supply_pressure_pa: float = 0.0,
+                           centrifugal_head_kg_m: float = 0.0, *, z_reg: float | None = None):
     """(fx, fy, torque_inner, torque_outer) of a tabulated film (numpy twin of the compiled
     `_film_kernels.reynolds_table_forces`; broadcasts). couette_arc 0: full circumference,
     1: pressurised cells; torque_radius 0: R for both surfaces, 1: R + C for the outer.
     A fed film's table: F = (mu R L^3 / (2 C^2)) (d H(eps, theta, s) + sigma (eps_c / eps)
-    Phi_q(eps)), sigma = p_s C^2 / (mu R^2), s = sigma / (|d| + sigma) (H: the drive part,
-    Psi of the table). `z_reg`: a mass-conserving table's regularised band (`table_values`)."""
+    Phi_q(eps)), sigma = p C^2 / (mu R^2), s = sigma / (|d| + sigma) (H: the drive part,
+    Psi), p = max(p_s - k omega_outer^2, 0) (`FilmEntry.supply_pressure_at`). `z_reg`: a
+    mass-conserving table's regularised band (`table_values`)."""
     x, y, vx, vy, wi, wo = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
                                                   (x, y, vx, vy, omega_inner, omega_outer)))
     R, L, C, mu = (float(v) for v in (radius, length, clearance, viscosity))
@@ -584,7 +585,8 @@ def table_forces_reference(t: ReynoldsTable, x, y, vx, vy, omega_inner, omega_ou
         psi, jp, jf = table_values(t, e, np.angle(zeta), fill=True, z_reg=z_reg)
         F = mu * R * L ** 3 / (2.0 * C ** 2) * d * psi
     else:
-        sig = float(supply_pressure_pa) * C ** 2 / (mu * R ** 2)
+        p_feed = np.maximum(float(supply_pressure_pa) - float(centrifugal_head_kg_m) * wo * wo, 0)
+        sig = p_feed * C ** 2 / (mu * R ** 2)
         tot = np.abs(d) + sig
         sr = np.where(tot > 0.0, sig / np.where(tot > 0.0, tot, 1.0), 0.0)
         psi, jp, jf = table_values(t, e, np.angle(zeta), sr, fill=True)
