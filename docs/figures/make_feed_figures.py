@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import turbodyn as td  # noqa: E402
+from turbodyn.bearings.film_table import film_table  # noqa: E402
 from turbodyn.model.io import load_model  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -78,6 +79,13 @@ def main() -> None:
             flow.append(sum(fields[f"FRB2.{f}"].supply_flow_l_min.item()
                             for f in ("inner", "outer")))
             power.append(b.power_loss_w)
+            if ps in (0.5, 3.0):   # the numbers the docs quote at these supply pressures
+                feed = film_table(m).film("FRB2", "inner").supply_pressure_at(
+                    b.inner.omega_outer_rad_s)
+                print(f"{n:.0f} rpm, {ps:.1f} bar: ring ratio {b.ring_speed_ratio:.3f}, e_in "
+                      f"{b.inner.eccentricity_ratio:.3f}, e_out {b.outer.eccentricity_ratio:.3f}, "
+                      f"power {b.power_loss_w:.1f} W, inner film fed at {float(feed) / 1e5:.2f} "
+                      "bar (the ring's centrifugal drop)")
         eq0 = td.static_equilibrium(model(0.0, fed=False), w).bearings["FRB2"]
         print(f"{n:.0f} rpm: ring ratio {ring[0]:.3f} -> {ring[-1]:.3f} (no feed "
               f"{eq0.ring_speed_ratio:.3f}); e_in {e_in[0]:.3f} -> {e_in[-1]:.3f}, e_out "
