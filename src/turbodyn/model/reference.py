@@ -206,7 +206,9 @@ FIELDS: dict[str, dict[str, Field]] = {
         "feed": Field("-", '"none"', '"none", "groove" or "holes"; reynolds only', '"holes"',
                       "oil feed in the film's outer surface (the ring's bore for an inner "
                       "film: holes through the ring, turning with it; the housing's bore "
-                      "otherwise), held at oil.supply_pressure_bar; none: a film that needs "
+                      "otherwise), held at oil.supply_pressure_bar (the inner film of a "
+                      "full-floating ring at that less the turning ring's centrifugal drop, "
+                      "rho omega_ring^2 (r_o^2 - r_b^2) / 2, at least 0); none: a film that needs "
                       "a supply is fed at ambient pressure along its max-film line "
                       "(docs/film_model.md section 7.3)", ('"slot"',)),
         "feed_axial_position_mm": Field("mm", "0.0 (mid-plane)", "feed inside the film: "
