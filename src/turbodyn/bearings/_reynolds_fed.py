@@ -57,9 +57,9 @@ def s_nodes_of(n_s: int) -> np.ndarray:
 def _nodes_half_sommerfeld_fed(g, nt, nz, beta, s_nodes, ld, feed):
     """A fed half-Sommerfeld film: per feed position (one for a groove; N_HOLE_AVG over one
     hole pitch by `hole_positions`, averaged) the full film with the fed cells held (0 for
-    the two unit drives p_a, p_b; 1 for the supply field p_q), one LU. The pressure per (|d| + sigma) is
-    clip((1 - s) p_d + s p_q), p_d = cos beta p_a + sin beta p_b; returned: the supply field's
-    force Phi_q and, per (beta, s), the drive part H = force of
+    the two unit drives p_a, p_b; 1 for the supply field p_q), one LU. The pressure per
+    (|d| + sigma) is clip((1 - s) p_d + s p_q), p_d = cos beta p_a + sin beta p_b; returned:
+    the supply field's force Phi_q and, per (beta, s), the drive part H = force of
     (clip((1 - s) p_d + s p_q) - s p_q) / (1 - s) (at s = 1 its limit, the force of p_d: the
     supply keeps every cell pressurised), and the pressurised-arc J."""
     L = 2.0 * ld

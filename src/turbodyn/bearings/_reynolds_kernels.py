@@ -21,11 +21,10 @@ import math
 import numpy as np
 from numba import njit
 
-from .film_table import (RP_CENTRIFUGAL, RP_N, RP_SUPPLY, RP_TABLE, SP_CLEARANCE, SP_LENGTH, SP_RADIUS,
-                         SP_VISCOSITY)
+from .film_table import (RP_CENTRIFUGAL, RP_N, RP_SUPPLY, RP_TABLE, SP_CLEARANCE, SP_LENGTH,
+                         SP_RADIUS, SP_VISCOSITY)
 from ._reynolds_layout import TB_FILL, TB_HALF, TB_M, TB_NS, TB_SINC
-from ._reynolds_patches import (_direction, _supply_force, _table_outputs,  # noqa: F401
-                                _table_patch, _table_patch_s, _table_values3)
+from ._reynolds_patches import _direction, _supply_force, _table_outputs, _table_values3
 
 # the option codes of _film_kernels (which imports this module; tests check they agree)
 COUETTE_FULL = 0
