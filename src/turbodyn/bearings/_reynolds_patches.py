@@ -172,13 +172,12 @@ def _table_patch_s(par, tb, u, th, sr, q):
 
 
 @njit(cache=True)
-def _supply_force(par, tb, u):
-    """Phi_q (re, im) of a fed film's table at u and d/du (cubic Hermite on the u nodes,
-    linear below the first)."""
+def _u_cell(par, tb, u):
+    """The interval of the table's u nodes that holds u: (its index i, the local coordinate in
+    it, the extrapolation below the first node (u - u0 there, else 0), the node spacing)."""
     nu = int(par[tb + TB_NU])
     u0 = par[tb + TB_U0]
     du = par[tb + TB_DU]
-    s_off, q_off, d0 = _fed_offsets(par, tb)
     extra = 0.0
     if u < u0:
         extra = u - u0
@@ -187,7 +186,15 @@ def _supply_force(par, tb, u):
     i = int(su)
     if i > nu - 2:
         i = nu - 2
-    t = su - i
+    return i, su - i, extra, du
+
+
+@njit(cache=True)
+def _supply_force(par, tb, u):
+    """Phi_q (re, im) of a fed film's table at u and d/du (cubic Hermite on the u nodes,
+    linear below the first)."""
+    s_off, q_off, d0 = _fed_offsets(par, tb)
+    i, t, extra, du = _u_cell(par, tb, u)
     h0 = (2.0 * t - 3.0) * t * t + 1.0
     h1 = (3.0 - 2.0 * t) * t * t
     g0 = ((t - 2.0) * t + 1.0) * t * du
@@ -209,21 +216,10 @@ def _cell(par, tb, u, th):
     """The patch of the (u, theta) table that holds (u, theta): its corner indices (i, j, j1),
     the cubic Hermite basis (value: h, slope: g) and its derivatives in s and t, the
     extrapolation below the first node (`extra`, in u) and the node spacings."""
-    nu = int(par[tb + TB_NU])
     nth = int(par[tb + TB_NTH])
-    u0 = par[tb + TB_U0]
-    du = par[tb + TB_DU]
     half = par[tb + TB_HALF] == 1.0
     dth = math.pi / (nth - 1) if half else TWO_PI / nth
-    extra = 0.0
-    if u < u0:
-        extra = u - u0
-        u = u0
-    su = (u - u0) / du
-    i = int(su)
-    if i > nu - 2:
-        i = nu - 2
-    s = su - i
+    i, s, extra, du = _u_cell(par, tb, u)
     if half:  # nodes -pi/2 .. pi/2, not periodic
         tt = (th + 0.5 * math.pi) / dth
         fj = min(max(math.floor(tt), 0.0), nth - 2.0)
