@@ -225,6 +225,10 @@ def test_every_analysis_runs_with_fed_mass_conserving_films(seed_fed_jfo):
         assert p_feed < m.oil.supply_pressure_pa if key == "inner" else p_feed == 3.0e5
         F = direct(st, "mass_conserving", feed, p_feed, film=film)
         assert abs(F - complex(*fs.force_n)) < 0.02 * fs.load_n, key
+        # the pressure-field output solves the film at the same feed pressure
+        ds = td.film_pressure_fields(m, speeds[1], equilibrium=eq)[f"FRB2.{key}"]
+        assert ds.attrs["feed_pressure_pa"] == pytest.approx(p_feed, rel=1e-12)
+        assert ds.attrs["supply_pressure_pa"] == m.oil.supply_pressure_pa
     assert_linear_and_runup_analyses_run(m, speeds)
 
 
