@@ -13,7 +13,7 @@ import pytest
 
 import turbodyn as td
 from _analyses import assert_linear_and_runup_analyses_run
-from _feeds import feed_overrides
+from _feeds import feed_overrides, jacobian_error
 from turbodyn.bearings import reynolds_table as rt
 from turbodyn.bearings import _reynolds_fed as rf
 from turbodyn.bearings._reynolds_fed import hole_positions
@@ -177,19 +177,7 @@ def test_fed_kernel_is_its_twin_and_its_jacobian_is_the_interpolants_derivative(
             v = np.array(k.film_model_forces(int(FilmModel.REYNOLDS), t.params, o, *st, arc, 0))
             ref = np.array([float(a) for a in film_model_forces_reference(f, *st, arc, 0)])
             assert np.max(np.abs(v - ref)) < 1e-10 * np.max(np.abs(ref))
-        out = np.empty((4, 7))
-        k.film_model_jacobian(1, t.params, o, *st, 0, 0, out)
-        scale = np.array([C, C, C * 1000, C * 1000, 100, 100])
-        fd = np.empty((4, 6))
-        h = 1e-5
-        for j in range(6):
-            d = np.zeros(6)
-            d[j] = h * scale[j]
-            fd[:, j] = (np.array(k.film_model_forces(1, t.params, o, *(st + d), 0, 0))
-                        - np.array(k.film_model_forces(1, t.params, o, *(st - d), 0, 0))
-                        ) / (2 * d[j])
-        err = np.max(np.abs(out[:, 1:] - fd) * scale) / np.max(np.abs(out[:, 1:] * scale))
-        assert err < 1e-5, n
+        assert jacobian_error(k, t.params, o, st, 0, 1e-5) < 1e-5, n
 
 
 # --- analyses -------------------------------------------------------------------------------

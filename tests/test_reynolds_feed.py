@@ -11,7 +11,7 @@ import pytest
 
 import turbodyn as td
 from _analyses import assert_linear_and_runup_analyses_run
-from _feeds import feed_overrides
+from _feeds import feed_overrides, jacobian_error
 from turbodyn.bearings import reynolds_table as rt
 from turbodyn.bearings._reynolds_fed import hole_positions
 from turbodyn.bearings.film import FilmGeometry, film_model_forces_reference
@@ -252,19 +252,8 @@ def test_fed_kernel_is_its_twin_and_its_jacobian_is_the_interpolants_derivative(
         v = np.array(k.film_model_forces(1, t.params, o, *st, 1, 0))
         ref = np.array([float(a) for a in film_model_forces_reference(f, *st, 1, 0)])
         assert np.max(np.abs(v - ref)) < 1e-10 * np.max(np.abs(ref))
-        out = np.empty((4, 7))
-        k.film_model_jacobian(1, t.params, o, *st, 1, 0, out)
-        scale = np.array([C, C, C * 1000, C * 1000, 100, 100])
         for h in (1e-4, 5e-5):
-            fd = np.empty((4, 6))
-            for j in range(6):
-                d = np.zeros(6)
-                d[j] = h * scale[j]
-                fd[:, j] = (np.array(k.film_model_forces(1, t.params, o, *(st + d), 1, 0))
-                            - np.array(k.film_model_forces(1, t.params, o, *(st - d), 1, 0))
-                            ) / (2 * d[j])
-            err = np.max(np.abs(out[:, 1:] - fd) * scale) / np.max(np.abs(out[:, 1:] * scale))
-            assert err < 1e-5
+            assert jacobian_error(k, t.params, o, st, 1, h) < 1e-5
 
 
 # --- analyses -------------------------------------------------------------------------------
