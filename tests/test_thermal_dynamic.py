@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 from scipy.integrate import simpson
 
+from _rhs_fd import rhs_differences
+
 import turbodyn as td
 from turbodyn.errors import AnalysisInputError
 from turbodyn.transient.runup import equilibrium_state, run_up
@@ -100,26 +102,12 @@ def test_dynamic_jacobian_and_its_time_row_match_finite_differences(seed_thermal
     n = s.n_state
     J = np.empty((n + 1, n))
     rotor_jac_dynamic(t, y, s.pf, s.pi, 0, J)
-    fp, fm = np.empty(n), np.empty(n)
-    Jfd = np.empty((n + 1, n))
-    t0 = s.temperature_slice.start
-    for j in range(n):
-        d = (1e-9 if j < s.n_positions else 1e-4 if j < 2 * s.n_positions
-             else 1.0 if j < t0 else 1e-2)
-        yp, ym = y.copy(), y.copy()
-        yp[j] += d
-        ym[j] -= d
-        rotor_rhs_dynamic(t, yp, s.pf, s.pi, 0, fp)
-        rotor_rhs_dynamic(t, ym, s.pf, s.pi, 0, fm)
-        Jfd[:n, j] = (fp - fm) / (2 * d)
-    dt = 2e-7
-    rotor_rhs_dynamic(t + dt, y, s.pf, s.pi, 0, fp)
-    rotor_rhs_dynamic(t - dt, y, s.pf, s.pi, 0, fm)
-    Jfd[n] = (fp - fm) / (2 * dt)
+    Jfd = rhs_differences(rotor_rhs_dynamic, s, t, y, 2e-7, extra_step=1e-2)
     scale = np.abs(Jfd[:n]).max(axis=1, keepdims=True) + 1e-300
     assert (np.abs(J[:n] - Jfd[:n]) / scale).max() < 1e-5
     assert np.abs(J[n] - Jfd[n]).max() < 1e-5 * np.abs(Jfd[n]).max()
     # the coupling blocks are there: temperatures -> forces, film state -> heat
+    t0 = s.temperature_slice.start
     assert np.abs(J[:t0, t0:]).max() > 0 and np.abs(J[t0:, :t0]).max() > 0
     assert np.abs(J[n, t0:]).max() > 0
 

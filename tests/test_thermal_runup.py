@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _rhs_fd import rhs_differences
+
 from turbodyn.bearings.equilibrium import hot_film_properties, hot_model, static_equilibrium
 from turbodyn.model.io import load_model
 from turbodyn.transient import LinearProfile, run_up
@@ -112,22 +114,9 @@ def test_jacobian_and_its_time_row_match_finite_differences(model, qs_system):
     n = s.n_state
     J = np.empty((n + 1, n))
     rotor_jac_thermal(t, y, s.pf, s.pi, 0, J)
-    fp, fm = np.empty(n), np.empty(n)
-    Jfd = np.empty((n + 1, n))
-    for j in range(n):
-        d = 1e-9 if j < s.n_positions else (1e-4 if j < 2 * s.n_positions else 1.0)
-        yp, ym = y.copy(), y.copy()
-        yp[j] += d
-        ym[j] -= d
-        rotor_rhs_thermal(t, yp, s.pf, s.pi, 0, fp)
-        rotor_rhs_thermal(t, ym, s.pf, s.pi, 0, fm)
-        Jfd[:n, j] = (fp - fm) / (2 * d)
     # the unbalance phase moves by w dt = 2e-3 rad (central-difference error ~(w dt)^2 / 6 ~ 1e-6
     # of the unbalance terms), the speed by 1.2 rad/s, inside one spline interval
-    dt = 2e-7
-    rotor_rhs_thermal(t + dt, y, s.pf, s.pi, 0, fp)
-    rotor_rhs_thermal(t - dt, y, s.pf, s.pi, 0, fm)
-    Jfd[n] = (fp - fm) / (2 * dt)
+    Jfd = rhs_differences(rotor_rhs_thermal, s, t, y, 2e-7)
     scale = np.abs(Jfd[:n]).max(axis=1, keepdims=True) + 1e-300
     assert (np.abs(J[:n] - Jfd[:n]) / scale).max() < 1e-5
     err_t = np.abs(J[n] - Jfd[n]).max()

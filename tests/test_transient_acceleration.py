@@ -13,6 +13,8 @@ import dataclasses
 import numpy as np
 import pytest
 
+from _rhs_fd import rhs_differences
+
 from turbodyn.fe.assemble import assemble_rotor
 from turbodyn.fe.timoshenko import (
     Section,
@@ -179,20 +181,7 @@ def test_jacobian_with_the_term_matches_central_differences(seed, ramp_s):
     rotor_jac(t, y, s.pf, s.pi, 0, J)
     J_off = np.empty((n + 1, n))
     rotor_jac(t, y, off.pf, off.pi, 0, J_off)
-    fd = np.empty((n + 1, n))
-    fp, fm = np.empty(n), np.empty(n)
-    for j in range(n):
-        d = 1e-9 if j < s.n_positions else (1e-4 if j < 2 * s.n_positions else 1.0)
-        yp, ym = y.copy(), y.copy()
-        yp[j] += d
-        ym[j] -= d
-        rotor_rhs(t, yp, s.pf, s.pi, 0, fp)
-        rotor_rhs(t, ym, s.pf, s.pi, 0, fm)
-        fd[:n, j] = (fp - fm) / (2 * d)
-    dt = 1e-7 * ramp_s
-    rotor_rhs(t + dt, y, s.pf, s.pi, 0, fp)
-    rotor_rhs(t - dt, y, s.pf, s.pi, 0, fm)
-    fd[n] = (fp - fm) / (2 * dt)
+    fd = rhs_differences(rotor_rhs, s, t, y, 1e-7 * ramp_s)
     scale = np.abs(fd[:n]).max(axis=1, keepdims=True) + 1e-300
     assert (np.abs(J[:n] - fd[:n]) / scale).max() < 1e-5
     assert np.abs(J[n] - fd[n]).max() < 1e-6 * np.abs(fd[n]).max()
