@@ -233,18 +233,22 @@ def rotor_rhs_dynamic(t, y, pf, pi, seg, out):
 
 
 @njit(cache=True)
+def _film_slots(pi, m):
+    """Where film m's quantities sit: (rotor DOFs ng, first rotor velocity v0, first ring
+    velocity rv0, first spin s0, the film's row r in the film table, its bearing b, ring and
+    spin indices) in the state layout of rotor_rhs."""
+    ng = pi[P_NG]
+    nring = pi[P_NRING]
+    r = pi[O_FILMS] + FI_N * m
+    return (ng, ng + 2 * nring, 2 * ng + 2 * nring, 2 * ng + 4 * nring, r, pi[r + FI_BEARING],
+            pi[r + FI_RING], pi[r + FI_SPIN])
+
+
+@njit(cache=True)
 def _kin_columns(J, row, dz, pf, pi, m, n, want_dt, omd, hvx, hvy, uax, uay):
     """J[row, :] += dz . d(kinematics of film m)/d(state) (dz: d(row quantity)/d(x, y, vx, vy,
     w_inner, w_outer)); the rotor speed and the housing motion through the df/dt row J[n]."""
-    ng = pi[P_NG]
-    nring = pi[P_NRING]
-    v0 = ng + 2 * nring
-    rv0 = 2 * ng + 2 * nring
-    s0 = 2 * ng + 4 * nring
-    r = pi[O_FILMS] + FI_N * m
-    b = pi[r + FI_BEARING]
-    ring = pi[r + FI_RING]
-    spin = pi[r + FI_SPIN]
+    ng, v0, rv0, s0, r, b, ring, spin = _film_slots(pi, m)
     for side in range(2):
         kind = pi[r + FI_INNER] if side == 0 else pi[r + FI_OUTER]
         sgn = 1.0 if side == 0 else -1.0
@@ -271,16 +275,8 @@ def _kin_columns(J, row, dz, pf, pi, m, n, want_dt, omd, hvx, hvy, uax, uay):
 def _force_column(J, col, wf, pf, pi, m):
     """J[:, col] += d(rotor, ring and spin accelerations)/d(film m's force and torques) . wf
     (wf = d(fx, fy, t_inner, t_outer)/d(the column's temperature)), routed as in rotor_rhs."""
-    ng = pi[P_NG]
-    nring = pi[P_NRING]
-    v0 = ng + 2 * nring
-    rv0 = 2 * ng + 2 * nring
-    s0 = 2 * ng + 4 * nring
+    ng, v0, rv0, s0, r, b, ring, spin = _film_slots(pi, m)
     orp = pi[O_RING]
-    r = pi[O_FILMS] + FI_N * m
-    b = pi[r + FI_BEARING]
-    ring = pi[r + FI_RING]
-    spin = pi[r + FI_SPIN]
     for side in range(2):
         kind = pi[r + FI_INNER] if side == 0 else pi[r + FI_OUTER]
         sgn = 1.0 if side == 0 else -1.0
