@@ -17,7 +17,8 @@ from _feeds import feed_overrides, jacobian_error
 from turbodyn.bearings import reynolds_table as rt
 from turbodyn.bearings import _reynolds_fed as rf
 from turbodyn.bearings._reynolds_fed import hole_positions
-from turbodyn.bearings.film import FilmGeometry, film_model_forces_reference
+from turbodyn.bearings.film import (CouetteArc, FilmGeometry, FilmOptions,
+                                   film_model_forces_reference)
 from turbodyn.bearings.film_table import FilmModel, film_table, require_compiled_film_models
 from turbodyn.bearings.reynolds import solve_reynolds
 from turbodyn.errors import AnalysisInputError
@@ -142,6 +143,17 @@ def test_without_supply_pressure_the_groove_starves_the_mass_conserving_film():
         assert abs(complex(s.fx_n, s.fy_n)) < 1e-6 * F0
         ft = rt.table_forces_reference(t, *st, R, L, C, MU, supply_pressure_pa=0.0)
         assert abs(complex(float(ft[0]), float(ft[1]))) < 1e-6 * F0
+        # nothing is pressurised: the cavitated share is the whole film and the Couette torque
+        # over the pressurised cells vanishes (table and direct solver), although the Newton
+        # leaves round-off pressures (1e-15 .. 1e-10 Pa here) that would decide both
+        arc = FilmOptions(couette_arc=CouetteArc.PRESSURISED)
+        sp = solve_reynolds(*st, FILM, cavitation="mass_conserving", mesh=MESH, feed=GROOVE,
+                            supply_pressure_pa=0.0, options=arc)
+        t_full = MU * R ** 3 * L * 1500.0 * 2.0 * math.pi / C  # full-arc Couette torque (eps 0)
+        assert sp.cavitated_fraction == 1.0 and np.all(sp.pressure_pa == 0.0)
+        assert abs(sp.torque_inner_n_m) < 1e-6 * t_full
+        fp = rt.table_forces_reference(t, *st, R, L, C, MU, couette_arc=1, supply_pressure_pa=0.0)
+        assert abs(float(fp[2])) < 1e-6 * t_full and abs(float(fp[3])) < 1e-6 * t_full
         # a small supply (s = 0.2): the film carries again, as the direct solver's
         ps = 0.25 * drive(st)[2] * MU * R ** 2 / C ** 2
         ft = rt.table_forces_reference(t, *st, R, L, C, MU, supply_pressure_pa=ps)

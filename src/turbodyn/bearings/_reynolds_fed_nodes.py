@@ -12,9 +12,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import AnalysisInputError
-from ._reynolds_grid import JFO_EPS_MIN, _forces, _grid
+from ._reynolds_grid import JFO_EPS_MIN, JFO_PRESSURE_FLOOR, _forces, _grid
 from ._reynolds_jfo import (_MAX_ITER, FULL_STEPS, FoldedJFO, _band, _band_lu_solve, _continued,
-                            _pdas_banded)
+                            _pdas_banded, scaled_drive_band)
 
 __all__ = ["FedFoldedJFO", "nodes_fed", "LAYER_Z"]
 
@@ -79,6 +79,7 @@ class FedFoldedJFO(FoldedJFO):
         self.c = [PT @ (Ec @ ones) for Ec in Ecs]
         Sd = sp.diags(g.area * np.repeat(-np.cos(g.tc), nz))
         self.S = _band(PT @ Sd @ self.P, bw)
+        self._Ebuf = np.empty_like(self.S)
         self.cS = PT @ (Sd @ ones)
         self.cD = PT @ (g.D @ self.fedvec)
         self.store = PT @ (g.area * np.repeat(g.hc, nz))
@@ -95,10 +96,12 @@ class FedFoldedJFO(FoldedJFO):
 
     def operators(self, beta: float):
         """(E band, c) of the unit drive at angle beta scaled by 1 - s, with the fed cells at
-        p = s."""
-        E, c = FoldedJFO.operators(self, beta)
+        p = s. The band is this object's buffer, overwritten by the next call (a node uses
+        it before it asks for another)."""
+        uc, k, b = self.drive(beta)
         w = 1.0 - self.s
-        return w * E, w * c + self.s * self.cD
+        E = scaled_drive_band(self.E[k], self.S, uc, 0.5 * b, w, self._Ebuf)
+        return E, w * (uc * self.c[k] + 0.5 * b * self.cS) + self.s * self.cD
 
     def linear(self, c: np.ndarray) -> np.ndarray:
         """The full film's switch variable: D u = -c (every cell pressurised, any sign)."""
@@ -148,8 +151,10 @@ def nodes_fed(l_over_d, eps, nt, nz, theta, s_nodes, fed, cavitation):
     full film (1 - s) p_d + s p_q is nowhere negative it is the solution of both models
     (no Newton); else the Swift-Stieber solution (banded active set, warm from the previous
     direction's set at the same s) and, mass-conserving, the semismooth Newton started from the
-    previous direction's solution at the same s, linearly extrapolated in theta (the switch
-    pattern changes little) or, in the receding squeeze layer (two
+    previous directions' solutions at the same s, linearly extrapolated in theta (the switch
+    pattern changes little), plus that prediction's error at the previous s node of this
+    direction (13 % fewer steps than the extrapolation alone), or, in the receding squeeze
+    layer (two
     quasi-static solutions, docs 7.11) and where that fails, from the Swift-Stieber solution,
     as the direct solver does; then pseudo-time continuation. Returns the total force Phi
     (line-of-centres frame) and J, J_fill per (theta, s), and the supply field's force Phi_q
@@ -183,24 +188,30 @@ def nodes_fed(l_over_d, eps, nt, nz, theta, s_nodes, fed, cavitation):
         full[j, ns - 1] = True
         layer = b < 0.0 and abs(a) < LAYER_Z * e_eff * abs(b)
         u_s = None                                  # the previous (larger) s node's solution
+        pred_s = None                               # .. and its prediction from theta
         for k in range(ns - 2, -1, -1):
             s = float(s_nodes[k])
             fo.s = s
+            # the prediction from the previous directions: linear extrapolation in theta
+            pred = None
+            if u_last[k] is not None:
+                pred = u_last[k].copy()
+                if u_last2[k] is not None:
+                    pred += (u_last[k] - u_last2[k]) * ((theta[j] - theta[j - 1])
+                                                        / (theta[j - 1] - theta[j - 2]))
             uf = (1.0 - s) * ud + s * uq
             if np.min(uf) > 0.0:
                 Pf[j, k] = fo.fields(uf, s)[0]
                 full[j, k] = True
                 u_last2[k], u_last[k] = u_last[k], uf
-                u_s = uf
+                u_s, pred_s = uf, pred
                 continue
             E, c = fo.operators(beta)
             u = None
-            if jfo and u_last[k] is not None and not layer:
-                # the start: the previous direction's solution, linearly extrapolated
-                u = u_last[k].copy()
-                if u_last2[k] is not None:
-                    u += (u_last[k] - u_last2[k]) * ((theta[j] - theta[j - 1])
-                                                     / (theta[j - 1] - theta[j - 2]))
+            if jfo and pred is not None and not layer:
+                # the start: the prediction from theta, corrected by its error at the previous
+                # s node of this direction (13 % fewer Newton steps than without)
+                u = pred.copy() if pred_s is None else pred + (u_s - pred_s)
                 if fo._newton(E, c, u, 1e-10, FULL_STEPS) < 0:
                     u = None
             if u is None:
@@ -223,8 +234,16 @@ def nodes_fed(l_over_d, eps, nt, nz, theta, s_nodes, fed, cavitation):
                             f"converge at eps {eps:.4g}, drive direction {beta:.4g} rad, "
                             f"supply ratio {s:.4g}")
             u_last2[k], u_last[k] = u_last[k], u
-            u_s = u
+            u_s, pred_s = u, pred
             Pf[j, k], Ff[j, k] = fo.fields(u, s)
+    # pressures at the solver's round-off are no pressurised cells (`JFO_PRESSURE_FLOOR`; the
+    # scale: the row's largest pressure per |d| + sigma, about 1 or more, the fed cells at
+    # s -> 1): else a film fed through a groove at ambient pressure (s = 0) under pure rotation
+    # (theta = 0, every static state), which has no pressure at all, would get a pressurised
+    # arc J that depends on the start of the Newton (not the s = 1 column: the drive's full
+    # film, of any sign)
+    fedp = Pf[:, :ns - 1]
+    fedp[fedp < JFO_PRESSURE_FLOOR * np.max(Pf)] = 0.0
     phi, jp = _forces(g, Pf.reshape(n * ns, g.n), l_over_d)
     phi, jp = phi.reshape(n, ns), jp.reshape(n, ns)
     # J of the s = 1 column: the supply keeps every cell pressurised

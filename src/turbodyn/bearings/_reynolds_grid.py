@@ -116,6 +116,12 @@ def _unit_drives(g, nz):
 #: the mass-conserving film at eps below this is solved at this eps (its limit at the centre)
 JFO_EPS_MIN = 1e-4
 JFO_FULL_STEPS = 30    # mass-conserving Newton: steps before a solve counts as not converged
+#: a mass-conserving film's cell counts as pressurised where its pressure exceeds this share of
+#: the film's pressure scale: below it, the Newton's round-off (a film fed at ambient pressure
+#: through a groove under pure rotation has no pressure at all, and its solution leaves
+#: 1e-15 .. 1e-11 of the scale in some cells, which would decide the pressurised arc and the
+#: cavitated share)
+JFO_PRESSURE_FLOOR = 1e-12
 JFO_PSEUDO_STEPS = 20  # pseudo-time continuation: steps before the quasi-static solve
 
 

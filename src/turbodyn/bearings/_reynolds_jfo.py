@@ -100,13 +100,18 @@ class FoldedJFO:
         self.ext = np.empty(self.nh, dtype=np.int64)
         self.vec = np.empty((2, self.nh))
 
-    def operators(self, beta: float):
-        """(E band, c) of the unit drive at angle beta from the line of centres."""
+    def drive(self, beta: float):
+        """(uc, k, b) of the unit drive at angle beta from the line of centres: the mean
+        surface speed U' = uc, the upwind side k (0: U' >= 0) and the squeeze rate b."""
         a, b = math.cos(beta), math.sin(beta)
         if abs(a) < 1e-12:   # pure squeeze: no Couette (and no upwind direction to choose)
             a = 0.0
         uc = a / (2.0 * self.eps * self.sinc)
-        k = 0 if uc >= 0.0 else 1
+        return uc, (0 if uc >= 0.0 else 1), b
+
+    def operators(self, beta: float):
+        """(E band, c) of the unit drive at angle beta from the line of centres."""
+        uc, k, b = self.drive(beta)
         return uc * self.E[k] + 0.5 * b * self.S, uc * self.c[k] + 0.5 * b * self.cS
 
     def solve(self, beta: float, u: np.ndarray, tol: float = 1e-10,
@@ -141,6 +146,17 @@ class FoldedJFO:
             if it >= 0:
                 u[:] = trial
         return it
+
+
+@njit(cache=True, nogil=True)
+def scaled_drive_band(Ek, S, uc, hb, w, out):
+    """out = w (uc Ek + hb S), element by element in that order (the numpy expression's
+    operations, without its three temporaries); returns out."""
+    n, m = Ek.shape
+    for i in range(n):
+        for k in range(m):
+            out[i, k] = w * (uc * Ek[i, k] + hb * S[i, k])
+    return out
 
 
 @njit(cache=True, nogil=True)

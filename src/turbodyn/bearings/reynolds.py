@@ -79,8 +79,8 @@ from scipy.sparse.linalg import splu
 
 from ..errors import AnalysisInputError
 from ..model.components import Feed
-from ._reynolds_grid import (JFO_EPS_MIN, JFO_FULL_STEPS, _grid, feed_cells,
-                             jfo_pseudo_time_sigmas)
+from ._reynolds_grid import (JFO_EPS_MIN, JFO_FULL_STEPS, JFO_PRESSURE_FLOOR, _grid,
+                             feed_cells, jfo_pseudo_time_sigmas)
 from .film import CouetteArc, FilmGeometry, FilmOptions, TorqueRadius
 
 __all__ = ["CAVITATION_MODELS", "FEEDS", "DEFAULT_MESH", "ReynoldsSolution", "solve_reynolds",
@@ -326,6 +326,7 @@ def solve_reynolds(x: float, y: float, vx: float, vy: float, omega_inner: float,
                                      area * np.repeat(hc, nz))
         iterations += it
         p, f = _jfo_fields(u, p_fed, free, p_ref)
+        p[p < JFO_PRESSURE_FLOOR * p_ref] = 0.0     # round-off: no pressurised cell
         eq = free
         if mirror:
             m = idx[(-np.arange(nt)) % nt].ravel()

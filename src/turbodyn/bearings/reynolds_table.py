@@ -92,7 +92,7 @@ EPS_MAX = 0.99      # last eccentricity node
 M_REGULAR = 3.0     # the table holds (1 - eps^2)^(M/2) Psi
 TABLE_VERSION = 3   # bump when the node values or the layout change (names the cache files)
 JFO_TABLE_VERSION = 1  # the same for the mass-conserving tables (their own name and version)
-FED_CAV_TABLE_VERSION = 3  # the same for the fed Swift-Stieber and mass-conserving tables
+FED_CAV_TABLE_VERSION = 4  # the same for the fed Swift-Stieber and mass-conserving tables
 HOLE_RULE = "offsets"   # the rule of the hole positions a fed table averages over (its key)
 _MAX_ITER = 200
 
