@@ -140,8 +140,11 @@ def _continued_fed(fo, u_th, th0, th1, u_s, s0, s1):
 
 
 #: receding squeeze with |a| < LAYER_Z eps |b| (z = a / (eps |b|), docs 7.11: two quasi-static
-#: solutions for |z| below about 0.25): a fed table's node starts from the Swift-Stieber film
-LAYER_Z = 0.5
+#: solutions for |z| below about 0.25 unfed, and up to about 0.5 for a film fed at small s): a
+#: fed table's node starts from the Swift-Stieber film there, as the direct solver does (0.5
+#: left the groove-fed film at eps 0.117, z = -0.51, s 0 and 0.0013 on another branch than the
+#: direct solver's, 100 % and 14 % off; with 0.75 no node of the rows probed on 48 x 16)
+LAYER_Z = 0.75
 
 
 def nodes_fed(l_over_d, eps, nt, nz, theta, s_nodes, fed, cavitation):
