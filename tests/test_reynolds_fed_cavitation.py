@@ -162,6 +162,40 @@ def test_without_supply_pressure_the_groove_starves_the_mass_conserving_film():
         assert 0.05 * F0 < abs(F) < F0
 
 
+def test_fed_nodes_near_pure_receding_squeeze_are_the_direct_solvers_branch():
+    """Near pure receding squeeze a fed mass-conserving film has more than one quasi-static
+    solution (docs 7.8, 7.11; at small s the band reaches z = a / (eps |b|) = -0.5 and beyond);
+    the direct solver takes the one reached from the Swift-Stieber film, and so must the
+    table's nodes: at its node states (eps, theta, s exactly on nodes, where the patches give
+    the node values) the table's force is the direct solver's, the same discrete equations
+    (to 1e-6 of the force; an extrapolated start from the previous direction, the rule up to
+    |z| = 0.5, reached a drained film, Phi = 0, at eps 0.117, z -0.51, s 0 on this mesh)."""
+    t = table("mass_conserving", GROOVE)
+    sd = math.sin(math.pi / MESH[0]) / (math.pi / MESH[0])
+    checked = 0
+    for i in (t.u.size - 4, t.u.size - 3, t.u.size - 2):
+        eps = math.cos(math.exp(t.u[i]))
+        cap = 0.5 * math.pi - rt.JFO_Z_MIN * eps
+        th = np.clip(rt.jfo_theta_of_sigma(eps, t.theta), -cap, cap)
+        for theta in th:
+            z = math.cos(theta) / (eps * math.sin(theta)) if theta > 0 else math.inf
+            if not 0.25 < z < 1.0:        # receding (theta > 0: b < 0), |z| in (0.25, 1)
+                continue
+            for s in t.s[:3]:
+                dmag, wsum = 1000.0, 1000.0
+                d = dmag * complex(math.cos(theta), -math.sin(theta))
+                v = (d - wsum * sd * eps) * C / 2j
+                st = (eps * C, 0.0, v.real, v.imag, 0.8 * wsum, 0.2 * wsum)
+                ps = s / (1.0 - s) * dmag * MU * R ** 2 / C ** 2
+                fx, fy, _, _ = rt.table_forces_reference(t, *st, R, L, C, MU,
+                                                         supply_pressure_pa=ps)
+                F = direct(st, "mass_conserving", GROOVE, ps)
+                scale = MU * R * L ** 3 / (2 * C ** 2) * dmag
+                assert abs(complex(float(fx), float(fy)) - F) < 1e-6 * scale, (eps, z, s)
+                checked += 1
+    assert checked >= 6
+
+
 def _entry(cav, feed):
     m = load_model("seed", overrides=fed_overrides(["bearings.FRB1.inner"], feed.kind, cav))
     t = film_table(m)
