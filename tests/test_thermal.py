@@ -307,8 +307,9 @@ def test_vanishing_shear_gives_the_supply_temperature(thermal_seed):
 
 def test_concentric_state_against_a_closed_form(thermal_seed):
     """Without gravity every film is concentric: Petroff power, the feed flow of a centred
-    film, the network solved here by hand (3 x 3 per bearing) with the viscosities and hot
-    clearances recomputed from the solution's temperatures."""
+    film (the inner film's at the supply pressure less the ring's centrifugal drop
+    rho (r_o^2 - r_b^2) w_r^2 / 2), the network solved here by hand (3 x 3 per bearing) with
+    the viscosities and hot clearances recomputed from the solution's temperatures."""
     model = _concentric(thermal_seed)
     eq = static_equilibrium(model, rpm(150000.0))
     o, th = model.oil, model.thermal
@@ -339,7 +340,10 @@ def test_concentric_state_against_a_closed_form(thermal_seed):
         assert st.inner.power_loss_w == pytest.approx(pi_, rel=1e-8)
         assert st.outer.power_loss_w == pytest.approx(po, rel=1e-8)
         p_s = o.supply_pressure_pa
-        qi = 2 * math.pi * rj * ci**3 * p_s / (3 * mui * li)
+        r_b = rj + b.inner.clearance_m
+        p_i = p_s - 0.5 * o.density_kg_m3 * (ro**2 - r_b**2) * (w * ratio) ** 2
+        assert 0.3 * p_s < p_i < 0.8 * p_s  # the ring at 150 krpm: a drop, not clipped
+        qi = 2 * math.pi * rj * ci**3 * p_i / (3 * mui * li)
         qo = 2 * math.pi * ro * co**3 * p_s / (3 * muo * lo)
         assert st.inner.oil_flow_m3_s == pytest.approx(qi, rel=1e-6)  # + side flow at eps ~ 0
         k = o.thermal_conductivity_w_m_k
@@ -358,6 +362,71 @@ def test_concentric_state_against_a_closed_form(thermal_seed):
         rhs = np.array([pi_ + g_i * ts + hij * tj, po + g_o * ts + hoh * th_, 0.0])
         t_hand = np.linalg.solve(A, rhs)
         assert (ti, to, tr) == pytest.approx(tuple(t_hand), abs=1e-4)
+
+
+def _film_flow(r, length, fs, p_feed):
+    """The lumped model's oil flow of a film at its solved state `fs` (a FilmState), fed at
+    p_feed: side leakage eps R |w_i + w_o| C L plus the groove's Poiseuille flow
+    2 pi R C^3 (1 + 1.5 eps^2) p_feed / (3 mu L) (docs/thermal.md)."""
+    e, c, mu = fs.eccentricity_ratio, fs.clearance_m, fs.viscosity_pa_s
+    side = e * r * abs(fs.omega_inner_rad_s + fs.omega_outer_rad_s) * c * length
+    return side + 2 * math.pi * r * c**3 * (1 + 1.5 * e**2) * p_feed / (3 * mu * length)
+
+
+def test_ring_fed_inner_film_flow_takes_the_centrifugal_drop_clipped_at_zero(thermal_seed):
+    """The inner film of a full-floating ring is fed through passages in the turning ring,
+    where the oil turns with it: dp/dr = rho w_r^2 r from the ring's outer surface r_o (at the
+    supply pressure p_s) to its bore r_b = R_j + C_i, so the feed pressure is
+    max(p_s - k w_r^2, 0), k = rho (r_o^2 - r_b^2) / 2, zero above w* = sqrt(p_s / k). With a
+    0.5 bar supply at 150 krpm (w* = 17.9 krpm of the ring) the solved FRB1 ring turns below
+    w* (part of the supply is left) and the FRB2 ring above it (the passages run empty: side
+    leakage only); every film's oil flow is the closed form at its solved state, the outer
+    films fed at p_s from the still housing."""
+    p_s = 0.5e5
+    model = dataclasses.replace(thermal_seed, oil=dataclasses.replace(
+        thermal_seed.oil, supply_pressure_pa=p_s))
+    eq = static_equilibrium(model, rpm(150000.0))
+    regime = {}
+    for b in model.bearings:
+        st = eq.bearings[b.name]
+        r_b = b.journal_radius_m + b.inner.clearance_m
+        k = 0.5 * model.oil.density_kg_m3 * (b.ring_outer_radius_m**2 - r_b**2)
+        w_r = st.ring_speed_rad_s
+        assert st.inner.omega_outer_rad_s == w_r
+        drop = k * w_r**2
+        regime[b.name] = drop / p_s
+        q_in = _film_flow(b.journal_radius_m, b.inner.length_m, st.inner, max(p_s - drop, 0.0))
+        assert st.inner.oil_flow_m3_s == pytest.approx(q_in, rel=1e-9)
+        # fed at p_s it would be markedly more: the test sees the drop
+        q_ps = _film_flow(b.journal_radius_m, b.inner.length_m, st.inner, p_s)
+        assert q_ps > 1.2 * q_in
+        q_out = _film_flow(b.ring_outer_radius_m, b.outer.length_m, st.outer, p_s)
+        assert st.outer.oil_flow_m3_s == pytest.approx(q_out, rel=1e-9)
+    assert 0.2 < regime["FRB1"] < 0.9      # below w*: a part of the supply is left
+    assert regime["FRB2"] > 1.2            # above w*: clipped, fed at ambient pressure
+
+
+def test_semi_floating_and_outer_films_are_fed_at_the_supply_pressure(thermal_seed):
+    """A semi-floating ring does not turn and outer films are fed from the still housing:
+    their feed is the supply pressure at any speed, and the solved flows are the closed form
+    at p_s (for a plain bearing the film table gives k = 0 as well)."""
+    from turbodyn.bearings.film_table import centrifugal_head_kg_m
+    semi = load_model("seed_thermal", overrides=['bearings.FRB1.kind="semi_floating"',
+                                                 'bearings.FRB2.kind="semi_floating"'])
+    p_s = semi.oil.supply_pressure_pa
+    for model in (semi, thermal_seed):
+        net = eqm._prepare(model).thermal_net
+        for m, f in enumerate(net.table.films):
+            if f.film == "outer" or model is semi:
+                assert net.feed_pressure(m, 5000.0) == p_s, f.path
+    eq = static_equilibrium(semi, rpm(150000.0))
+    for b in semi.bearings:
+        st = eq.bearings[b.name]
+        for r, length, fs in ((b.journal_radius_m, b.inner.length_m, st.inner),
+                              (b.ring_outer_radius_m, b.outer.length_m, st.outer)):
+            assert fs.oil_flow_m3_s == pytest.approx(_film_flow(r, length, fs, p_s), rel=1e-9)
+    plain = load_model("plain_bearing_rotor")
+    assert all(centrifugal_head_kg_m(plain, i, 0) == 0.0 for i in range(len(plain.bearings)))
 
 
 # ---- trends (docs/thermal.md, "Trends") --------------------------------------------------

@@ -96,7 +96,8 @@ def test_dynamic_jacobian_and_its_time_row_match_finite_differences(seed_thermal
     """Every column (rotor, rings, ring speeds, temperatures) and the df/dt row of the
     dynamic Jacobian against central differences of the compiled right-hand side (steps: 1e-9 m,
     1e-4 m/s, 1 rad/s for ring speeds, 1e-2 K: truncation ~1e-8 of the rows' scale, the
-    kernel's own differences ~1e-10)."""
+    kernel's own differences ~1e-10), and the temperature rows' ring-speed columns entry by
+    entry."""
     from turbodyn.transient._thermal_ode_kernels import rotor_jac_dynamic, rotor_rhs_dynamic
     s, y, t, w = _ramp_system(seed_thermal)
     n = s.n_state
@@ -108,6 +109,14 @@ def test_dynamic_jacobian_and_its_time_row_match_finite_differences(seed_thermal
     assert np.abs(J[n] - Jfd[n]).max() < 1e-5 * np.abs(Jfd[n]).max()
     # the coupling blocks are there: temperatures -> forces, film state -> heat
     t0 = s.temperature_slice.start
+    # the films' heat against the ring speeds, entry by entry (tiny against their rows' scale
+    # of the position columns): an inner film's carries its feed flow's centrifugal drop,
+    # dQ/dw_r = -2 k w_r Q_feed / p_feed (the ring turns at ~25 krpm here: not clipped)
+    nf = s.films.n_films
+    cols = [s.spin_col(k) for k in range(len(s.spin_bearings))]
+    ring_rows = J[t0:t0 + nf][:, cols]
+    assert np.count_nonzero(ring_rows) == nf
+    assert ring_rows == pytest.approx(Jfd[t0:t0 + nf][:, cols], rel=1e-6, abs=0)
     assert np.abs(J[:t0, t0:]).max() > 0 and np.abs(J[t0:, :t0]).max() > 0
     assert np.abs(J[n, t0:]).max() > 0
 

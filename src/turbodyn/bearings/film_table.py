@@ -41,7 +41,8 @@ from ..model.components import (Feed, FloatingRingBearing, LinearBearing, Model,
 from ._reynolds_layout import FED_TABULATED_CAVITATION, TABULATED_CAVITATION
 
 __all__ = ["BearingKind", "Body", "Speed", "FilmModel", "Cavitation", "FilmEntry", "RingEntry",
-           "FilmTable", "film_table", "bearing_kind", "require_compiled_film_models"]
+           "FilmTable", "film_table", "bearing_kind", "centrifugal_head_kg_m",
+           "require_compiled_film_models"]
 
 
 class BearingKind(IntEnum):
@@ -254,6 +255,22 @@ def bearing_kind(bearing) -> BearingKind:
     raise TypeError(type(bearing).__name__)
 
 
+def centrifugal_head_kg_m(model: Model, b: int, slot: int) -> float:
+    """k [kg/m] of the centrifugal pressure drop k omega_ring^2 between the oil supply and film
+    `slot` of bearing index `b` (`FilmEntry.centrifugal_head_kg_m`; the feed pressure is
+    `FilmEntry.supply_pressure_at`). The inner film (slot 0) of a full-floating ring is reached
+    through passages in the turning ring, from its outer surface r_o (at the supply pressure)
+    to its bore r_b = journal radius + inner clearance: k = rho (r_o^2 - r_b^2) / 2 (rho:
+    `oil.density_kg_m3`). Every other film has k = 0: outer films and plain bearings are fed
+    from the still housing, and a semi-floating ring does not turn. The one place of this rule:
+    the film table of fed Reynolds films and the lumped thermal model's feed flow use it."""
+    br = model.bearings[b]
+    if slot != 0 or bearing_kind(br) != BearingKind.FRB_FULL:
+        return 0.0
+    r_b = br.journal_radius_m + br.inner.clearance_m
+    return float(0.5 * model.oil.density_kg_m3 * (br.ring_outer_radius_m ** 2 - r_b ** 2))
+
+
 def film_table(model: Model) -> FilmTable:
     """Build the film table of `model` (every film's bodies, speeds, geometry and viscosity)."""
     films: list[FilmEntry] = []
@@ -283,11 +300,7 @@ def film_table(model: Model) -> FilmTable:
         for slot, (fm, radius, bi, bo, si, so) in enumerate(layout):
             reynolds = getattr(fm, "film_model", "short") == "reynolds"
             fed = reynolds and getattr(fm, "feed", None) is not None
-            head = 0.0
-            if fed and slot == 0 and kind == BearingKind.FRB_FULL:
-                # the oil reaches the inner film through the turning ring (bore r_b to r_o)
-                r_b = br.journal_radius_m + br.inner.clearance_m
-                head = 0.5 * model.oil.density_kg_m3 * (br.ring_outer_radius_m ** 2 - r_b ** 2)
+            head = centrifugal_head_kg_m(model, b, slot) if fed else 0.0
             films.append(FilmEntry(
                 br.name, b, int(br.node), SLOT_NAMES[slot], slot,
                 FilmModel.REYNOLDS if reynolds else FilmModel.SHORT, bi, bo, si,

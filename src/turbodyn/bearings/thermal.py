@@ -15,7 +15,11 @@ at given temperatures. Per film, steady state::
   Q_f = Q_side + Q_feed: the short-bearing side leakage of the full film,
   Q_side = eps R |w_i + w_o| C L (the circumferential Couette flow entering at h_max minus the one
   leaving at h_min), plus the pressure-fed flow from a circumferential supply groove at
-  mid-length, Q_feed = 2 pi R C^3 (1 + 1.5 eps^2) p_s / (3 mu L) (both halves);
+  mid-length, Q_feed = 2 pi R C^3 (1 + 1.5 eps^2) p_f / (3 mu L) (both halves), at the feed
+  pressure p_f = max(p_s - k omega_ring^2, 0): the supply pressure p_s, less, for the inner film
+  of a full-floating ring (fed through the turning ring), the centrifugal drop across the ring's
+  wall at the current ring speed (`film_table.centrifugal_head_kg_m`,
+  `FilmEntry.supply_pressure_at`; k = 0 for every other film);
 * H = A / (1/h + C/(2 k)): the conductance from the film's middle to a body, the film's own
   conduction over half its thickness in series with the heat-transfer coefficient h of that
   body (A = 2 pi R L at the film's inner surface, 2 pi (R + C) L at its outer one).
@@ -47,7 +51,7 @@ This module is pure numpy: `bearings.equilibrium` passes it the equilibrium solv
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
@@ -55,7 +59,7 @@ import numpy as np
 from ..errors import EquilibriumError
 from ..model import oils
 from ..model.components import Model
-from .film_table import Body, FilmTable
+from .film_table import Body, FilmEntry, FilmTable, centrifugal_head_kg_m
 
 __all__ = ["ThermalNetwork", "ThermalResult", "network", "film_properties", "film_flows",
            "solve_network", "solve_thermal", "DEFAULT_THERMAL_TOL_K"]
@@ -93,10 +97,23 @@ class ThermalNetwork:
     k_oil: float
     walther: tuple[float, float]
     cross_r: float | None    # None: no shear thinning
+    # (nf,) every film's feed as this model sees it: fed at p_supply (supply_pressure_pa), the
+    # inner film of a full-floating ring less the drop k omega_ring^2 (centrifugal_head_kg_m)
+    feeds: tuple[FilmEntry, ...]
 
     @property
     def n_unknowns(self) -> int:
         return self.nf + self.nr
+
+    @property
+    def feed_head_kg_m(self) -> np.ndarray:
+        """(nf,) k [kg/m] of every film's feed (0: fed at the supply pressure itself)."""
+        return np.array([f.centrifugal_head_kg_m for f in self.feeds], dtype=float)
+
+    def feed_pressure(self, m: int, omega_outer_rad_s: float) -> float:
+        """The feed pressure [Pa] of film m when its outer surface turns at omega_outer_rad_s
+        (for the inner film of a full-floating ring: the ring speed)."""
+        return float(self.feeds[m].supply_pressure_at(omega_outer_rad_s))
 
 
 _SHAFT, _HOUSING = -1, -2
@@ -123,6 +140,12 @@ def network(model: Model, table: FilmTable) -> ThermalNetwork:
     cross = (oils.cross_ratio(oil.hths_viscosity_pa_s, *walther, oil.density_kg_m3)
              if oil.shear_thinning else None)
     t_s = float(oil.supply_temperature_c)
+    p_s = float(oil.supply_pressure_pa)
+    # every film is fed from a groove at p_s (whether or not its film model has a feed)
+    feeds = tuple(replace(f, supply_pressure_pa=p_s,
+                          centrifugal_head_kg_m=centrifugal_head_kg_m(model, f.bearing_index,
+                                                                      f.slot))
+                  for f in fs)
     return ThermalNetwork(
         table=table, nf=len(fs), nr=len(table.rings),
         radius=np.array([f.radius_m for f in fs]), length=np.array([f.length_m for f in fs]),
@@ -135,9 +158,10 @@ def network(model: Model, table: FilmTable) -> ThermalNetwork:
         t_supply=t_s,
         t_shaft=t_s if th.shaft_temperature_c is None else float(th.shaft_temperature_c),
         t_housing=t_s if th.housing_temperature_c is None else float(th.housing_temperature_c),
-        t_ref=float(th.reference_temperature_c), p_supply=float(oil.supply_pressure_pa),
+        t_ref=float(th.reference_temperature_c), p_supply=p_s,
         rho15=float(oil.density_kg_m3), cp=float(oil.specific_heat_j_kg_k),
-        k_oil=float(oil.thermal_conductivity_w_m_k), walther=walther, cross_r=cross)
+        k_oil=float(oil.thermal_conductivity_w_m_k), walther=walther, cross_r=cross,
+        feeds=feeds)
 
 
 def _body_temperature(net: ThermalNetwork, nodes: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -169,10 +193,11 @@ def film_properties(net: ThermalNetwork, t: np.ndarray, shear_rate: np.ndarray |
 
 def film_flows(net: ThermalNetwork, states: np.ndarray, clearance: np.ndarray,
                viscosity: np.ndarray) -> dict[str, np.ndarray]:
-    """Per film: power loss, side-leakage and pressure-fed flows [m^3/s], shear rate [1/s],
-    eccentricity ratio, from the equilibrium film states (nb, 2, 8)."""
+    """Per film: power loss, side-leakage and pressure-fed flows [m^3/s], feed pressure [Pa]
+    (the ring-fed inner film's at the state's ring speed, its outer surface speed), shear rate
+    [1/s], eccentricity ratio, from the equilibrium film states (nb, 2, 8)."""
     nf = net.nf
-    power, q_side, q_feed, shear, ecc = (np.zeros(nf) for _ in range(5))
+    power, q_side, q_feed, p_feed, shear, ecc = (np.zeros(nf) for _ in range(6))
     for m, f in enumerate(net.table.films):
         s = states[f.bearing_index, f.slot]
         wi, wo = s[6], s[7]
@@ -181,11 +206,12 @@ def film_flows(net: ThermalNetwork, states: np.ndarray, clearance: np.ndarray,
         r, length = net.radius[m], net.length[m]
         ecc[m] = math.hypot(s[0], s[1]) / c
         q_side[m] = ecc[m] * r * abs(wi + wo) * c * length
-        q_feed[m] = (2.0 * math.pi * r * c**3 * (1.0 + 1.5 * ecc[m] ** 2) * net.p_supply
+        p_feed[m] = net.feed_pressure(m, wo)
+        q_feed[m] = (2.0 * math.pi * r * c**3 * (1.0 + 1.5 * ecc[m] ** 2) * p_feed[m]
                      / (3.0 * viscosity[m] * length))
         shear[m] = r * abs(wi - wo) / c
     return {"power_loss_w": power, "side_flow_m3_s": q_side, "feed_flow_m3_s": q_feed,
-            "shear_rate_1_s": shear, "eccentricity_ratio": ecc}
+            "feed_pressure_pa": p_feed, "shear_rate_1_s": shear, "eccentricity_ratio": ecc}
 
 
 def _conductances(net: ThermalNetwork, t: np.ndarray, clearance: np.ndarray, flow: np.ndarray
@@ -364,8 +390,6 @@ def with_film_properties(model: Model, table: FilmTable, clearance: np.ndarray,
     """`model` as an isothermal model whose films have the given clearances [m] and
     viscosities [Pa s] (per film of `table`, table order): the hot model of a thermal state.
     Built without validation (the values come from a solved state)."""
-    from dataclasses import replace
-
     from ..model.components import (FloatingRingBearing, PlainJournalBearing, Thermal,
                                     trusted_construction)
 

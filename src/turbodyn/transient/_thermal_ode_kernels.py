@@ -9,7 +9,9 @@ rings). Per film f and ring r::
     C_r dT_r/dt = sum over the films wetting ring r of H (T_f - T_r)
 
 with the terms of the static balance (`bearings.thermal`): G_f = rho(T_f) c_p Q_f, the flow
-Q_f from the film's instantaneous eccentricity, surface speeds, hot clearance and viscosity;
+Q_f from the film's instantaneous eccentricity, surface speeds, hot clearance and viscosity
+(its feed part at the feed pressure max(p_s - k omega_outer^2, 0): the inner film of a
+full-floating ring is fed through the turning ring, `film_table.centrifugal_head_kg_m`);
 H = A / (1/h + C/(2 k)); P_f = -(F . v + T_i w_i + T_o w_o) the power the film takes from the
 bodies at this instant (its shear loss; at rest, the static power loss). The heat capacities
 C_f, C_r are constants (`transient.thermal.DynamicThermal`). On entry every kernel writes each
@@ -56,9 +58,12 @@ assert O_TH < P_NTEMP < O_TD < P_BEARINGS
 TD_NH = 12
 # then per film (table order) TF_N floats: R, L, cold C, temperature node of the inner / outer
 # body (NODE_SHAFT, NODE_HOUSING or the ring's index), heat-transfer coefficients to them,
-# expansion coefficients of them, heat capacity [J/K]; then per ring its heat capacity [J/K]
-(TF_R, TF_L, TF_C0, TF_NIN, TF_NOUT, TF_HIN, TF_HOUT, TF_AIN, TF_AOUT, TF_CAP) = range(10)
-TF_N = 10
+# expansion coefficients of them, heat capacity [J/K], k [kg/m] of the feed's centrifugal drop
+# k omega_outer^2 (0 but for the inner film of a full-floating ring); then per ring its heat
+# capacity [J/K]
+(TF_R, TF_L, TF_C0, TF_NIN, TF_NOUT, TF_HIN, TF_HOUT, TF_AIN, TF_AOUT, TF_CAP,
+ TF_KHEAD) = range(11)
+TF_N = 11
 NODE_SHAFT, NODE_HOUSING = -1, -2
 
 
@@ -116,6 +121,14 @@ def dynamic_films(pf, pi, y):
         film_properties(pf, pi, m, y)
 
 
+@njit(cache=True, inline="always")
+def _feed_pressure(pf, o, f, wo):
+    """The film's feed pressure [Pa] at its outer surface speed wo: max(p_s - k wo^2, 0), as
+    `bearings.film_table.FilmEntry.supply_pressure_at`."""
+    p = pf[o + TD_PSUP] - pf[f + TF_KHEAD] * wo * wo
+    return p if p > 0.0 else 0.0
+
+
 @njit(cache=True)
 def film_heat(pf, pi, m, y, x, yy, vx, vy, wi, wo, out):
     """Film m at the relative state (x, yy, vx, vy), surface speeds (wi, wo) and the
@@ -136,8 +149,8 @@ def film_heat(pf, pi, m, y, x, yy, vx, vy, wi, wo, out):
     length = pf[f + TF_L]
     ecc = math.hypot(x, yy) / c
     q = (ecc * rad * abs(wi + wo) * c * length
-         + 2.0 * math.pi * rad * c * c * c * (1.0 + 1.5 * ecc * ecc) * pf[o + TD_PSUP]
-         / (3.0 * mu * length))
+         + 2.0 * math.pi * rad * c * c * c * (1.0 + 1.5 * ecc * ecc)
+         * _feed_pressure(pf, o, f, wo) / (3.0 * mu * length))
     tf = y[t0 + m]
     g = _density(pf, o, tf) * pf[o + TD_CP] * q
     film_r = c / (2.0 * pf[o + TD_KOIL])
@@ -190,7 +203,8 @@ def _heat_slopes(pf, pi, m, y, x, yy, vx, vy, wi, wo, w, dz):
     """dz[0:6] = d(net heat into film m: generated - carried)/d(x, y, vx, vy, w_inner,
     w_outer) (conduction does not depend on them), analytic: the film forces' derivatives
     `film_model_jacobian` (into w (4, 7)) in P = -(F . v + T_i w_i + T_o w_o), and those of
-    the flow Q = eps R |w_i + w_o| C L + K (1 + 1.5 eps^2) (K the feed term at eps = 0)."""
+    the flow Q = eps R |w_i + w_o| C L + K (1 + 1.5 eps^2) (K the feed term at eps = 0, at the
+    feed pressure max(p_s - k w_o^2, 0): d/dw_o -2 k w_o K / p while that is > 0)."""
     o = pi[O_TD]
     t0 = _first_temperature(pi)
     f = o + TD_NH + TF_N * m
@@ -209,7 +223,8 @@ def _heat_slopes(pf, pi, m, y, x, yy, vx, vy, wi, wo, w, dz):
     rr = math.hypot(x, yy)
     ecc = rr / c
     sw = wi + wo
-    k_feed = 2.0 * math.pi * rad * c * c * c * pf[o + TD_PSUP] / (3.0 * mu * length)
+    k_unit = 2.0 * math.pi * rad * c * c * c / (3.0 * mu * length)  # feed flow per pressure
+    k_feed = k_unit * _feed_pressure(pf, o, f, wo)
     tf = y[t0 + m]
     g = _density(pf, o, tf) * pf[o + TD_CP] * (tf - pf[o + TD_TSUP])  # carried per flow
     if rr > 0.0:
@@ -220,6 +235,8 @@ def _heat_slopes(pf, pi, m, y, x, yy, vx, vy, wi, wo, w, dz):
     dq_dw = ecc * rad * c * length * sgn
     dz[4] -= g * dq_dw
     dz[5] -= g * dq_dw
+    if k_feed > 0.0:  # the centrifugal drop of a ring-fed feed (0 where it is clipped)
+        dz[5] -= g * k_unit * (1.0 + 1.5 * ecc * ecc) * (-2.0 * pf[f + TF_KHEAD] * wo)
 
 
 @njit(RHS_SIG, cache=True)

@@ -219,6 +219,7 @@ class DynamicThermal:
         films[:, k.TF_HIN], films[:, k.TF_HOUT] = n.h_in, n.h_out
         films[:, k.TF_AIN], films[:, k.TF_AOUT] = n.alpha_in, n.alpha_out
         films[:, k.TF_CAP] = self.film_capacity_j_k
+        films[:, k.TF_KHEAD] = n.feed_head_kg_m
         return np.concatenate([head, films.ravel(), self.ring_capacity_j_k])
 
     def body_temperatures(self, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -297,8 +298,8 @@ class DynamicThermal:
             ecc = np.hypot(x, y) / c[:, m]
             r, length = n.radius[m], n.length[m]
             flow = (ecc * r * np.abs(wi + wo) * c[:, m] * length
-                    + 2 * math.pi * r * c[:, m] ** 3 * (1 + 1.5 * ecc ** 2) * n.p_supply
-                    / (3 * mu[:, m] * length))
+                    + 2 * math.pi * r * c[:, m] ** 3 * (1 + 1.5 * ecc ** 2)
+                    * n.feeds[m].supply_pressure_at(wo) / (3 * mu[:, m] * length))
             film_r = c[:, m] / (2 * n.k_oil)
             h_in = 2 * math.pi * r * length / (1 / n.h_in[m] + film_r)
             h_out = 2 * math.pi * (r + c[:, m]) * length / (1 / n.h_out[m] + film_r)
