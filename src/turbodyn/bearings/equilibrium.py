@@ -412,10 +412,13 @@ def _remedy(prep: _Prepared, b: int, f: int) -> str:
 STARVED_SUPPLY_PA = 0.2e5
 
 
-def _starved(prep: _Prepared, b: int, f: int) -> str:
-    """A hint when film f of bearing b is a fed mass-conserving film at (nearly) ambient supply
+def _starved(prep: _Prepared, b: int, f: int, omega_outer_rad_s: float | None = None) -> str:
+    """A hint when film f of bearing b is a fed mass-conserving film at (nearly) ambient feed
     pressure: its feed cells then take the oil the film needs and it starves (it carries
-    almost no load, docs/reynolds_seed.md); '' otherwise."""
+    almost no load, docs/reynolds_seed.md); '' otherwise. The feed pressure is the supply
+    pressure, or, for the inner film of a full-floating ring (fed through the turning ring),
+    the supply pressure less the centrifugal drop at the ring speed `omega_outer_rad_s` (the
+    film's outer surface speed in the failed state; docs/film_model.md section 7.3)."""
     model = prep.model
     if model is None:
         return ""
@@ -425,13 +428,47 @@ def _starved(prep: _Prepared, b: int, f: int) -> str:
             or (film.cavitation or "mass_conserving") != "mass_conserving"):
         return ""
     ps = float(model.oil.supply_pressure_pa)
-    if ps >= STARVED_SUPPLY_PA:
-        return ""
     key = "film" if prep.types[b] == "plain" else _film_key(prep, b, f)
-    return (f"; this mass-conserving film is fed ({film.feed.kind}) at a supply pressure of "
-            f"{ps / 1e5:.3g} bar (oil.supply_pressure_bar): a feed near ambient pressure takes "
-            f"the oil the film needs and it starves; raise oil.supply_pressure_bar (a few bar) "
-            f"or remove bearings.{prep.names[b]}.{key}.feed")
+    if ps < STARVED_SUPPLY_PA:
+        return (f"; this mass-conserving film is fed ({film.feed.kind}) at a supply pressure "
+                f"of {ps / 1e5:.3g} bar (oil.supply_pressure_bar): a feed near ambient "
+                f"pressure takes the oil the film needs and it starves; raise "
+                f"oil.supply_pressure_bar (a few bar) or remove bearings.{prep.names[b]}.{key}"
+                f".feed")
+    entry = next((e for e in prep.table.films if e.bearing_index == b and e.slot == f), None)
+    if (entry is None or entry.centrifugal_head_kg_m <= 0.0 or omega_outer_rad_s is None
+            or not np.isfinite(omega_outer_rad_s)):
+        return ""
+    w = float(omega_outer_rad_s)
+    p_feed = float(entry.supply_pressure_at(w))
+    if p_feed >= STARVED_SUPPLY_PA:
+        return ""
+    drop = entry.centrifugal_head_kg_m * w * w
+    return (f"; this mass-conserving film is fed ({film.feed.kind}) through the turning ring: "
+            f"at its ring speed of {abs(w) * RPM_PER_RAD_S:.6g} rpm the centrifugal drop "
+            f"across the ring's wall (k omega_ring^2 = {drop / 1e5:.3g} bar, k = "
+            f"{entry.centrifugal_head_kg_m:.4g} kg/m) leaves a feed pressure of "
+            f"{p_feed / 1e5:.3g} bar of the {ps / 1e5:.3g} bar supply (oil.supply_pressure_bar; "
+            f"docs/film_model.md section 7.3): a feed near ambient pressure takes the oil the "
+            f"film needs and it starves; raise oil.supply_pressure_bar above the drop (to more "
+            f"than {(drop + STARVED_SUPPLY_PA) / 1e5:.3g} bar at this ring speed) or remove "
+            f"bearings.{prep.names[b]}.{key}.feed")
+
+
+def _starved_hint(prep: _Prepared, raw: _Raw, i: int, b: int, f: int) -> str:
+    """The starvation hint (`_starved`) of film f of bearing b in the failed state of speed
+    index i, or else that of the first other film that starves in it (named: a starving film
+    need not be the most eccentric one); '' if none does."""
+    own = _starved(prep, b, f, raw.states[i, b, f, 7])
+    if own:
+        return own
+    for e in prep.table.films:
+        bb, ff = e.bearing_index, e.slot
+        if (bb, ff) != (b, f):
+            hint = _starved(prep, bb, ff, raw.states[i, bb, ff, 7])
+            if hint:
+                return f"; bearing {prep.names[bb]!r}, {_film_label(prep, bb, ff)}:{hint[1:]}"
+    return ""
 
 
 def _error_for(prep: _Prepared, raw: _Raw, i: int,
@@ -472,12 +509,12 @@ def _error_for(prep: _Prepared, raw: _Raw, i: int,
             msg = (f"no hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, "
                    f"{label} cannot carry its load (the iteration drove its eccentricity ratio "
                    f"to {e:.6g}, limit {max_eccentricity:g}){_remedy(prep, b, f)}"
-                   f"{_starved(prep, b, f)}")
+                   f"{_starved_hint(prep, raw, i, b, f)}")
         else:
             msg = (f"static equilibrium solver did not converge at {rpm:.6g} rpm "
                    f"({diag['status']}, scaled residual {raw.resid[i]:.3g}); most eccentric: "
                    f"bearing {name!r}, {label}, eccentricity ratio {e:.6g}"
-                   f"{_starved(prep, b, f)}")
+                   f"{_starved_hint(prep, raw, i, b, f)}")
         return EquilibriumError(msg, bearing=name, film=_film_key(prep, b, f), speed_rad_s=w,
                                 diagnostics=diag)
     if worst is not None and ecc.flat[worst] > max_eccentricity:
@@ -491,7 +528,7 @@ def _error_for(prep: _Prepared, raw: _Raw, i: int,
             f"{label} cannot carry its load of {load:.4g} N: eccentricity ratio {e:.6g} exceeds "
             f"the limit {max_eccentricity:g} (minimum film thickness "
             f"{(1 - e) * geometry[b, f, 2]:.3g} m){_remedy(prep, b, f)}"
-            f"{_starved(prep, b, f)}", bearing=name, film=_film_key(prep, b, f),
+            f"{_starved_hint(prep, raw, i, b, f)}", bearing=name, film=_film_key(prep, b, f),
             speed_rad_s=w, diagnostics={"status": "eccentricity_limit", "eccentricity_ratio": e,
                                         "load_n": load})
     return None
