@@ -278,8 +278,12 @@ FIELDS: dict[str, dict[str, Field]] = {
                                       "is the law's at it when viscosity_pa_s is not given",
                                       ("400",)),
         "supply_pressure_bar": Field("bar", "3.0", "0 .. 1000 (gauge)", "4.0",
-                                     "supply pressure at the films' mid-length groove "
-                                     "(pressure-fed flow)", ("-1",)),
+                                     "supply pressure (gauge) at the films' feed: the "
+                                     "lumped thermal model's mid-length groove and the feed "
+                                     "of Reynolds films with a feed geometry; the inner film "
+                                     "of a full-floating ring sees it less the turning ring's "
+                                     "centrifugal drop (docs/film_model.md section 7.3)",
+                                     ("-1",)),
         "shear_thinning": Field("-", "false", "a boolean; true needs hths_viscosity_mpa_s",
                                 "true", "Cross law of the viscosity against shear rate, "
                                 "anchored at the HTHS viscosity", ('"yes"',)),
