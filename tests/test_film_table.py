@@ -120,6 +120,19 @@ def test_dispatch_on_the_film_model_is_the_short_film_kernel():
     assert not FK.film_model_jacobian(99, par, 1, *args, w1) and np.isnan(w1).all()
 
 
+def test_the_numpy_twin_names_a_reynolds_film_it_cannot_evaluate():
+    """Every cavitation model of a Reynolds film has a table today; an entry with another
+    (built by hand) gets an error naming its film table and its cavitation, not a stub."""
+    from turbodyn.bearings.film import film_model_forces_reference
+    from turbodyn.errors import AnalysisInputError
+    m = load_model("seed", overrides=['bearings.FRB1.inner.film_model="reynolds"',
+                                      "bearings.FRB1.inner.mesh=[32, 8]"])
+    entry = film_table(m).film("FRB1", "inner")
+    odd = dataclasses.replace(entry, cavitation="none")
+    with pytest.raises(AnalysisInputError, match=r"bearings\.FRB1\.inner.*'none'"):
+        film_model_forces_reference(odd, 1e-6, 0.0, 0.0, 0.0, 1e3, 300.0)
+
+
 def test_run_up_packs_the_table():
     model = load_model("seed")
     s = build_system(model)

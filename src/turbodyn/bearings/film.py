@@ -289,8 +289,10 @@ def film_model_forces_reference(film, x, y, vx, vy, omega_inner, omega_outer,
                                       *film.geometry, couette_arc, torque_radius,
                                       getattr(film, "supply_pressure_pa", 0.0),
                                       getattr(film, "centrifugal_head_kg_m", 0.0))
-    raise NotImplementedError(f"film model {film.model!r} ({film.cavitation}) has no numpy "
-                              "twin")
+    raise AnalysisInputError(f"{film.path}: a Reynolds film with cavitation = "
+                             f"{film.cavitation!r} has no interpolation table, so neither the "
+                             f"compiled kernels nor this twin evaluate it (solved film by film "
+                             f"by turbodyn.bearings.reynolds.solve_reynolds only)")
 
 
 def ocvirk_load(eps, omega_sum: float, film: FilmGeometry):
