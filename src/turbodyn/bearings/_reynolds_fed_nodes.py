@@ -13,6 +13,7 @@ import scipy.sparse as sp
 
 from ..errors import AnalysisInputError
 from ._reynolds_grid import JFO_EPS_MIN, JFO_PRESSURE_FLOOR, _forces, _grid
+from ._reynolds_band_lu import BandLUWork
 from ._reynolds_jfo import (_MAX_ITER, FULL_STEPS, FoldedJFO, _band, _band_lu_solve, _continued,
                             _pdas_banded, scaled_drive_band)
 
@@ -83,9 +84,7 @@ class FedFoldedJFO(FoldedJFO):
         self.cS = PT @ (Sd @ ones)
         self.cD = PT @ (g.D @ self.fedvec)
         self.store = PT @ (g.area * np.repeat(g.hc, nz))
-        self.work = np.empty((self.nh, 3 * bw + 1))
-        self.piv = np.empty(self.nh, dtype=np.int64)
-        self.ext = np.empty(self.nh, dtype=np.int64)
+        self.lu = BandLUWork(self.nh, bw)
         self.vec = np.empty((2, self.nh))
         self.s = 0.0
         ab = np.zeros((self.nh, bw + 1))           # lower band of D: ab[j, k] = D[j + k, j]
@@ -107,7 +106,8 @@ class FedFoldedJFO(FoldedJFO):
         """The full film's switch variable: D u = -c (every cell pressurised, any sign)."""
         u = np.ones(self.nh)
         x = np.empty(self.nh)
-        if not _band_lu_solve(self.D, self.D, u, -c, self.work, self.piv, self.ext, x):
+        w = self.lu
+        if not _band_lu_solve(self.D, self.D, u, -c, w.W, w.piv, w.ext, x, w.ck, w.ck_ext):
             raise AnalysisInputError("fed film table: singular pressure operator")
         return x
 

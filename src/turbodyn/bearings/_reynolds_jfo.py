@@ -17,8 +17,9 @@ table nodes, faster:
 * Elrod-Adams switch variable u per cell, p = max(u, 0), f = 1 + min(u, 0); residual
   r(u) = D p + E (f - 1) + c (c: the full-film imbalance, f = 1 everywhere, the feed's inflow
   included); generalised Jacobian column j = D[:, j] where u_j > 0, E[:, j] elsewhere; each
-  Newton step (full steps) one banded LU with partial pivoting (`_band_lu_solve`, numba,
-  nogil); where that does not converge in FULL_STEPS steps, pseudo-transient continuation
+  Newton step (full steps) one banded LU with partial pivoting (`_reynolds_band_lu`, numba,
+  nogil), after the first step of a node restarted from the last checkpoint before the
+  first switched cell (the same factor, bit for bit); where that does not converge in FULL_STEPS steps, pseudo-transient continuation
   (`FoldedJFO.solve_pseudo_time`), as the reference.
 
 numpy, scipy.sparse and numba; imported by `reynolds_table` only.
@@ -32,6 +33,8 @@ import scipy.sparse as sp
 from numba import njit
 
 from ..errors import AnalysisInputError
+from ._reynolds_band_lu import (BandLUWork, band_lu_factor, band_lu_substitute,
+                                checkpoint_interval, restart_step)
 from ._reynolds_grid import (JFO_EPS_MIN, _forces, _grid, jfo_sigma,  # noqa: F401
                              jfo_theta_of_sigma)
 from ._reynolds_grid import JFO_FULL_STEPS as FULL_STEPS
@@ -95,9 +98,7 @@ class FoldedJFO:
         self.S = _band(PT @ Sd @ self.P, nzh)
         self.cS = PT @ (Sd @ ones)
         self.store = PT @ (g.area * np.repeat(g.hc, nz))   # oil volume of a full cell (folded)
-        self.work = np.empty((self.nh, 3 * nzh + 1))
-        self.piv = np.empty(self.nh, dtype=np.int64)
-        self.ext = np.empty(self.nh, dtype=np.int64)
+        self.lu = BandLUWork(self.nh, nzh)
         self.vec = np.empty((2, self.nh))
 
     def drive(self, beta: float):
@@ -123,8 +124,9 @@ class FoldedJFO:
 
     def _newton(self, E, c, u, tol, max_iter):
         scale = max(float(np.max(np.abs(c))), 1e-300)
-        return jfo_newton_banded(self.D, E, c, u, tol * scale, max_iter, self.work, self.piv,
-                                 self.ext, self.vec)
+        w = self.lu
+        return jfo_newton_banded(self.D, E, c, u, tol * scale, max_iter, w.W, w.piv, w.ext,
+                                 self.vec, w.pat, w.ck, w.ck_ext)
 
     def solve_pseudo_time(self, beta: float, u: np.ndarray, tol: float = 1e-10) -> int:
         """The node by pseudo-transient continuation from `u` (in place): implicit Euler steps
@@ -182,86 +184,31 @@ def _residual(D, E, c, u, r):
 
 
 @njit(cache=True, nogil=True)
-def _band_lu_solve(D, E, u, rhs, W, piv, ext, x):
+def _band_lu_solve(D, E, u, rhs, W, piv, ext, x, ck, ck_ext):
     """Solve J x = rhs, J[:, j] = D[:, j] where u_j > 0 else E[:, j] (row band storage, half
-    bandwidth bw), by Gaussian elimination with partial pivoting in the band (upper bandwidth
-    grows to 2 bw at most: W[i, k] = J[i, i + k - bw], k = 0 .. 3 bw; ext[i]: the last column
-    row i has reached, so that rows without row swaps cost a bandwidth bw only). Returns False
-    if singular."""
-    n = u.size
-    bw = (D.shape[1] - 1) // 2
-    w3 = 3 * bw
-    for i in range(n):
-        ext[i] = min(i + bw, n - 1)
-        for k in range(w3 + 1):
-            W[i, k] = 0.0
-        for k in range(2 * bw + 1):
-            j = i + k - bw
-            if 0 <= j < n:
-                W[i, k] = D[i, k] if u[j] > 0.0 else E[i, k]
-    for k in range(n):
-        p = k
-        big = abs(W[k, bw])
-        for i in range(k + 1, min(k + bw, n - 1) + 1):
-            v = abs(W[i, k - i + bw])
-            if v > big:
-                big = v
-                p = i
-        piv[k] = p
-        if big == 0.0:
-            return False
-        if p != k:
-            jmax = max(ext[k], ext[p])
-            for j in range(k, jmax + 1):
-                t = W[k, j - k + bw]
-                W[k, j - k + bw] = W[p, j - p + bw]
-                W[p, j - p + bw] = t
-            t = ext[k]
-            ext[k] = ext[p]
-            ext[p] = t
-        jmax = ext[k]
-        d = W[k, bw]
-        m = jmax - k
-        prow = W[k, bw + 1:bw + 1 + m]     # the pivot row right of the diagonal (a view)
-        for i in range(k + 1, min(k + bw, n - 1) + 1):
-            l = W[i, k - i + bw] / d
-            W[i, k - i + bw] = l
-            if l != 0.0:
-                # row i, columns k + 1 .. jmax, as a view: a loop over non-negative offsets,
-                # which the compiler vectorises (the same operations, 2x faster)
-                wi = W[i, k - i + bw + 1:k - i + bw + 1 + m]
-                for j in range(m):
-                    wi[j] -= l * prow[j]
-                if jmax > ext[i]:
-                    ext[i] = jmax
-    for i in range(n):
-        x[i] = rhs[i]
-    for k in range(n):  # the row swaps and Gauss transforms in their order
-        p = piv[k]
-        if p != k:
-            t = x[k]
-            x[k] = x[p]
-            x[p] = t
-        for i in range(k + 1, min(k + bw, n - 1) + 1):
-            x[i] -= W[i, k - i + bw] * x[k]
-    for i in range(n - 1, -1, -1):
-        s = x[i]
-        for j in range(i + 1, ext[i] + 1):
-            s -= W[i, j - i + bw] * x[j]
-        x[i] = s / W[i, bw]
+    bandwidth bw), by Gaussian elimination with partial pivoting in the band
+    (`_reynolds_band_lu`, from scratch). Returns False if singular."""
+    K = checkpoint_interval((D.shape[1] - 1) // 2)
+    if not band_lu_factor(D, E, u, W, piv, ext, 0, ck, ck_ext, K):
+        return False
+    band_lu_substitute(W, piv, ext, rhs, x)
     return True
 
 
 @njit(cache=True, nogil=True)
-def jfo_newton_banded(D, E, c, u, tol, max_iter, W, piv, ext, vec):
+def jfo_newton_banded(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext):
     """Semismooth Newton on r(u) = D max(u, 0) + E min(u, 0) + c = 0 from `u` (updated in
     place), in full steps (r is piecewise linear: a full step solves the pattern it starts
     from exactly; a line search would crawl across the pattern changes); returns the steps
     taken, or -1 when max |r| > tol after max_iter steps (or a singular generalised
-    Jacobian, or a step that is not finite)."""
+    Jacobian, or a step that is not finite). pat, ck, ck_ext: the work
+    arrays of the factor's restarts (`BandLUWork`)."""
     n = u.size
     r = vec[0]
     du = vec[1]
+    bw = (D.shape[1] - 1) // 2
+    K = checkpoint_interval(bw)
+    n_fact = 0
     norm = _residual(D, E, c, u, r)
     for it in range(max_iter + 1):
         if norm <= tol:
@@ -270,8 +217,14 @@ def jfo_newton_banded(D, E, c, u, tol, max_iter, W, piv, ext, vec):
             break
         for i in range(n):
             r[i] = -r[i]
-        if not _band_lu_solve(D, E, u, r, W, piv, ext, du):
-            return -1
+        # refactor from the last checkpoint before the first switched column
+        # (`_reynolds_band_lu`: the same factor, bit for bit, as one from scratch)
+        k0 = restart_step(u, pat, n_fact, bw, K)
+        if k0 < n:
+            if not band_lu_factor(D, E, u, W, piv, ext, k0, ck, ck_ext, K):
+                return -1
+        n_fact += 1
+        band_lu_substitute(W, piv, ext, r, du)
         for i in range(n):
             u[i] += du[i]
         norm = _residual(D, E, c, u, r)
