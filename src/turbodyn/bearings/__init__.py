@@ -11,6 +11,8 @@
 | `film`            | Python API of one film, numpy reference twin, Ocvirk closed forms       |
 | `ring`            | ring speed from the torque balance; Petroff limit                       |
 | `equilibrium`     | static equilibrium of the whole rotor (condensed FE + films + rings)    |
+| `_equilibrium_model` | its condensed model (`_Prepared`, cached) and raw solver output (`_Raw`) |
+| `_equilibrium_errors` | its error messages: bearing, film, speed, remedy, starvation hint   |
 | `linearize`       | film stiffness and damping at the equilibrium, one speed or a sweep     |
 
 Derivation and modelling choices: ``docs/film_model.md``.

@@ -1,8 +1,9 @@
 """Static equilibrium of the whole rotor on its film bearings under gravity.
 
-(About 700 lines, kept whole on purpose: one solver, from the condensation of the model through
-the Newton solves over speeds, the thermal outer iteration and the error messages that name a
-film, to the result arrays; its result types are `turbodyn.bearings.equilibrium_results`.)
+The solver driver: the Newton solves over speeds, the thermal outer iteration and the result
+arrays. The condensed model and the raw solver output are `turbodyn.bearings._equilibrium_model`,
+the error messages that name a film `turbodyn.bearings._equilibrium_errors`, the result types
+`turbodyn.bearings.equilibrium_results`.
 
 Unknowns: the rotor displacement, the ring positions (x, y) of every floating ring bearing and
 the speed of every full-floating ring. Equations: FE stiffness with the consistent gravity load
@@ -53,32 +54,27 @@ from __future__ import annotations
 
 import dataclasses
 import logging
-from dataclasses import dataclass, field
 from typing import Sequence
 
 import numpy as np
 
 from ..errors import AnalysisInputError, EquilibriumError
-from ..fe.assemble import DOFS_PER_NODE, assemble_rotor, gravity_load
-from ..model.components import FloatingRingBearing, Model
+from ..model.components import Model
 from ..units import RPM_PER_RAD_S
-from ..numerics.jit import interpreted, kernels
+from ..numerics.jit import kernels
 from . import thermal as _thermal
 from .film import FilmOptions
-from .film_table import (FI_MODEL, FI_PAR, SP_CLEARANCE, SP_VISCOSITY, FilmModel, FilmTable,
-                         film_table, require_compiled_film_models)
-from .ring import petroff_ring_speed_ratio
+from .film_table import FI_MODEL, FI_PAR, SP_CLEARANCE, SP_VISCOSITY, FilmModel, film_table
 from .equilibrium_results import BearingState, Equilibrium, EquilibriumSweep, FilmState  # noqa: F401 (re-exported)
+from ._equilibrium_model import _KERNELS, _k, _klin, _prepare, _Prepared, _ratio_guess, _Raw
+from ._equilibrium_errors import _error_for
+from ._equilibrium_errors import STARVED_SUPPLY_PA, _starved, raw_eccentricities  # noqa: F401 (re-exported)
 
 __all__ = ["FilmState", "BearingState", "Equilibrium", "EquilibriumSweep", "static_equilibrium",
            "equilibrium_sweep", "hot_model", "hot_film_properties"]
 
 log = logging.getLogger(__name__)
 
-_KERNELS = "turbodyn.bearings._equilibrium_kernels"
-#: the kernel module's constants (bearing kind and status codes); the kernels themselves are
-#: taken per call from `numerics.jit.kernels` (compiled, or interpreted for a few speeds)
-_k = interpreted(_KERNELS)
 #: estimated interpreted time of one speed of the equilibrium sweep [s]: per film and fixed
 _INTERPRETED_S_PER_FILM = 3e-3
 _INTERPRETED_S_PER_SPEED = 1e-3
@@ -90,186 +86,9 @@ DEFAULT_MAX_ECCENTRICITY = 0.99
 _EPS_CAP = 1.0 - 1e-7  # hard cap of the Newton line search
 
 
-
-
-@dataclass(frozen=True)
-class _Prepared:
-    names: tuple[str, ...]
-    types: tuple[str, ...]
-    nodes: tuple[int, ...]
-    bearings: tuple
-    btype: np.ndarray
-    jidx: np.ndarray
-    ridx: np.ndarray
-    sidx: np.ndarray
-    films: np.ndarray
-    table: FilmTable  # the film table; its packed rows drive every film loop of the kernels
-    bx: np.ndarray    # (nb, BX_N): kind, journal / ring / ring-speed index in the unknowns
-    ring_mass: np.ndarray
-    ring_fix: np.ndarray  # (nb, 2) prescribed position of semi-floating rings [m]
-    g: np.ndarray
-    master_dofs: np.ndarray
-    slave_dofs: np.ndarray
-    Kc: np.ndarray
-    fc: np.ndarray
-    S: np.ndarray  # q_s = qs0 - S q_m
-    qs0: np.ndarray
-    master_share: np.ndarray
-    col_len: np.ndarray
-    n_unknowns: int
-    n_rotor: int
-    linear: tuple  # (bearing index, LinearBearing)
-    # lumped thermal model: its network and the model (for the hot film tables); else None
-    thermal_net: object = None
-    model: Model | None = field(default=None, repr=False, compare=False)
-
-
-_CACHE: dict[int, tuple[Model, _Prepared]] = {}
-_CACHE_SIZE = 16
-_TYPE_NAME = {_k.B_LINEAR: "linear", _k.B_PLAIN: "plain", _k.B_FRB_FULL: "floating_ring",
-              _k.B_FRB_SEMI: "floating_ring"}
-
-
-def _prepare(model: Model) -> _Prepared:
-    hit = _CACHE.get(id(model))
-    if hit is not None and hit[0] is model:
-        return hit[1]
-    prep = _build(model)
-    if len(_CACHE) >= _CACHE_SIZE:
-        _CACHE.pop(next(iter(_CACHE)))
-    _CACHE[id(model)] = (model, prep)
-    return prep
-
-
-def _build(model: Model) -> _Prepared:
-    # as the analyses see them: a film without its own viscosity has the oil's
-    bearings = tuple(model.bearing(b.name) for b in model.bearings)
-    if not bearings:
-        raise AnalysisInputError(f"model {model.name!r} has no bearings: no static equilibrium")
-    nodes = []
-    for b in bearings:
-        if b.node not in nodes:
-            nodes.append(b.node)
-    if len(nodes) < 2:
-        raise AnalysisInputError(
-            f"model {model.name!r}: the rotor rests on bearings at node {nodes[0]} only "
-            f"(bearings {', '.join(b.name for b in bearings)}: set bearings.NAME.node of one of "
-            f"them to another node); a static equilibrium needs bearings at two or more distinct "
-            f"nodes (a single support cannot resist the moment of the weight)")
-    nb = len(bearings)
-    table = film_table(model)  # bodies, speeds, geometry and viscosity of every film
-    require_compiled_film_models(table, "static equilibrium and linear analyses")
-    btype = np.array([int(k) for k in table.kinds], dtype=np.int64)
-    jidx = np.array([2 * nodes.index(b.node) for b in bearings], dtype=np.int64)
-    ridx = -np.ones(nb, dtype=np.int64)
-    sidx = -np.ones(nb, dtype=np.int64)
-    films = table.geometry_array()
-    ring_mass = np.zeros(nb)
-    ring_fix = np.zeros((nb, 2))
-    nm = 2 * len(nodes)
-    n_ring = len(table.rings)
-    col_len = np.zeros(nm + 2 * n_ring + sum(r.spin >= 0 for r in table.rings))
-    for k, r in enumerate(table.rings):  # unknowns: ring (x, y) after the journals, then speeds
-        i = r.bearing_index
-        ring_mass[i] = r.mass_kg
-        ridx[i] = nm + 2 * k
-        col_len[ridx[i]:ridx[i] + 2] = films[i, 1, 2]
-        if r.spin >= 0:
-            sidx[i] = nm + 2 * n_ring + r.spin
-            col_len[sidx[i]] = 1.0
-        else:
-            ring_fix[i] = bearings[i].ring_static_position_m
-    linear = [(i, b) for i, b in enumerate(bearings) if btype[i] == _k.B_LINEAR]
-    for i in range(nb):
-        # column scale of a journal: the largest clearance (sum) of the bearings at its node
-        c = 1e-6 if btype[i] == _k.B_LINEAR else np.nansum(films[i, :, 2])
-        col_len[jidx[i]:jidx[i] + 2] = np.maximum(col_len[jidx[i]:jidx[i] + 2], c)
-    master_share = np.array([sum(bb.node == b.node for bb in bearings) for b in bearings],
-                            dtype=float)
-    rot = assemble_rotor(model)
-    f = gravity_load(model, rot.M)
-    n_rotor = rot.K.shape[0]
-    master_dofs = np.array([DOFS_PER_NODE * (n - 1) + d for n in nodes for d in (0, 1)])
-    is_slave = np.ones(n_rotor, dtype=bool)  # (not np.setdiff1d: it imports numpy.ma)
-    is_slave[master_dofs] = False
-    slave_dofs = np.flatnonzero(is_slave)
-    K = rot.K
-    Kss = K[np.ix_(slave_dofs, slave_dofs)]
-    Ksm = K[np.ix_(slave_dofs, master_dofs)]
-    try:
-        np.linalg.cholesky(Kss)  # positive definite: the rotor is held by its bearing nodes
-    except np.linalg.LinAlgError as exc:  # pragma: no cover - guarded by the node count
-        raise AnalysisInputError(
-            f"model {model.name!r}: the rotor is not statically supported by its bearings "
-            f"at nodes {nodes}") from exc
-    Sq = np.linalg.solve(Kss, np.column_stack([Ksm, f[slave_dofs]]))
-    S, qs0 = Sq[:, :-1], Sq[:, -1]
-    Kmm = K[np.ix_(master_dofs, master_dofs)]
-    Kc = Kmm - Ksm.T @ S
-    fc = f[master_dofs] - Ksm.T @ qs0
-    # remove round-off: the condensed stiffness is symmetric
-    Kc = 0.5 * (Kc + Kc.T)
-    scale = np.abs(np.diag(Kmm)).max()
-    Kc[np.abs(Kc) < 1e-12 * scale] = 0.0
-    return _Prepared(
-        names=tuple(b.name for b in bearings),
-        types=tuple(_TYPE_NAME[int(t)] for t in btype),
-        nodes=tuple(int(b.node) for b in bearings), bearings=bearings,
-        btype=btype, jidx=jidx, ridx=ridx, sidx=sidx, films=films, table=table,
-        bx=np.ascontiguousarray(np.stack([btype, jidx, ridx, sidx], axis=1)), ring_mass=ring_mass,
-        ring_fix=ring_fix, g=np.asarray(model.gravity.vector_m_s2, dtype=float),
-        master_dofs=master_dofs, slave_dofs=slave_dofs, Kc=np.ascontiguousarray(Kc),
-        fc=np.ascontiguousarray(fc), S=S, qs0=qs0, master_share=master_share, col_len=col_len, n_unknowns=len(col_len),
-        n_rotor=n_rotor, linear=tuple(linear),
-        thermal_net=(_thermal.network(model, table) if model.thermal.model == "lumped"
-                     else None), model=model)
-
-
-def _klin(prep: _Prepared, speeds: np.ndarray) -> np.ndarray:
-    out = np.zeros((len(speeds), len(prep.names), 2, 2))
-    for i, b in prep.linear:
-        if b.speeds_rad_s is None:
-            out[:, i] = np.asarray(b.stiffness_n_m, dtype=float)
-        else:
-            for s, w in enumerate(speeds):
-                out[s, i] = b.coefficients(float(w))[0]
-    return out
-
-
-def _ratio_guess(prep: _Prepared, options: FilmOptions) -> np.ndarray:
-    out = np.zeros(len(prep.names))
-    for i, b in enumerate(prep.bearings):
-        if isinstance(b, FloatingRingBearing):
-            out[i] = petroff_ring_speed_ratio(b, options)
-    return out
-
-
 # --------------------------------------------------------------------------------------------
 # solving
 # --------------------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class _Raw:
-    speeds: np.ndarray
-    U: np.ndarray
-    status: np.ndarray
-    iters: np.ndarray
-    resid: np.ndarray
-    fail_bf: np.ndarray
-    states: np.ndarray
-    K: np.ndarray
-    Cd: np.ndarray
-    films: np.ndarray | None = None    # (ns, nb, 2, 4) per-speed film geometry (thermal); None: prep's
-    params: np.ndarray | None = None   # (ns, n_params) per-speed film parameter blocks (thermal)
-    thermal: tuple | None = None       # per speed: turbodyn.bearings.thermal.ThermalResult or None
-    errors: tuple | None = None        # per speed: the EquilibriumError of the thermal solve or None
-
-    def film_geometry(self, prep: "_Prepared") -> np.ndarray:
-        """(ns, nb, 2, 4): (R, L, C, mu) of every film at every speed."""
-        if self.films is not None:
-            return self.films
-        return np.broadcast_to(prep.films, (len(self.speeds),) + prep.films.shape)
-
 
 def _interpreted_s(prep: _Prepared, n_solves: float) -> float:
     """Estimated interpreted time of `n_solves` one-speed equilibria [s] (`numerics.jit`)."""
@@ -389,170 +208,6 @@ def _solve_raw_thermal(prep: _Prepared, speeds: np.ndarray, u_start: np.ndarray 
                 params=params, thermal=tuple(results), errors=tuple(errors))
 
 
-_FILM_LABEL = ("inner film", "outer film")
-
-
-def _film_label(prep: _Prepared, b: int, f: int) -> str:
-    return "film" if prep.types[b] == "plain" else _FILM_LABEL[f]
-
-
-def _film_key(prep: _Prepared, b: int, f: int) -> str:
-    return ("inner", "outer")[f]
-
-
-def _remedy(prep: _Prepared, b: int, f: int) -> str:
-    """What to change so that film f of bearing b can carry its load (the TOML fields)."""
-    key = "film" if prep.types[b] == "plain" else _film_key(prep, b, f)
-    path = f"bearings.{prep.names[b]}.{key}"
-    return (f"; to carry it, raise the speed, {path}.viscosity_pa_s or {path}.length_mm, or "
-            f"lower {path}.clearance_um or the load")
-
-
-#: below this supply pressure [Pa] a fed mass-conserving film that fails gets the starvation hint
-STARVED_SUPPLY_PA = 0.2e5
-
-
-def _starved(prep: _Prepared, b: int, f: int, omega_outer_rad_s: float | None = None) -> str:
-    """A hint when film f of bearing b is a fed mass-conserving film at (nearly) ambient feed
-    pressure: its feed cells then take the oil the film needs and it starves (it carries
-    almost no load, docs/reynolds_seed.md); '' otherwise. The feed pressure is the supply
-    pressure, or, for the inner film of a full-floating ring (fed through the turning ring),
-    the supply pressure less the centrifugal drop at the ring speed `omega_outer_rad_s` (the
-    film's outer surface speed in the failed state; docs/film_model.md section 7.3)."""
-    model = prep.model
-    if model is None:
-        return ""
-    bearing = prep.bearings[b]
-    film = getattr(bearing, "film" if prep.types[b] == "plain" else _film_key(prep, b, f), None)
-    if (film is None or film.feed is None or film.film_model != "reynolds"
-            or (film.cavitation or "mass_conserving") != "mass_conserving"):
-        return ""
-    ps = float(model.oil.supply_pressure_pa)
-    key = "film" if prep.types[b] == "plain" else _film_key(prep, b, f)
-    if ps < STARVED_SUPPLY_PA:
-        return (f"; this mass-conserving film is fed ({film.feed.kind}) at a supply pressure "
-                f"of {ps / 1e5:.3g} bar (oil.supply_pressure_bar): a feed near ambient "
-                f"pressure takes the oil the film needs and it starves; raise "
-                f"oil.supply_pressure_bar (a few bar) or remove bearings.{prep.names[b]}.{key}"
-                f".feed")
-    entry = next((e for e in prep.table.films if e.bearing_index == b and e.slot == f), None)
-    if (entry is None or entry.centrifugal_head_kg_m <= 0.0 or omega_outer_rad_s is None
-            or not np.isfinite(omega_outer_rad_s)):
-        return ""
-    w = float(omega_outer_rad_s)
-    p_feed = float(entry.supply_pressure_at(w))
-    if p_feed >= STARVED_SUPPLY_PA:
-        return ""
-    drop = entry.centrifugal_head_kg_m * w * w
-    return (f"; this mass-conserving film is fed ({film.feed.kind}) through the turning ring: "
-            f"at its ring speed of {abs(w) * RPM_PER_RAD_S:.6g} rpm the centrifugal drop "
-            f"across the ring's wall (k omega_ring^2 = {drop / 1e5:.3g} bar, k = "
-            f"{entry.centrifugal_head_kg_m:.4g} kg/m) leaves a feed pressure of "
-            f"{p_feed / 1e5:.3g} bar of the {ps / 1e5:.3g} bar supply (oil.supply_pressure_bar; "
-            f"docs/film_model.md section 7.3): a feed near ambient pressure takes the oil the "
-            f"film needs and it starves; raise oil.supply_pressure_bar above the drop (to more "
-            f"than {(drop + STARVED_SUPPLY_PA) / 1e5:.3g} bar at this ring speed) or remove "
-            f"bearings.{prep.names[b]}.{key}.feed")
-
-
-def _starved_hint(prep: _Prepared, raw: _Raw, i: int, b: int, f: int) -> str:
-    """The starvation hint (`_starved`) of film f of bearing b in the failed state of speed
-    index i, or else that of the first other film that starves in it (named: a starving film
-    need not be the most eccentric one); '' if none does."""
-    own = _starved(prep, b, f, raw.states[i, b, f, 7])
-    if own:
-        return own
-    for e in prep.table.films:
-        bb, ff = e.bearing_index, e.slot
-        if (bb, ff) != (b, f):
-            hint = _starved(prep, bb, ff, raw.states[i, bb, ff, 7])
-            if hint:
-                return f"; bearing {prep.names[bb]!r}, {_film_label(prep, bb, ff)}:{hint[1:]}"
-    return ""
-
-
-def _error_for(prep: _Prepared, raw: _Raw, i: int,
-               max_eccentricity: float) -> EquilibriumError | None:
-    """The EquilibriumError of speed index i, or None if the solution is acceptable."""
-    w = float(raw.speeds[i])
-    rpm = w * RPM_PER_RAD_S
-    st = int(raw.status[i])
-    if raw.errors is not None and raw.errors[i] is not None:
-        return raw.errors[i]
-    geometry = raw.film_geometry(prep)[i]
-    if st == _k.ST_NO_CAPACITY:
-        b, f = (int(v) for v in raw.fail_bf[i])
-        name = prep.names[b]
-        label = _film_label(prep, b, f)
-        why = ("its surfaces do not move (surface-speed sum 0), and a short film without "
-               "surface motion has no static load capacity")
-        hint = "; give a rotor speed > 0" if w == 0 else ""
-        return EquilibriumError(
-            f"no hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, {label} "
-            f"must carry a static load but {why}{hint}", bearing=name, film=_film_key(prep, b, f),
-            speed_rad_s=w, diagnostics={"status": "no_load_capacity"})
-    ecc = raw_eccentricities(prep, raw.U[i], geometry)
-    worst = np.nanargmax(ecc) if np.isfinite(ecc).any() else None
-    if st != _k.ST_OK:
-        diag = {"status": {1: "max_iterations", 2: "line_search", 3: "singular_jacobian",
-                           5: "non_finite"}.get(st, str(st)), "residual": float(raw.resid[i]),
-                "iterations": int(raw.iters[i])}
-        if worst is None:
-            return EquilibriumError(f"static equilibrium solver failed at {rpm:.6g} rpm "
-                                    f"({diag['status']})", speed_rad_s=w, diagnostics=diag)
-        b, f = divmod(int(worst), 2)
-        name = prep.names[b]
-        label = _film_label(prep, b, f)
-        e = float(ecc[b, f])
-        diag["eccentricity_ratio"] = e
-        if e > max_eccentricity:
-            msg = (f"no hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, "
-                   f"{label} cannot carry its load (the iteration drove its eccentricity ratio "
-                   f"to {e:.6g}, limit {max_eccentricity:g}){_remedy(prep, b, f)}"
-                   f"{_starved_hint(prep, raw, i, b, f)}")
-        else:
-            msg = (f"static equilibrium solver did not converge at {rpm:.6g} rpm "
-                   f"({diag['status']}, scaled residual {raw.resid[i]:.3g}); most eccentric: "
-                   f"bearing {name!r}, {label}, eccentricity ratio {e:.6g}"
-                   f"{_starved_hint(prep, raw, i, b, f)}")
-        return EquilibriumError(msg, bearing=name, film=_film_key(prep, b, f), speed_rad_s=w,
-                                diagnostics=diag)
-    if worst is not None and ecc.flat[worst] > max_eccentricity:
-        b, f = divmod(int(worst), 2)
-        name = prep.names[b]
-        label = _film_label(prep, b, f)
-        e = float(ecc[b, f])
-        load = float(np.hypot(*raw.states[i, b, f, 2:4]))
-        return EquilibriumError(
-            f"no acceptable hydrodynamic static equilibrium at {rpm:.6g} rpm: bearing {name!r}, "
-            f"{label} cannot carry its load of {load:.4g} N: eccentricity ratio {e:.6g} exceeds "
-            f"the limit {max_eccentricity:g} (minimum film thickness "
-            f"{(1 - e) * geometry[b, f, 2]:.3g} m){_remedy(prep, b, f)}"
-            f"{_starved_hint(prep, raw, i, b, f)}", bearing=name, film=_film_key(prep, b, f),
-            speed_rad_s=w, diagnostics={"status": "eccentricity_limit", "eccentricity_ratio": e,
-                                        "load_n": load})
-    return None
-
-
-def raw_eccentricities(prep: _Prepared, u: np.ndarray, films: np.ndarray | None = None
-                       ) -> np.ndarray:
-    """(nb, 2) film eccentricity ratios at the unknown vector u (NaN: no such film); `films`:
-    the (nb, 2, 4) film geometry (default: the model's cold one)."""
-    films = prep.films if films is None else films
-    out = np.full((len(prep.names), 2), np.nan)
-    for b in range(len(prep.names)):
-        bt = prep.btype[b]
-        if bt == _k.B_LINEAR:
-            continue
-        j = u[prep.jidx[b]:prep.jidx[b] + 2]
-        if bt == _k.B_PLAIN:
-            out[b, 0] = np.hypot(*j) / films[b, 0, 2]
-        else:
-            r = u[prep.ridx[b]:prep.ridx[b] + 2]
-            out[b, 0] = np.hypot(*(j - r)) / films[b, 0, 2]
-            if bt == _k.B_FRB_FULL:  # a semi-floating ring's position is prescribed, not solved
-                out[b, 1] = np.hypot(*r) / films[b, 1, 2]
-    return out
 
 
 def _wrap_deg(a):
