@@ -197,7 +197,7 @@ def nodes_fed(l_over_d, eps, nt, nz, theta, s_nodes, fed, cavitation):
             fo.s = s
             # the prediction from the previous directions: linear extrapolation in theta
             pred = None
-            if u_last[k] is not None:
+            if jfo and u_last[k] is not None:
                 pred = u_last[k].copy()
                 if u_last2[k] is not None:
                     pred += (u_last[k] - u_last2[k]) * ((theta[j] - theta[j - 1])
