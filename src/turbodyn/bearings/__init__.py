@@ -13,7 +13,22 @@
 | `equilibrium`     | static equilibrium of the whole rotor (condensed FE + films + rings)    |
 | `_equilibrium_model` | its condensed model (`_Prepared`, cached) and raw solver output (`_Raw`) |
 | `_equilibrium_errors` | its error messages: bearing, film, speed, remedy, starvation hint   |
+| `equilibrium_results` | its results: FilmState, BearingState, Equilibrium, EquilibriumSweep |
 | `linearize`       | film stiffness and damping at the equilibrium, one speed or a sweep     |
+| `thermal`         | lumped thermal model of the films (docs/thermal.md)                     |
+| `reynolds`        | finite-length film: the Reynolds equation, direct (reference) solver    |
+| `reynolds_table`  | its interpolation tables (build, cache, numpy twin): every analysis'    |
+|                   | fast path                                                               |
+| `reynolds_fields` | per-film pressure fields at the static equilibrium                      |
+| `_reynolds_grid`  | the finite-volume grid shared by the solver and the tables              |
+| `_reynolds_kernels`, `_reynolds_patches` | compiled table evaluation: forces, Jacobian; |
+|                   | the bicubic Hermite patches                                              |
+| `_reynolds_layout` | constants shared by the table builder and the kernels                  |
+| `_reynolds_fed`, `_reynolds_fed_nodes` | tables of fed films: feed, supply-ratio nodes, |
+|                   | node solves                                                              |
+| `_reynolds_jfo`   | compiled node solvers: Swift-Stieber active set, mass-conserving Newton |
+| `_reynolds_band_lu` | the Newton's banded LU and its restarts from checkpoints              |
+| `_reynolds_jfo_band` | the mass-conserving table's node data, optional band regularisation |
 
 Derivation and modelling choices: ``docs/film_model.md``.
 """
