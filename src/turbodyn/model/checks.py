@@ -118,17 +118,23 @@ _VISCOSITY_HINTS = ("a value in mPa s would be larger: check the unit",
                     "a value in mPa s typed into a _pa_s field?")
 
 
+def _real(v: Any) -> bool:
+    """Whether a raw value is a number (not a bool): the readers report any other as an error,
+    so a plausibility warning is only judged for numbers."""
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 def _plausible_viscosities(warnings: Problems, data: Mapping[str, Any],
                            raw_bearings: Mapping[str, Mapping]) -> None:
     oil = data.get("oil")
-    if isinstance(oil, dict) and "viscosity_pa_s" in oil:
+    if isinstance(oil, dict) and _real(oil.get("viscosity_pa_s")):
         _warn_range(warnings, "oil.viscosity_pa_s", oil["viscosity_pa_s"],
                     float(oil["viscosity_pa_s"]), *PLAUSIBLE_VISCOSITY_PA_S, "viscosity", " Pa s",
                     _VISCOSITY_HINTS)
     for name, b in raw_bearings.items():
         for key in ("inner", "outer", "film"):
             f = b.get(key)
-            if isinstance(f, dict) and "viscosity_pa_s" in f:
+            if isinstance(f, dict) and _real(f.get("viscosity_pa_s")):
                 _warn_range(warnings, join_path(join_path(join_path("bearings", name), key),
                                                 "viscosity_pa_s"), f["viscosity_pa_s"],
                             float(f["viscosity_pa_s"]), *PLAUSIBLE_VISCOSITY_PA_S, "viscosity",
