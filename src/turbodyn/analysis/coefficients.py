@@ -19,6 +19,7 @@ import numpy as np
 import xarray as xr
 
 from ..model.components import FloatingRingBearing, Model, PlainJournalBearing
+from .modal import check_film_speeds, check_speeds
 
 __all__ = ["film_coefficients", "CONVENTION", "COEFFICIENT_NAMES"]
 
@@ -63,7 +64,8 @@ def film_coefficients(model: Model, speeds_rad_s: Sequence[float], *, options=No
 
     films = [i for i, b in enumerate(model.bearings)
              if isinstance(b, (FloatingRingBearing, PlainJournalBearing))]
-    speeds = np.asarray(speeds_rad_s, dtype=float)
+    speeds = check_speeds(speeds_rad_s)
+    check_film_speeds(model, speeds, "speeds_rad_s")
     sw = bearing_coefficients_sweep(model, speeds, options=options or FilmOptions(),
                                     on_error=on_error)
     eq = sw.equilibrium

@@ -317,9 +317,13 @@ def _start_vector(prep: _Prepared, initial) -> np.ndarray | None:
 
 
 def _check_speeds(speeds) -> np.ndarray:
-    s = np.atleast_1d(np.asarray(speeds, dtype=float))
-    if s.ndim != 1 or not np.all(np.isfinite(s)):
-        raise AnalysisInputError(f"speeds must be a finite 1-D sequence of rad/s (got {speeds!r})")
+    try:
+        s = np.atleast_1d(np.asarray(speeds, dtype=float))
+    except (TypeError, ValueError):
+        s = None
+    if s is None or s.ndim != 1 or s.size == 0 or not np.all(np.isfinite(s)):
+        raise AnalysisInputError(f"speeds must be a finite, non-empty 1-D sequence of rad/s "
+                                 f"(got {speeds!r})")
     return s
 
 

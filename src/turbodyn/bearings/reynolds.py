@@ -217,6 +217,14 @@ def solve_reynolds(x: float, y: float, vx: float, vy: float, omega_inner: float,
     -------
     ReynoldsSolution
     """
+    for name, v, unit in (("x", x, "m"), ("y", y, "m"), ("vx", vx, "m/s"), ("vy", vy, "m/s"),
+                          ("omega_inner", omega_inner, "rad/s"),
+                          ("omega_outer", omega_outer, "rad/s"),
+                          ("supply_pressure_pa", supply_pressure_pa, "Pa"),
+                          ("feed_angle_rad", feed_angle_rad, "rad")):
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) \
+                or not math.isfinite(v):
+            raise AnalysisInputError(f"{name}: got {v!r}, must be a finite number in {unit}")
     if feed is None:
         feed = "none" if cavitation in ("half_sommerfeld", "none") else "max_film_line"
     nt, nz = _check(cavitation, feed, mesh, x, y, film)
