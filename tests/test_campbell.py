@@ -256,9 +256,16 @@ def test_invalid_input(kwargs, message):
 
 @pytest.mark.parametrize("kwargs,message", [
     ({"stiffness_n_m": [1e6, -1.0]},
-     "stiffness_n_m: must be a non-empty 1-D sequence of finite stiffnesses > 0 N/m "
-     "(got [1000000.0, -1.0])"),
+     "stiffness_n_m: must be a non-empty 1-D sequence of finite stiffnesses > 0 and <= 1e+20 "
+     "N/m (the limit of linear bearing coefficients; got [1000000.0, -1.0])"),
+    # beyond the limit K0 + k Ks overflowed and scipy's eigh raised a ValueError
+    ({"stiffness_n_m": [1e308]},
+     "stiffness_n_m: must be a non-empty 1-D sequence of finite stiffnesses > 0 and <= 1e+20 "
+     "N/m (the limit of linear bearing coefficients; got [1e+308])"),
     ({"n_modes": 0}, "n_modes: must be an integer >= 1 (got 0)"),
+    # more modes than the subspace holds: was numpy's 'Maximum allowed dimension exceeded'
+    ({"n_modes": 10 ** 22}, "n_modes: got 10000000000000000000000, must be <= 4, the modes of "
+                            "one whirl sense of model 'rigid' (2 nodes)"),
 ])
 def test_critical_map_invalid_input(kwargs, message):
     model, _, _ = rigid_rotor(1e6 * np.eye(2), np.zeros((2, 2)))

@@ -32,6 +32,7 @@ from scipy.linalg import eigh
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, assemble_rotor
 from ..model.components import Model
+from ..model.limits import MAX_COEFFICIENT
 from ..units import RPM_PER_RAD_S
 from .modal import _base_attrs, check_n_modes
 
@@ -78,9 +79,11 @@ def critical_speed_map(model: Model, stiffness_n_m=None, n_modes: int = 4) -> xr
     except (TypeError, ValueError):
         raise AnalysisInputError(f"stiffness_n_m: must be numbers in N/m "
                                  f"(got {stiffness_n_m!r})") from None
-    if ks.ndim != 1 or ks.size == 0 or np.any(~np.isfinite(ks) | (ks <= 0)):
+    if ks.ndim != 1 or ks.size == 0 or np.any(~np.isfinite(ks) | (ks <= 0)
+                                               | (ks > MAX_COEFFICIENT)):
         raise AnalysisInputError(f"stiffness_n_m: must be a non-empty 1-D sequence of finite "
-                                 f"stiffnesses > 0 N/m (got {stiffness_n_m!r})")
+                                 f"stiffnesses > 0 and <= {MAX_COEFFICIENT:g} N/m (the limit "
+                                 f"of linear bearing coefficients; got {stiffness_n_m!r})")
     n_modes = check_n_modes(n_modes)
     nodes = sorted({b.node for b in model.bearings})
     if len(nodes) < 2:
@@ -92,6 +95,10 @@ def critical_speed_map(model: Model, stiffness_n_m=None, n_modes: int = 4) -> xr
     sel = np.zeros(DOFS_PER_NODE * n)
     for node in nodes:
         sel[DOFS_PER_NODE * (node - 1):DOFS_PER_NODE * (node - 1) + 2] = 1.0
+    n_dof = DOFS_PER_NODE * n // 2     # the dimension of each whirl sense's subspace
+    if n_modes > n_dof:
+        raise AnalysisInputError(f"n_modes: got {n_modes}, must be <= {n_dof}, the modes of one "
+                                 f"whirl sense of model {model.name!r} ({n} nodes)")
     out = {}
     for sense, name in ((1, "forward"), (-1, "backward")):
         P = whirl_projection(n, sense)
