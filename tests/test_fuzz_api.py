@@ -57,3 +57,35 @@ def test_the_reynolds_solver_names_a_bad_state_argument(arg):
             kw[arg] = v
         with pytest.raises(AnalysisInputError, match=rf"^{arg}: got .*must be a finite number"):
             td.solve_reynolds(*(st[a] for a in ARGS), film, mesh=(16, 4), **kw)
+
+
+RUNUP_BAD = (math.nan, math.inf, "x", [], [[1.0]], {"a": 1.0})
+
+
+def _runup_calls(m, v):
+    from turbodyn.transient.profile import ConstantSpeed, LinearProfile
+    yield "duration_s", lambda: td.run_up(m, 6000.0, duration_s=v)
+    yield "profile|omega_rad_s", lambda: td.run_up(m, v, duration_s=1e-4)
+    yield "start_rad_s", lambda: LinearProfile(v, 7000.0, 1e-4)
+    yield "end_rad_s", lambda: LinearProfile(6000.0, v, 1e-4)
+    yield "ramp_s", lambda: LinearProfile(6000.0, 7000.0, v)
+    yield "omega_rad_s", lambda: ConstantSpeed(v)
+    yield "TableProfile", lambda: td.run_up(m, ([0.0, v], [6000.0, 7000.0]), duration_s=1e-4)
+    yield "unbalance_offset_m", lambda: td.run_up(m, 6000.0, duration_s=1e-4,
+                                                  unbalance_offset_m=v)
+    yield "modal_reduction", lambda: td.run_up(m, 6000.0, duration_s=1e-4, modal_reduction=v)
+    yield "initial_state", lambda: td.run_up(m, 6000.0, duration_s=1e-4, initial_state=v)
+    yield "rtol", lambda: td.run_up(m, 6000.0, duration_s=1e-4, rtol=v)
+    yield "sample_rate_hz", lambda: td.run_up(m, 6000.0, duration_s=1e-4, sample_rate_hz=v)
+
+
+def test_bad_run_up_arguments_are_input_errors_naming_them(seed):
+    """Before: a string, a list or a table for duration_s, a profile's speeds or times,
+    unbalance_offset_m, modal_reduction or initial_state was a ValueError or TypeError from
+    float() or numpy. Each is rejected before any integration."""
+    for v in RUNUP_BAD:
+        for name, call in _runup_calls(seed, v):
+            with pytest.raises(AnalysisInputError) as exc:
+                call()
+            msg = str(exc.value)
+            assert any(n in msg for n in name.split("|")), (name, v, msg)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._args import as_float, as_float_array
 from ..errors import AnalysisInputError
 
 TWO_PI = 2.0 * math.pi
@@ -68,7 +69,7 @@ class SpeedProfile(ABC):
 
 
 def _check_speed(v, name):
-    v = float(v)
+    v = as_float(v, name, "rad/s")
     if not math.isfinite(v) or v < 0:
         raise AnalysisInputError(f"{name}: rotor speed must be finite and >= 0 rad/s (got {v})")
     return v
@@ -104,9 +105,10 @@ class LinearProfile(SpeedProfile):
     def __post_init__(self):
         _check_speed(self.start_rad_s, "start_rad_s")
         _check_speed(self.end_rad_s, "end_rad_s")
-        if not (math.isfinite(self.ramp_s) and self.ramp_s > 0):
+        if not (math.isfinite(as_float(self.ramp_s, "ramp_s", "s")) and self.ramp_s > 0):
             raise AnalysisInputError(f"ramp_s: must be finite and > 0 s (got {self.ramp_s})")
-        if not (math.isfinite(self.t_start_s) and self.t_start_s >= 0):
+        if not (math.isfinite(as_float(self.t_start_s, "t_start_s", "s"))
+                and self.t_start_s >= 0):
             raise AnalysisInputError(f"t_start_s: must be finite and >= 0 s (got {self.t_start_s})")
 
     def knots(self, duration_s):
@@ -133,13 +135,16 @@ class TableProfile(SpeedProfile):
     speeds_rad_s: tuple
 
     def __post_init__(self):
-        t = np.asarray(self.times_s, dtype=float)
-        w = np.asarray(self.speeds_rad_s, dtype=float)
+        t = as_float_array(self.times_s, "TableProfile.times_s", "s")
+        w = as_float_array(self.speeds_rad_s, "TableProfile.speeds_rad_s", "rad/s")
         if t.ndim != 1 or t.shape != w.shape or t.size < 1:
             raise AnalysisInputError("TableProfile: times_s and speeds_rad_s must be 1-D of equal "
                                      f"length >= 1 (got {t.shape} and {w.shape})")
         if t[0] != 0.0:
             raise AnalysisInputError(f"TableProfile: the first time must be 0 s (got {t[0]})")
+        if not np.all(np.isfinite(t)):
+            raise AnalysisInputError(f"TableProfile: times_s must be finite (got "
+                                     f"{float(t[~np.isfinite(t)][0])!r} s)")
         if np.any(np.diff(t) <= 0):
             raise AnalysisInputError("TableProfile: times_s must be strictly increasing")
         for v in w:

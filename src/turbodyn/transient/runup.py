@@ -17,6 +17,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
+from .._args import as_float, as_float_array
 from .. import __version__
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE
@@ -321,7 +322,7 @@ def run_up(model: Model, profile, *, duration_s: float,
     method = solver.method_name
     film_options = film_options or FilmOptions()
     prof = _profile_or_error(profile)
-    duration_s = float(duration_s)
+    duration_s = as_float(duration_s, "duration_s", "s")
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise AnalysisInputError(f"duration_s: must be > 0 s (got {duration_s})")
     tk, wk, pk = prof.arrays(duration_s)
@@ -353,7 +354,7 @@ def run_up(model: Model, profile, *, duration_s: float,
                                      "equilibrium to start from; pass initial_state")
         y0 = equilibrium_state(system, omega0, film_options)
     else:
-        y0 = np.asarray(initial_state, dtype=float).copy()
+        y0 = as_float_array(initial_state, "initial_state", "SI units").copy()
         if y0.shape != (system.n_state,):
             raise AnalysisInputError(f"initial_state: expected shape ({system.n_state},), "
                                      f"got {y0.shape}")

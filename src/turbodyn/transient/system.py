@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._args import as_float
 from ..bearings.film_table import (Body, FilmEntry, FilmTable, Speed, film_table,
                                    require_compiled_film_models)
 from ..errors import AnalysisInputError
@@ -305,7 +306,7 @@ def resolve_unbalances(model: Model, unbalance_offset_m: float | None):
             d = model.disk(u.disk)
             out.append((d.node, float(u.magnitude_kg_m), float(u.phase_rad), u.name))
         return out
-    e = float(unbalance_offset_m)
+    e = as_float(unbalance_offset_m, "unbalance_offset_m", "m")
     if not math.isfinite(e) or e < 0:
         raise AnalysisInputError(f"unbalance_offset_m: must be finite and >= 0 (got {e})")
     phases = {u.disk: u.phase_rad for u in model.unbalances}
@@ -343,6 +344,7 @@ def build_system(model: Model, *, modal_cutoff_hz: float | None = None,
     if modal_cutoff_hz is None:
         T = np.eye(nr)
     else:
+        modal_cutoff_hz = as_float(modal_cutoff_hz, "modal_reduction", "Hz")
         if not (math.isfinite(modal_cutoff_hz) and modal_cutoff_hz > 0):
             raise AnalysisInputError(f"modal_reduction: cut-off must be > 0 Hz (got {modal_cutoff_hz})")
         modal_f, T = free_free_modes(model, modal_cutoff_hz)
