@@ -89,3 +89,37 @@ def test_bad_run_up_arguments_are_input_errors_naming_them(seed):
                 call()
             msg = str(exc.value)
             assert any(n in msg for n in name.split("|")), (name, v, msg)
+
+
+KEYWORD_POOL = (math.nan, math.inf, -1, 0, "x", [], True, 10 ** 22)
+
+
+def _keyword_cases():
+    import inspect
+    calls = {"modes": (1e4,), "mode_table": (1e4,), "campbell": ([1e4, 2e4],),
+             "unbalance_response": ([1e4, 2e4],), "static_deflection": (),
+             "critical_speed_map": (), "film_coefficients": ([1e4],),
+             "static_equilibrium": (1e4,), "equilibrium_sweep": ([1e4],), "hot_model": (1e4,)}
+    for name, args in calls.items():
+        for p, par in inspect.signature(getattr(td, name)).parameters.items():
+            if par.default is inspect.Parameter.empty or p in ("options", "initial"):
+                continue
+            if par.default is None or isinstance(par.default, (int, float)):
+                yield name, args, p
+
+
+@pytest.mark.parametrize("name, args, keyword", list(_keyword_cases()),
+                         ids=[f"{n}-{k}" for n, _, k in _keyword_cases()])
+def test_numeric_keywords_refuse_what_is_no_valid_number(seed, name, args, keyword):
+    """Every numeric keyword of the analyses (n_modes, refine, tol, max_iterations,
+    max_eccentricity, stiffness_n_m, unbalances, ...): a value of the wrong type or not finite
+    is a turbodyn error, never a ValueError, TypeError or OverflowError from float(), int() or
+    numpy (before: 34 such cases), and never accepted."""
+    from turbodyn.errors import EquilibriumError, ModelError
+    for v in KEYWORD_POOL:
+        try:
+            getattr(td, name)(seed, *args, **{keyword: v})
+        except (AnalysisInputError, EquilibriumError, ModelError):
+            continue
+        assert not (v in ("x", []) or (isinstance(v, float) and not math.isfinite(v))), (
+            name, keyword, v)

@@ -328,6 +328,8 @@ def campbell(model: Model, speeds_rad_s, n_modes: int = 12, harmonics=(1,), *,
     speeds = check_speeds(speeds_rad_s, increasing=True)
     n_modes = check_n_modes(n_modes)
     harmonics = check_harmonics(harmonics)
+    if not isinstance(refine, (bool, np.bool_)):
+        raise AnalysisInputError(f"refine: must be True or False (got {refine!r})")
     check_film_speeds(model, speeds, "speeds_rad_s")
     rotor = assemble_rotor(model)
     sysm = linear_systems(model, speeds, rotor=rotor)

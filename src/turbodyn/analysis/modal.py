@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from .._args import as_int
 from ..errors import AnalysisInputError
 from ..fe.assemble import DOFS_PER_NODE, DofMap
 from ..model.components import Model
@@ -111,9 +112,7 @@ def check_speed(speed, name: str = "speed_rad_s") -> float:
 
 def check_n_modes(n_modes, name: str = "n_modes") -> int:
     """Validate a mode count: an integer >= 1."""
-    if isinstance(n_modes, bool) or not float(n_modes).is_integer() or n_modes < 1:
-        raise AnalysisInputError(f"{name}: must be an integer >= 1 (got {n_modes!r})")
-    return int(n_modes)
+    return as_int(n_modes, name)
 
 
 def check_film_speeds(model: Model, speeds: np.ndarray, name: str) -> None:

@@ -82,6 +82,10 @@ def unbalance_response(model: Model, speeds_rad_s, unbalances: Sequence[Unbalanc
         phase, orbit ellipse and whirl; see docs/datasets.md.
     """
     speeds = check_speeds(speeds_rad_s)
+    if unbalances is not None and (isinstance(unbalances, (str, bytes, Unbalance))
+                                   or not hasattr(unbalances, "__iter__")):
+        raise AnalysisInputError(f"unbalances: must be a sequence of turbodyn Unbalance "
+                                 f"(got {unbalances!r})")
     unb = tuple(model.unbalances if unbalances is None else unbalances)
     if not unb:
         raise AnalysisInputError(f"unbalances: model {model.name!r} has no unbalance and none "

@@ -58,6 +58,7 @@ from typing import Sequence
 
 import numpy as np
 
+from .._args import check_solver_settings
 from ..errors import AnalysisInputError, EquilibriumError
 from ..model.components import Model
 from ..units import RPM_PER_RAD_S
@@ -365,6 +366,7 @@ def static_equilibrium(model: Model, speed_rad_s: float, *, initial=None,
     AnalysisInputError
         The rotor is not statically supported (bearings at fewer than two nodes), bad input.
     """
+    check_solver_settings(tol, max_iterations, max_eccentricity)
     prep = _prepare(model)
     speeds = _check_speeds([speed_rad_s])
     raw = _solve_raw(prep, speeds, _start_vector(prep, initial), tol, max_iterations, options)
@@ -395,6 +397,7 @@ def equilibrium_sweep(model: Model, speeds_rad_s: Sequence[float], *, initial=No
     """
     if on_error not in ("raise", "nan"):
         raise AnalysisInputError(f"on_error must be 'raise' or 'nan' (got {on_error!r})")
+    check_solver_settings(tol, max_iterations, max_eccentricity)
     prep = _prepare(model)
     speeds = _check_speeds(speeds_rad_s)
     raw = _solve_raw(prep, speeds, _start_vector(prep, initial), tol, max_iterations, options)
@@ -434,6 +437,8 @@ def hot_model(model: Model, speed_rad_s: float, *, options: FilmOptions = FilmOp
     and the run-up keeps the film properties of one speed). An isothermal model is returned
     as it is.
     """
+    check_solver_settings(tol, None)
+    _check_speeds([speed_rad_s])
     if model.thermal.model != "lumped":
         return model
     prep = _prepare(model)
@@ -450,6 +455,7 @@ def hot_film_properties(model: Model, speeds_rad_s, *, options: FilmOptions = Fi
     `speeds_rad_s` (solved in the order given, each continued from the previous one; the
     quasi-static thermal state of a run-up interpolates them). Raises EquilibriumError (naming
     the speed) where a speed has no thermal equilibrium."""
+    check_solver_settings(tol, None)
     if model.thermal.model != "lumped":
         raise AnalysisInputError('hot_film_properties: needs thermal.model = "lumped"')
     prep = _prepare(model)

@@ -24,6 +24,7 @@ from typing import Sequence
 
 import numpy as np
 
+from .._args import check_solver_settings
 from ..errors import AnalysisInputError
 from .coefficients import BearingCoefficients, FilmCoefficients
 from ..model.components import Model
@@ -129,6 +130,7 @@ def bearing_coefficients(model: Model, speed_rad_s: float,
         raise AnalysisInputError(
             f"equilibrium was solved at {equilibrium.speed_rad_s:.6g} rad/s, not at the requested "
             f"{float(speed_rad_s):.6g} rad/s")
+    check_solver_settings(tol, None, max_eccentricity)
     prep = _prepare(model)
     if equilibrium is None:  # lean path: no result objects
         raw = _solve_raw(prep, _check_speeds([speed_rad_s]), None, tol, 50, options)
@@ -169,6 +171,7 @@ def bearing_coefficients_sweep(model: Model, speeds_rad_s: Sequence[float], *,
     -------
     CoefficientSweep
     """
+    check_solver_settings(tol, max_iterations, max_eccentricity)
     prep = _prepare(model)
     speeds = _check_speeds(speeds_rad_s)
     raw = _solve_raw(prep, speeds, _start_vector(prep, initial), tol, max_iterations, options)
@@ -202,6 +205,7 @@ def coefficient_arrays(model: Model, speeds_rad_s: Sequence[float], *,
     EquilibriumError
         At the first speed without an acceptable equilibrium.
     """
+    check_solver_settings(tol, max_iterations, max_eccentricity)
     prep = _prepare(model)
     raw = _solve_raw(prep, _check_speeds(speeds_rad_s), None, tol, max_iterations, options)
     _check_raw(prep, raw, max_eccentricity, "raise")
