@@ -123,3 +123,40 @@ def test_numeric_keywords_refuse_what_is_no_valid_number(seed, name, args, keywo
             continue
         assert not (v in ("x", []) or (isinstance(v, float) and not math.isfinite(v))), (
             name, keyword, v)
+
+
+def test_the_reynolds_solver_checks_hand_built_films_feeds_meshes_and_tol():
+    """FilmGeometry and Feed objects built by hand and the mesh and tol arguments: each
+    hostile value is an AnalysisInputError naming the field (before: TypeErrors and
+    ValueErrors from arithmetic on None, lists or tuples; a mesh of 1e9 x 1e9 cells was an
+    out-of-memory kill of the process)."""
+    from turbodyn.model.components import Feed
+    g = FilmGeometry(5.5e-3, 6.5e-3, 34e-6, 6.4e-3)
+    st = (3e-6, 1e-6, 0.0, 0.0, 1.0e3, 300.0)
+    pool = (math.nan, math.inf, -1.0, 0.0, "x", None, [], True, (0, 0), ("a", 4))
+
+    def refused(match, **kw):
+        with pytest.raises(AnalysisInputError, match=match):
+            td.solve_reynolds(*st, kw.pop("film", g), **{"mesh": (16, 4), **kw})
+
+    for v in pool:
+        for i, name in enumerate(("radius_m", "length_m", "clearance_m", "viscosity_pa_s")):
+            fields = [5.5e-3, 6.5e-3, 34e-6, 6.4e-3]
+            fields[i] = v
+            refused(rf"^film\.{name}", film=FilmGeometry(*fields))
+        refused(r"^mesh", mesh=v)
+        refused(r"^tol", tol=v)
+        refused(r"^feed\.kind", feed=Feed(v, 0.0, 1e-3), supply_pressure_pa=1e5)
+        refused(r"^feed\.groove_width_m", feed=Feed("groove", 0.0, v), supply_pressure_pa=1e5)
+        refused(r"^feed\.hole_diameter_m", feed=Feed("holes", 0.0, None, 4, v),
+                supply_pressure_pa=1e5)
+        if not (isinstance(v, float) and math.isfinite(v)):   # any finite angle or position
+            refused(r"^feed\.axial_position_m", feed=Feed("groove", v, 1e-3),
+                    supply_pressure_pa=1e5)
+            refused(r"^feed\.hole_angle_rad", feed=Feed("holes", 0.0, None, 4, 1e-3, v),
+                    supply_pressure_pa=1e5)
+        if not (isinstance(v, float) and v.is_integer() and v >= 1):
+            refused(r"^feed\.holes", feed=Feed("holes", 0.0, None, v, 1e-3),
+                    supply_pressure_pa=1e5)
+    refused(r"^mesh: .*at most 1000000 cells", mesh=(10 ** 9, 10 ** 9))
+    refused(r"^feed: .*inside the film", feed=Feed("groove", 3.0e-3, 1e-3), supply_pressure_pa=1e5)

@@ -157,8 +157,57 @@ class ReynoldsSolution:
     power_loss_w: float = math.nan
 
 
+#: most cells of the direct solver's mesh (`solve_reynolds`; a model file's films: 40 000): a
+#: mesh of 1e9 x 1e9 was an out-of-memory kill, not an error
+MAX_DIRECT_CELLS = 1_000_000
+
+
+def _finite_number(v) -> bool:
+    return (not isinstance(v, (bool, np.bool_)) and isinstance(v, (int, float, np.integer,
+                                                                  np.floating))
+            and math.isfinite(v))
+
+
+def _check_film(film) -> None:
+    """A FilmGeometry built by hand: every field a finite number > 0 (the thin-film equations
+    do not need C << R: the tables solve the film at R = C = 1)."""
+    if not isinstance(film, FilmGeometry):
+        raise AnalysisInputError(f"film: must be a FilmGeometry (got {type(film).__name__})")
+    for name, unit in (("radius_m", "m"), ("length_m", "m"), ("clearance_m", "m"),
+                       ("viscosity_pa_s", "Pa s")):
+        v = getattr(film, name)
+        if not (_finite_number(v) and v > 0):
+            raise AnalysisInputError(f"film.{name}: got {v!r}, must be a finite number > 0 "
+                                     f"{unit}")
+
+
+def _check_feed(feed: Feed, film) -> None:
+    """A Feed built by hand: the rules of the model file's feed fields (docs/model_reference.md),
+    in SI units."""
+    if feed.kind not in ("groove", "holes"):
+        raise AnalysisInputError(f"feed.kind: got {feed.kind!r}, must be 'groove' or 'holes'")
+    if feed.kind == "holes":
+        h = feed.holes
+        if isinstance(h, (bool, np.bool_)) or not _finite_number(h) or h < 1 \
+                or not float(h).is_integer():
+            raise AnalysisInputError(f"feed.holes: got {h!r}, must be an integer >= 1")
+    size_name = "groove_width_m" if feed.kind == "groove" else "hole_diameter_m"
+    for name in ("axial_position_m", size_name, "hole_angle_rad"):
+        v = getattr(feed, name)
+        if not _finite_number(v) or (name == size_name and v <= 0):
+            raise AnalysisInputError(f"feed.{name}: got {v!r}, must be a finite number"
+                                     + (" > 0 m" if name == size_name else ""))
+    size = getattr(feed, size_name)
+    if not abs(feed.axial_position_m) + size / 2.0 < film.length_m / 2.0:
+        raise AnalysisInputError(
+            f"feed: |axial_position_m| + {size_name} / 2 = "
+            f"{abs(feed.axial_position_m) + size / 2.0:.4g} m, must be < length_m / 2 = "
+            f"{film.length_m / 2.0:.4g} m (the feed inside the film)")
+
+
 def _check(cavitation, feed, mesh, x, y, film):
     if isinstance(feed, Feed):
+        _check_feed(feed, film)
         return _check(cavitation, "max_film_line", mesh, x, y, film)
     if cavitation not in CAVITATION_MODELS:
         raise AnalysisInputError(f"cavitation: got {cavitation!r}, must be one of "
@@ -173,6 +222,10 @@ def _check(cavitation, feed, mesh, x, y, film):
     if nt < 8 or nt % 2 or nz < 2 or (nt, nz) != tuple(mesh):
         raise AnalysisInputError(f"mesh: got {mesh!r}, must be two integers, n_circumferential "
                                  f"even and >= 8, n_axial >= 2")
+    if nt * nz > MAX_DIRECT_CELLS:
+        raise AnalysisInputError(f"mesh: got {mesh!r} ({nt * nz} cells), must have at most "
+                                 f"{MAX_DIRECT_CELLS} cells (the direct solver's memory: about "
+                                 f"0.6 GB and a minute at 1024 x 256)")
     if cavitation == "mass_conserving" and feed == "none":
         raise AnalysisInputError("cavitation 'mass_conserving' needs a feed (feed="
                                  "'max_film_line'): without a supply a steady film drains")
@@ -225,6 +278,9 @@ def solve_reynolds(x: float, y: float, vx: float, vy: float, omega_inner: float,
         if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) \
                 or not math.isfinite(v):
             raise AnalysisInputError(f"{name}: got {v!r}, must be a finite number in {unit}")
+    _check_film(film)
+    if not (_finite_number(tol) and tol > 0):
+        raise AnalysisInputError(f"tol: got {tol!r}, must be a finite number > 0")
     if feed is None:
         feed = "none" if cavitation in ("half_sommerfeld", "none") else "max_film_line"
     nt, nz = _check(cavitation, feed, mesh, x, y, film)
