@@ -160,3 +160,18 @@ def test_the_reynolds_solver_checks_hand_built_films_feeds_meshes_and_tol():
                     supply_pressure_pa=1e5)
     refused(r"^mesh: .*at most 1000000 cells", mesh=(10 ** 9, 10 ** 9))
     refused(r"^feed: .*inside the film", feed=Feed("groove", 3.0e-3, 1e-3), supply_pressure_pa=1e5)
+
+
+def test_datasets_refuse_what_is_no_dataset(tmp_path):
+    """save_dataset of something that is no xarray.Dataset, load_dataset of a file that is
+    none: AnalysisInputErrors naming the argument or the file (were an AttributeError and
+    xarray's TypeError); a missing file stays a FileNotFoundError."""
+    junk = tmp_path / "junk.nc"
+    junk.write_text("not a dataset")
+    with pytest.raises(AnalysisInputError, match=r"junk\.nc: not a dataset written by turbodyn"):
+        td.load_dataset(junk)
+    for v in (None, "x", [1.0], {"a": 1}):
+        with pytest.raises(AnalysisInputError, match=r"^save_dataset: ds must be an xarray"):
+            td.save_dataset(v, tmp_path / "x.nc")
+    with pytest.raises(FileNotFoundError):
+        td.load_dataset(tmp_path / "missing.nc")

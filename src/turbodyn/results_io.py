@@ -28,6 +28,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
+from .errors import AnalysisInputError
 from .model.io import dump_model
 
 log = logging.getLogger(__name__)
@@ -99,6 +100,9 @@ def save_dataset(ds: xr.Dataset, path, model=None, *, settings: dict | None = No
     -------
     Path
     """
+    if not isinstance(ds, xr.Dataset):
+        raise AnalysisInputError(f"save_dataset: ds must be an xarray.Dataset (an analysis "
+                                 f"result; got {type(ds).__name__})")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     out = xr.Dataset(coords={k: v for k, v in ds.coords.items()})
@@ -128,8 +132,16 @@ def save_dataset(ds: xr.Dataset, path, model=None, *, settings: dict | None = No
 
 def load_dataset(path) -> xr.Dataset:
     """Read a dataset written by `save_dataset`, restoring complex, boolean and string data."""
-    with xr.open_dataset(Path(path), engine="scipy") as f:
-        raw = f.load()
+    path = Path(path)
+    try:
+        with xr.open_dataset(path, engine="scipy") as f:
+            raw = f.load()
+    except (TypeError, ValueError, OSError) as exc:
+        if isinstance(exc, (FileNotFoundError, IsADirectoryError, PermissionError)):
+            raise
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        raise AnalysisInputError(f"{path}: not a dataset written by turbodyn (a NetCDF 3 "
+                                 f"file: save_dataset; the reader says: {first})") from None
     out = xr.Dataset(coords={k: v for k, v in raw.coords.items()}, attrs=dict(raw.attrs))
     done = set()
     for name, var in raw.data_vars.items():
