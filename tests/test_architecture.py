@@ -20,7 +20,8 @@ PKG = "turbodyn"
 
 #: layer of each package (or module), lowest first; docs/DEVELOPING.md draws the same
 LAYERS = {
-    "turbodyn.errors": 0, "turbodyn.units": 0, "turbodyn.numerics": 0, "turbodyn._args": 0,
+    "turbodyn.errors": 0, "turbodyn.units": 0, "turbodyn.numerics": 0,
+    "turbodyn._args": 0.5,  # the API's argument converters: raise errors (0)
     "turbodyn.model": 1,
     "turbodyn.fe": 2, "turbodyn.results_io": 2,
     "turbodyn.model.summary": 2.5,  # a report on the model: its masses come from the mesh (fe)
