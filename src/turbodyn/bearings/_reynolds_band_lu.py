@@ -15,7 +15,8 @@ every row below it from the new J (no earlier step touched them) and eliminates 
 the same operations in the same order as a factorisation from scratch, so the factor and the
 solution are the same bit for bit (`test_restarted_band_lu_is_the_factorisation_from_scratch`).
 
-The readable twin is the dense solve of the same J (scipy; tests/test_reynolds_jfo.py).
+Its check is the dense solve of the same J and a factorisation from scratch
+(numpy; tests/test_reynolds_band_lu.py).
 """
 from __future__ import annotations
 

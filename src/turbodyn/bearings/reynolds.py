@@ -188,8 +188,7 @@ def _check_feed(feed: Feed, film) -> None:
         raise AnalysisInputError(f"feed.kind: got {feed.kind!r}, must be 'groove' or 'holes'")
     if feed.kind == "holes":
         h = feed.holes
-        if isinstance(h, (bool, np.bool_)) or not _finite_number(h) or h < 1 \
-                or not float(h).is_integer():
+        if not _finite_number(h) or h < 1 or not float(h).is_integer():
             raise AnalysisInputError(f"feed.holes: got {h!r}, must be an integer >= 1")
     size_name = "groove_width_m" if feed.kind == "groove" else "hole_diameter_m"
     for name in ("axial_position_m", size_name, "hole_angle_rad"):
@@ -275,8 +274,7 @@ def solve_reynolds(x: float, y: float, vx: float, vy: float, omega_inner: float,
                           ("omega_outer", omega_outer, "rad/s"),
                           ("supply_pressure_pa", supply_pressure_pa, "Pa"),
                           ("feed_angle_rad", feed_angle_rad, "rad")):
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) \
-                or not math.isfinite(v):
+        if not _finite_number(v):
             raise AnalysisInputError(f"{name}: got {v!r}, must be a finite number in {unit}")
     _check_film(film)
     if not (_finite_number(tol) and tol > 0):
