@@ -240,7 +240,7 @@ def solve_reynolds(x: float, y: float, vx: float, vy: float, omega_inner: float,
                    cavitation: str = "mass_conserving", mesh=DEFAULT_MESH,
                    feed: str | Feed | None = None, supply_pressure_pa: float = 0.0,
                    feed_angle_rad: float = 0.0, options: FilmOptions = FilmOptions(),
-                   tol: float = 1e-11
+                   tol: float = 1e-11, fill_step=None
                    ) -> ReynoldsSolution:
     """Pressure field, forces, torques and flows of a finite-length film at one state.
 
@@ -264,6 +264,13 @@ def solve_reynolds(x: float, y: float, vx: float, vy: float, omega_inner: float,
         Couette arc and torque radius of the torques (as the short film).
     tol : float
         Convergence of the iterative models: largest scaled cell imbalance.
+    fill_step : (ReynoldsSolution, float), optional
+        mass_conserving only: (the solution of the previous time step, the time step [s]).
+        Keeps the fill's own rate h df/dt in the frame of the line of centres (the term the
+        quasi-static film drops), by one implicit Euler step from the previous solution's fill
+        on the same mesh (cells at the same angle from the line of centres), started from its
+        pressure and fill: the transient film of `reynolds_transient.film_transient`
+        (docs/film_model.md section 7.12). Without it, the quasi-static film.
 
     Returns
     -------
@@ -282,6 +289,12 @@ def solve_reynolds(x: float, y: float, vx: float, vy: float, omega_inner: float,
     if feed is None:
         feed = "none" if cavitation in ("half_sommerfeld", "none") else "max_film_line"
     nt, nz = _check(cavitation, feed, mesh, x, y, film)
+    if fill_step is not None and cavitation != "mass_conserving":
+        raise AnalysisInputError(f"fill_step: only a mass_conserving film has a fill of its own "
+                                 f"to carry from step to step (cavitation {cavitation!r})")
+    if fill_step is not None and not (isinstance(fill_step, tuple) and len(fill_step) == 2):
+        raise AnalysisInputError(f"fill_step: got {type(fill_step).__name__}, must be a tuple "
+                                 "(previous ReynoldsSolution, time step in s)")
     if not (math.isfinite(supply_pressure_pa) and supply_pressure_pa >= 0.0):
         raise AnalysisInputError(f"supply_pressure_pa: got {supply_pressure_pa!r}, must be "
                                  "finite and >= 0 (gauge)")
@@ -380,12 +393,16 @@ def solve_reynolds(x: float, y: float, vx: float, vy: float, omega_inner: float,
         # the film of the drive (U >= 0 after the mirror), from its Swift-Stieber solution
         # (the closing zone full; module docstring: the branch of the solution)
         E_s = couette(-U, hdot)[0] if mirror else E
-        p0, _, iterations = swift_stieber(E_s)
-        u0 = np.where(free, p0 / p_ref, 0.0)
-        u, it = _jfo_newton(D, E_s, u0, p_fed, free, p_ref, q_ref, tol)
-        if it < 0:
-            u, it = _jfo_pseudo_time(D, E_s, u0, p_fed, free, p_ref, q_ref, tol,
-                                     area * np.repeat(hc, nz))
+        store = area * np.repeat(hc, nz)
+        if fill_step is not None:
+            u, it = _fill_step(fill_step, mirror, idx, nt, D, E_s, p_fed, free, p_ref, q_ref,
+                               tol, store)
+        else:
+            p0, _, iterations = swift_stieber(E_s)
+            u0 = np.where(free, p0 / p_ref, 0.0)
+            u, it = _jfo_newton(D, E_s, u0, p_fed, free, p_ref, q_ref, tol)
+            if it < 0:
+                u, it = _jfo_pseudo_time(D, E_s, u0, p_fed, free, p_ref, q_ref, tol, store)
         iterations += it
         p, f = _jfo_fields(u, p_fed, free, p_ref)
         p[p < JFO_PRESSURE_FLOOR * p_ref] = 0.0     # round-off: no pressurised cell
@@ -472,6 +489,34 @@ def _jfo_newton(D, E, u, p_fed, free, p_ref, q_ref, tol, sigma=0.0, store=None, 
         u[fi] += du
         r = resid(u)
     return u, -1
+
+
+def _fill_step(fill_step, mirror, idx, nt, D, E, p_fed, free, p_ref, q_ref, tol, store):
+    """One implicit Euler step of the mass-conserving film with the fill's own rate kept
+    (`solve_reynolds`'s fill_step = (previous solution, dt)): the residual plus
+    (store / dt) (f - f_old) on the free cells, Newton from the previous pressure and fill
+    (mirrored where this film is solved as its mirror image). Returns (u, Newton steps)."""
+    prev, dt = fill_step
+    if not isinstance(prev, ReynoldsSolution):
+        raise AnalysisInputError(f"fill_step: got {type(prev).__name__} as the previous "
+                                 "solution, must be a ReynoldsSolution")
+    if not (_finite_number(dt) and dt > 0.0):
+        raise AnalysisInputError(f"fill_step: got a time step of {dt!r}, must be a finite "
+                                 "number > 0 in s")
+    if prev.fill.shape != (nt, idx.shape[1]):
+        raise AnalysisInputError(f"fill_step: the previous solution's mesh {prev.fill.shape} "
+                                 f"is not this mesh {(nt, idx.shape[1])}")
+    f_old, p_old = prev.fill.ravel(), prev.pressure_pa.ravel()
+    if mirror:
+        m = idx[(-np.arange(nt)) % nt].ravel()
+        f_old, p_old = f_old[m], p_old[m]
+    u_old = np.where(free, f_old - 1.0, 0.0)
+    u0 = np.where(free & (p_old > 0.0), (p_old - p_fed) / p_ref, u_old)
+    u, it = _jfo_newton(D, E, u0, p_fed, free, p_ref, q_ref, tol, 1.0 / dt, store, u_old)
+    if it < 0:
+        raise AnalysisInputError(f"mass_conserving: the transient step of {dt:.3g} s did not "
+                                 "converge (a shorter time step converges)")
+    return u, it
 
 
 def _jfo_pseudo_time(D, E, u, p_fed, free, p_ref, q_ref, tol, store):
