@@ -54,15 +54,17 @@ def test_a_fill_deficit_is_carried_round_at_the_mean_surface_speed(n_steps):
     assert np.allclose(ds.oil_volume_m3.values, ds.oil_volume_m3.values[0], rtol=1e-9)
 
 
-def test_the_fill_of_a_circular_whirl_orbit_settles_to_the_quasi_static_film():
-    """eps 0.5, whirl at 0.3 of the journal speed (v_r = 0: the film is steady in the frame of
-    the line of centres, where the quasi-static film is exact), started with the whole film
-    full: the cavitated zone drains, and after about 2.4 passes of the fill round the film
-    (relative speed (omega / 2 - whirl) R) the fill is the quasi-static film's. The pressurised
-    zone does not wait for it (fed at h_max, it never sees the cavitated zone's oil): the force
-    is the quasi-static one throughout."""
-    whirl, e = 0.3 * W, 0.5 * FILM.clearance_m
-    t = np.linspace(0.0, 0.015, 51)
+@pytest.mark.parametrize("whirl_ratio", [0.3, 0.7])
+def test_the_fill_of_a_circular_whirl_orbit_settles_to_the_quasi_static_film(whirl_ratio):
+    """eps 0.5, whirl at 0.3 and 0.7 of the journal speed (v_r = 0: the film is steady in the
+    frame of the line of centres, where the quasi-static film is exact; at 0.7 the frame turns
+    faster than the surfaces' mean speed, U' < 0, and the film is solved as its mirror image),
+    started with the whole film full: the cavitated zone drains, and after about 2.4 passes of
+    the fill round the film (relative speed |omega / 2 - whirl| R) the fill is the
+    quasi-static film's. The pressurised zone does not wait for it (fed at h_max, it never
+    sees the cavitated zone's oil): the force is the quasi-static one throughout."""
+    whirl, e = whirl_ratio * W, 0.5 * FILM.clearance_m
+    t = np.linspace(0.0, 0.015 * 0.2 / abs(0.5 - whirl_ratio), 51)
     x, y = e * np.cos(whirl * t), e * np.sin(whirl * t)
     vx, vy = -e * whirl * np.sin(whirl * t), e * whirl * np.cos(whirl * t)
     q0 = solve_reynolds(x[0], y[0], vx[0], vy[0], W, 0.0, FILM, mesh=MESH)

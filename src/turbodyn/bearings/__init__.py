@@ -20,6 +20,7 @@
 | `reynolds_table`  | its interpolation tables (build, cache, numpy twin): every analysis'    |
 |                   | fast path                                                               |
 | `reynolds_fields` | per-film pressure fields at the static equilibrium                      |
+| `reynolds_transient` | the mass-conserving film with its fill as a state, along a motion |
 | `_reynolds_grid`  | the finite-volume grid shared by the solver and the tables              |
 | `_reynolds_kernels`, `_reynolds_patches` | compiled table evaluation: forces, Jacobian; |
 |                   | the bicubic Hermite patches                                              |

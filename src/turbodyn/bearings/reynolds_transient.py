@@ -78,7 +78,7 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
         ``torque_outer_n_m``, ``cavitated_fraction``, ``oil_volume_m3`` (sum of f h over the
         cells), ``supply_flow_m3_s``, ``side_leakage_m3_s``, ``newton_steps`` (of the last
         step into each time; -1 at the first), with ``quasi_static_force_x_n`` and ``_y_n``
-        on request; ``fill`` and ``pressure_pa`` of the last solved time on
+        on request (NaN where the quasi-static solver does not converge); ``fill`` and ``pressure_pa`` of the last solved time on
         (``angle_from_line_of_centres_deg``, ``z_mm``). Attributes: ``status``
         ("completed", or "failed at t = ...: reason", everything before kept and NaN after)
         and ``solved_until_s``.
@@ -132,8 +132,11 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
     status, until = "completed", float(t[-1])
     for k in range(n):
         if quasi_static:
-            q = solve_reynolds(*mot[:, k], film, feed_angle_rad=ang[k], **kw)
-            qs[:, k] = q.fx_n, q.fy_n
+            try:
+                q = solve_reynolds(*mot[:, k], film, feed_angle_rad=ang[k], **kw)
+                qs[:, k] = q.fx_n, q.fy_n
+            except AnalysisInputError:     # no quasi-static film there: NaN, the run goes on
+                pass
         if k == 0:
             continue
         dt = t[k] - t[k - 1]
