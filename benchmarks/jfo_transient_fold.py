@@ -3,7 +3,7 @@
 run-up (docs/film_model.md section 7.12; docs/benchmarks.md, "The transient film at the states
 a run-up visits")::
 
-    python benchmarks/jfo_transient_fold.py [--every-ms 0.5] [--window-ms 2] [--step-us 4]
+    python benchmarks/jfo_transient_fold.py [--fed] [--every-ms 0.5] [--window-ms 2] [--step-us 4]
 
 The run-up of `test_jfo_table_force_error_along_a_recorded_runup_trajectory` (seed, all four
 films mass-conserving on 64 x 16, 1000 -> 2000 Hz in 20 ms, 5 um unbalance), sampled densely.
@@ -29,6 +29,10 @@ def main() -> None:
     ap.add_argument("--every-ms", type=float, default=0.5)
     ap.add_argument("--window-ms", type=float, default=2.0)
     ap.add_argument("--step-us", type=float, default=4.0)
+    ap.add_argument("--fed", action="store_true",
+                    help="inner films fed through 4 ring holes of 1 mm, outer films by a central "
+                         "1 mm housing groove, at the oil's 3 bar (else the classic feed at h_max "
+                         "at ambient pressure)")
     ap.add_argument("--controls", type=int, default=6,
                     help="states approaching in the layer, and outside it")
     args = ap.parse_args()
@@ -47,6 +51,10 @@ def main() -> None:
             p = f"bearings.{b}.{f}"
             ov += [f'{p}.film_model="reynolds"', f'{p}.cavitation="mass_conserving"',
                    f"{p}.mesh=[{mesh[0]}, {mesh[1]}]"]
+            if args.fed and f == "inner":
+                ov += [f'{p}.feed="holes"', f"{p}.feed_holes=4", f"{p}.feed_hole_diameter_mm=1.0"]
+            elif args.fed:
+                ov += [f'{p}.feed="groove"', f"{p}.feed_groove_width_mm=1.0"]
     m = load_model("seed", overrides=ov)
     t0 = time.perf_counter()
     r = run_up(m, LinearProfile(hz(1000.0), hz(2000.0), 0.02), duration_s=0.02, rtol=1e-4,
@@ -67,6 +75,12 @@ def main() -> None:
     for f in s.films.films:
         mo = s.film_motion(f, (q, v), Y, omega, (zero,) * 4)
         g = FilmGeometry(*f.geometry)
+        wo = mo[5]
+        # the feed: its pressure (a turning ring's inner film: less the centrifugal drop) and
+        # angle (holes through a ring turn with it: the ring angle from its speed, 0 at t = 0)
+        feed = dict(feed=f.feed, supply_pressure_pa=np.asarray(f.supply_pressure_at(wo)) * np.ones(t.size),
+                    feed_angle_rad=(np.concatenate([[0.0], np.cumsum(0.5 * (wo[1:] + wo[:-1]) * np.diff(t))])
+                                    if f.centrifugal_head_kg_m > 0.0 else np.zeros(t.size)))
         fx, fy, _, _ = film_model_forces_reference(f, *(a[picks] for a in mo))
         for j, k in enumerate(picks):
             x, y, vx, vy, wi, wo = (float(a[k]) for a in mo)
@@ -77,10 +91,13 @@ def main() -> None:
             b = 2 * vr / f.clearance_m
             rows.append(dict(film=f"{f.bearing}.{f.film}", k=int(k), eps=eps, z=a / (eps * abs(b)) if b else math.inf,
                              receding=b < 0, layer=abs(a) < 5 * eps * abs(b),
-                             table=complex(fx[j], fy[j]), mo=mo, g=g))
+                             table=complex(fx[j], fy[j]), mo=mo, g=g, feed=feed))
     for row in rows:
-        d = solve_reynolds(*(float(a[row["k"]]) for a in row["mo"]), row["g"],
-                           cavitation="mass_conserving", mesh=mesh)
+        k, fd = row["k"], row["feed"]
+        d = solve_reynolds(*(float(a[k]) for a in row["mo"]), row["g"],
+                           cavitation="mass_conserving", mesh=mesh, feed=fd["feed"],
+                           supply_pressure_pa=float(fd["supply_pressure_pa"][k]),
+                           feed_angle_rad=float(fd["feed_angle_rad"][k]))
         row["qs"] = complex(d.fx_n, d.fy_n)
     def spread(sel, n):
         return [sel[i] for i in np.unique(np.linspace(0, len(sel) - 1, n).astype(int))] if sel else []
@@ -96,7 +113,10 @@ def main() -> None:
     for row in chosen:
         k = row["k"]
         sl = slice(k - win, k + 1)
-        tr = film_transient(row["g"], t[sl], *(a[sl] for a in row["mo"]), mesh=mesh)
+        fd = row["feed"]
+        tr = film_transient(row["g"], t[sl], *(a[sl] for a in row["mo"]), mesh=mesh,
+                            feed=fd["feed"], supply_pressure_pa=fd["supply_pressure_pa"][sl],
+                            feed_angle_rad=fd["feed_angle_rad"][sl])
         row["tr"] = complex(tr.force_x_n.values[-1], tr.force_y_n.values[-1])
         row["status"] = tr.attrs["status"]
 

@@ -16,6 +16,7 @@ from turbodyn.bearings.film import FilmGeometry
 from turbodyn.bearings.reynolds import solve_reynolds
 from turbodyn.bearings.reynolds_transient import film_transient
 from turbodyn.errors import AnalysisInputError
+from turbodyn.model.components import Feed
 
 FILM = FilmGeometry(radius_m=0.0055, length_m=0.0065, clearance_m=34e-6, viscosity_pa_s=6.4e-3)
 MESH = (48, 8)
@@ -80,14 +81,15 @@ def test_the_fill_of_a_circular_whirl_orbit_settles_to_the_quasi_static_film(whi
     assert np.max(np.abs(F - Q) / np.abs(Q)) < 1e-9
 
 
-def _balance_error(n_steps):
+def _balance_error(n_steps, feed=None, supply_pa=0.0):
     """Largest |dV/dt - (supply - side leakage)| over the steps, relative to the largest
     supply, for a radial oscillation with rotation (squeeze, rupture and reformation)."""
     om, e0, amp = 2000.0, 0.3 * FILM.clearance_m, 0.25 * FILM.clearance_m
     t = np.linspace(0.0, 2 * math.pi / om, n_steps + 1)
     x, vx = e0 + amp * np.sin(om * t), amp * om * np.cos(om * t)
     z = np.zeros_like(t)
-    ds = film_transient(FILM, t, x, z, vx, z, np.full_like(t, W), z, mesh=MESH)
+    ds = film_transient(FILM, t, x, z, vx, z, np.full_like(t, W), z, mesh=MESH, feed=feed,
+                        supply_pressure_pa=supply_pa)
     assert ds.attrs["status"] == "completed"
     v = ds.oil_volume_m3.values
     rate = np.diff(v) / np.diff(t)
@@ -95,14 +97,17 @@ def _balance_error(n_steps):
     return np.max(np.abs(rate - net)) / np.max(np.abs(ds.supply_flow_m3_s.values)), ds
 
 
-def test_the_oil_in_the_film_changes_by_supply_less_side_leakage():
+@pytest.mark.parametrize("fed", [False, True])
+def test_the_oil_in_the_film_changes_by_supply_less_side_leakage(fed):
     """Over one period of a radial oscillation (eps 0.05 .. 0.55, journal turning) the oil
     volume's rate equals the supply less the side leakage to first order in the time step
-    (implicit Euler: the error halves with the step), and the fill stays in [0, 1]."""
-    e1, ds = _balance_error(50)
-    e2, _ = _balance_error(100)
+    (implicit Euler: the error halves with the step), and the fill stays in [0, 1]; fed at
+    h_max at ambient pressure, and by a central 1 mm groove at 0.5 bar."""
+    kw = dict(feed=Feed("groove", 0.0, 1e-3), supply_pa=0.5e5) if fed else {}
+    e1, ds = _balance_error(50, **kw)
+    e2, _ = _balance_error(100, **kw)
     assert 1.6 < e1 / e2 < 2.5, (e1, e2)
-    assert e2 < 0.01                  # measured 0.0031 (50 steps: 0.0063, 200: 0.0016)
+    assert e2 < 0.01                  # unfed: measured 0.0031 (50 steps: 0.0063, 200: 0.0016)
     f = ds.fill.values
     assert f.min() >= 0.0 and f.max() <= 1.0
 
@@ -117,6 +122,12 @@ def test_bad_transient_input_names_the_argument():
         film_transient(FILM, t, z, z, [0.0, math.nan, 0.0], z, w, z, mesh=MESH)
     with pytest.raises(AnalysisInputError, match="y_m: got shape"):
         film_transient(FILM, t, z, z[:2], z, z, w, z, mesh=MESH)
+    with pytest.raises(AnalysisInputError, match="supply_pressure_pa: got"):
+        film_transient(FILM, t, z, z, z, z, w, z, mesh=MESH, supply_pressure_pa="3 bar")
+    with pytest.raises(AnalysisInputError, match="supply_pressure_pa: got -1.0, must be >= 0"):
+        film_transient(FILM, t, z, z, z, z, w, z, mesh=MESH, supply_pressure_pa=[0, -1.0, 0])
+    with pytest.raises(AnalysisInputError, match="feed_angle_rad: got shape"):
+        film_transient(FILM, t, z, z, z, z, w, z, mesh=MESH, feed_angle_rad=[0.0, 1.0])
     with pytest.raises(AnalysisInputError, match="initial: got"):
         film_transient(FILM, t, z, z, z, z, w, z, mesh=MESH, initial="full")
     s = solve_reynolds(0.0, 0.0, 0.0, 0.0, W, 0.0, FILM, mesh=MESH)

@@ -47,6 +47,13 @@ def _motion(name: str, v, n: int | None) -> np.ndarray:
     return a
 
 
+def _series(name: str, v, n: int) -> np.ndarray:
+    """A number, or an array of one per time, as an array of n."""
+    if np.ndim(v) == 0:
+        return _motion(name, [v, v], None)[0] * np.ones(n)
+    return _motion(name, v, n)
+
+
 def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_inner_rad_s,
                    omega_outer_rad_s, *, mesh=DEFAULT_MESH, feed=None,
                    supply_pressure_pa: float = 0.0, feed_angle_rad=0.0,
@@ -62,8 +69,11 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
     x_m, y_m, vx_m_s, vy_m_s, omega_inner_rad_s, omega_outer_rad_s : array (n,)
         The inner body's position [m] and velocity [m/s] and the surfaces' speeds [rad/s] at
         those times (as `solve_reynolds`; consistent: the velocity the rate of the position).
-    mesh, feed, supply_pressure_pa, options, tol
+    mesh, feed, options, tol
         As `solve_reynolds` (cavitation "mass_conserving").
+    supply_pressure_pa : float or array (n,)
+        The feed's gauge pressure [Pa] (for the inner film of a turning ring: less its
+        centrifugal drop, `FilmEntry.supply_pressure_at`).
     feed_angle_rad : float or array (n,)
         The feed's angle (the ring's angle for holes through a ring) [rad].
     initial : ReynoldsSolution, optional
@@ -94,10 +104,12 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
     mot = np.stack([_motion(nm, v, n) for nm, v in (
         ("x_m", x_m), ("y_m", y_m), ("vx_m_s", vx_m_s), ("vy_m_s", vy_m_s),
         ("omega_inner_rad_s", omega_inner_rad_s), ("omega_outer_rad_s", omega_outer_rad_s))])
-    ang = (np.full(n, float(feed_angle_rad)) if np.ndim(feed_angle_rad) == 0
-           else _motion("feed_angle_rad", feed_angle_rad, n))
-    kw = dict(cavitation="mass_conserving", mesh=mesh, feed=feed,
-              supply_pressure_pa=supply_pressure_pa, options=options, tol=tol)
+    ang = _series("feed_angle_rad", feed_angle_rad, n)
+    sup = _series("supply_pressure_pa", supply_pressure_pa, n)
+    if (sup < 0.0).any():
+        raise AnalysisInputError(f"supply_pressure_pa: got {float(sup.min())!r}, must be >= 0 "
+                                 "(gauge) in Pa")
+    kw = dict(cavitation="mass_conserving", mesh=mesh, feed=feed, options=options, tol=tol)
     if initial is not None and not isinstance(initial, ReynoldsSolution):
         raise AnalysisInputError(f"initial: got {type(initial).__name__}, must be a "
                                  "ReynoldsSolution (solve_reynolds on this mesh) or None")
@@ -106,7 +118,9 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
         """The film at the state interpolated between time k - 1 and k at fraction frac."""
         m = mot[:, k_state - 1] + frac * (mot[:, k_state] - mot[:, k_state - 1])
         a = ang[k_state - 1] + frac * (ang[k_state] - ang[k_state - 1])
-        return solve_reynolds(*m, film, feed_angle_rad=a, fill_step=(prev, dt), **kw)
+        p = sup[k_state - 1] + frac * (sup[k_state] - sup[k_state - 1])
+        return solve_reynolds(*m, film, feed_angle_rad=a, supply_pressure_pa=p,
+                              fill_step=(prev, dt), **kw)
 
     names = ("force_x_n", "force_y_n", "torque_inner_n_m", "torque_outer_n_m",
              "cavitated_fraction", "oil_volume_m3", "supply_flow_m3_s", "side_leakage_m3_s")
@@ -123,8 +137,8 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
                                  s.side_leakage_m3_s)):
             out[nm][k] = v
 
-    prev = initial if initial is not None else solve_reynolds(*mot[:, 0], film,
-                                                              feed_angle_rad=ang[0], **kw)
+    prev = initial if initial is not None else solve_reynolds(
+        *mot[:, 0], film, feed_angle_rad=ang[0], supply_pressure_pa=sup[0], **kw)
     if prev.fill.shape != tuple(int(v) for v in mesh):
         raise AnalysisInputError(f"initial: its mesh {prev.fill.shape} is not mesh "
                                  f"{tuple(mesh)}")
@@ -133,7 +147,8 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
     for k in range(n):
         if quasi_static:
             try:
-                q = solve_reynolds(*mot[:, k], film, feed_angle_rad=ang[k], **kw)
+                q = solve_reynolds(*mot[:, k], film, feed_angle_rad=ang[k],
+                                   supply_pressure_pa=sup[k], **kw)
                 qs[:, k] = q.fx_n, q.fy_n
             except AnalysisInputError:     # no quasi-static film there: NaN, the run goes on
                 pass
