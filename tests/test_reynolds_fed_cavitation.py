@@ -69,6 +69,33 @@ def fed_overrides(films, feed, cavitation, mesh=MESH):
     return feed_overrides(films, feed, cavitation, mesh)
 
 
+@pytest.mark.parametrize("eps", [0.9, 0.95])
+def test_fed_table_near_full_supply_at_large_eccentricity_keeps_the_sign_of_the_force(eps):
+    """A groove-fed mass-conserving film at large eps, a supply ratio s = 0.93 just below the
+    kink s* (where the supply first keeps the film full: close to 1 at large eps), receding
+    squeeze in the layer (z = a / (eps |b|) = 0.3, 1, 3): the drive part H of the force grows
+    like 1 / (1 - s) below the kink and falls to the full film's at it, and a cubic in s
+    through H overshot between the last nodes, giving forces of the wrong sign (218-500 % off
+    on 64 x 16, at states a fed run-up visited; on this 32 x 8 table up to 105 % at s 0.93 and
+    482 % at s 0.96). Interpolated as G = (1 - s) H (bounded), the table is within 4 % of the
+    direct solver at s 0.93 (measured 1.6-3.2 %) and within 30 % at s 0.96 (measured
+    12-24 %: the kink lies in the last interval of s nodes, 0.92 .. 0.98; an s coordinate
+    that follows the kink would be needed for 1 %, docs/film_model.md 7.8)."""
+    t = table("mass_conserving", GROOVE)
+    sd = math.sin(math.pi / MESH[0]) / (math.pi / MESH[0])
+    sig = 3e5 * C ** 2 / (MU * R ** 2)
+    for s, tol in ((0.93, 0.04), (0.96, 0.30)):
+        d0 = sig * (1 - s) / s
+        for z in (0.3, 1.0, 3.0):
+            th = math.atan(1.0 / (z * eps))
+            a, b = d0 * math.cos(th), -d0 * math.sin(th)
+            st = (eps * C, 0.0, b * C / 2, 0.0, a / (sd * eps), 0.0)
+            fx, fy, _, _ = rt.table_forces_reference(t, *st, R, L, C, MU,
+                                                     supply_pressure_pa=3e5)
+            F = direct(st, "mass_conserving", GROOVE, 3e5)
+            assert abs(complex(float(fx), float(fy)) - F) < tol * abs(F), (eps, s, z)
+
+
 @pytest.mark.parametrize("cav, feed", [("mass_conserving", GROOVE), ("mass_conserving", HOLES),
                                        ("reynolds_swift_stieber", GROOVE)],
                          ids=["jfo-groove", "jfo-holes", "ss-groove"])
@@ -94,8 +121,11 @@ def test_fed_table_against_the_direct_solver(cav, feed):
         fx, fy, _, _ = rt.table_forces_reference(t, *st, R, L, C, MU, supply_pressure_pa=ps)
         F = direct(st, cav, feed, ps)
         # 1 % up to eps 0.6; above, the direct solver's own ripple on this coarse mesh (the
-        # cavitation boundary crosses whole cells) and the kink in s (docs 7.8): 2.5 %
-        tol = 0.01 if eps <= 0.6 else 0.025
+        # cavitation boundary crosses whole cells) and the kink in s (docs 7.8): 4 % (2.5 %
+        # before the force outputs were interpolated in s as (1 - s) H, which took the errors
+        # in the receding layer at large eps from up to 700 % to up to 38 %: the next test;
+        # the kink's interval then gives 3.7 % at eps 0.80, s 0.945 here)
+        tol = 0.01 if eps <= 0.6 else 0.04
         assert abs(complex(float(fx), float(fy)) - F) < tol * abs(F), (n, eps, s)
         n += 1
 

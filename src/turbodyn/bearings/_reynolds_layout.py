@@ -22,3 +22,8 @@ TB_NU, TB_NTH, TB_U0, TB_DU, TB_SINC, TB_M, TB_CHI0, TB_NS, TB_FILL, TB_KAPPA, T
     TB_DATA = range(13)
 TB_NOUT = 4         # outputs per node: Re(g), Im(g), k J (pressurised cells), k J (fill-weighted)
 TB_NVAL = 4         # per output: value, d/du, d/dtheta, d2/du dtheta
+#: the supply ratio's complement 1 - s below which a fed table's drive part H = G / (1 - s) is
+#: taken as its limit -dG/ds (G = (1 - s) H vanishes at s = 1; s -> 1 only as the drive
+#: |d| -> 0, so the O(1 - s) error of the limit is not seen in the force;
+#: `_reynolds_patches._drive_part` and the numpy twin `reynolds_table.table_values`)
+S_COMPLEMENT_MIN = 1e-6

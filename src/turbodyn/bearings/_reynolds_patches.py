@@ -15,8 +15,8 @@ import math
 import numpy as np
 from numba import njit
 
-from ._reynolds_layout import (TB_DATA, TB_DU, TB_EMIN, TB_HALF, TB_KAPPA, TB_NOUT, TB_NS,
-                               TB_NTH, TB_NU, TB_NVAL, TB_U0)
+from ._reynolds_layout import (S_COMPLEMENT_MIN, TB_DATA, TB_DU, TB_EMIN, TB_HALF, TB_KAPPA,
+                               TB_NOUT, TB_NS, TB_NTH, TB_NU, TB_NVAL, TB_U0)
 
 TWO_PI = 2.0 * math.pi
 
@@ -301,13 +301,26 @@ def _table_values3(par, tb, u, th, sr, qj):
 
 
 @njit(cache=True)
+def _drive_part(v, sr):
+    """The drive part H (value, d/du, d/dtheta, d2/(du dtheta), d/ds) of a fed table's
+    output 0 or 1 from the interpolated G = (1 - s) H (`reynolds_table._node_data`: H grows
+    like 1 / (1 - s) below the kink s* where the supply first keeps the film full, G stays
+    bounded): H = G / (1 - s), dH/ds = (dG/ds + H) / (1 - s)."""
+    w = 1.0 - sr
+    if w < S_COMPLEMENT_MIN:   # at s = 1 (no drive): the limit, H = -dG/ds
+        return -v[4], 0.0, 0.0, 0.0, 0.0
+    g = v[0] / w
+    return g, v[1] / w, v[2] / w, v[3] / w, (v[4] + g) / w
+
+
+@njit(cache=True)
 def _table_outputs(par, tb, u, th, sr, qj):
     """Outputs 0, 1 and qj (qj < 0: none, zeros) of a table at (u, theta, s), each as
     `_table_patch_s` returns it; a table without a supply variable locates its patch once
     for the three (the same arithmetic as three `_table_patch_s` calls)."""
-    if int(par[tb + TB_NS]) > 1:
-        a = _table_patch_s(par, tb, u, th, sr, 0)
-        b = _table_patch_s(par, tb, u, th, sr, 1)
+    if int(par[tb + TB_NS]) > 1:   # the force outputs stored as (1 - s) H: `_drive_part`
+        a = _drive_part(_table_patch_s(par, tb, u, th, sr, 0), sr)
+        b = _drive_part(_table_patch_s(par, tb, u, th, sr, 1), sr)
         c = _table_patch_s(par, tb, u, th, sr, qj) if qj >= 0 else (0.0, 0.0, 0.0, 0.0, 0.0)
         return a, b, c
     i, j, j1, nth, h, dh, extra, du, dth = _cell(par, tb, u, th)

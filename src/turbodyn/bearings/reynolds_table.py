@@ -74,6 +74,7 @@ from ._reynolds_jfo import _pdas_banded, nodes_mass_conserving
 from ._reynolds_jfo_band import (JFO_Z_REG, _hermite_values, _spline_data,  # noqa: F401
                                  jfo_node_data)
 from ._reynolds_layout import FED_TABULATED_CAVITATION as FED_CAVITATION
+from ._reynolds_layout import S_COMPLEMENT_MIN
 from ._reynolds_layout import (TABULATED_CAVITATION, TB_CHI0, TB_DATA, TB_DU, TB_EMIN,  # noqa: F401
                                TB_FILL, TB_HALF, TB_KAPPA, TB_M, TB_NOUT, TB_NS, TB_NTH, TB_NU,
                                TB_NVAL, TB_SINC, TB_U0)
@@ -423,11 +424,18 @@ def _node_data(t: ReynoldsTable) -> np.ndarray:
     so that the patch in (u, theta) and the Hermite cubic in s commute). A mass-conserving
     table: `jfo_node_data` (its band about pure squeeze regularised)."""
     if t.s is not None:
-        outs = [t.g.real, t.g.imag, t.kj] + ([] if t.kjf is None else [t.kjf])
+        # the force outputs as G = (1 - s) H: below the kink s* (where the supply first keeps
+        # the film full) the drive part H grows like 1 / (1 - s), and where s* lies close to 1
+        # (large eps) the cubic in s through H overshot by several times H between the last
+        # nodes; G stays bounded (0 at s = 1). The kernels divide by 1 - s (`_drive_part`).
+        gs = t.g * (1.0 - t.s)[None, None, :]
+        outs = [gs.real, gs.imag, t.kj] + ([] if t.kjf is None else [t.kjf])
         ds = _s_slopes(t.s, np.stack(outs, axis=-1), axis=2)
+        # at s = 1: dG/ds = -H(1), the full film's drive part (exact; G's limit there)
+        ds[:, :, -1, 0], ds[:, :, -1, 1] = -t.g[:, :, -1].real, -t.g[:, :, -1].imag
         slabs = []
         for k in range(t.s.size):
-            slabs.append(_node_data(_s_slab(t, t.g[:, :, k], t.kj[:, :, k],
+            slabs.append(_node_data(_s_slab(t, gs[:, :, k], t.kj[:, :, k],
                                             None if t.kjf is None else t.kjf[:, :, k])))
         for k in range(t.s.size):
             slabs.append(_node_data(_s_slab(t, ds[:, :, k, 0] + 1j * ds[:, :, k, 1],
@@ -504,12 +512,26 @@ def table_values(t: ReynoldsTable, eps, theta, s=0.0, *, fill: bool = False,
         sq = np.clip(s.ravel(), t.s[0], t.s[-1])
         idx = np.clip(np.searchsorted(t.s, sq, side="right") - 1, 0, t.s.size - 2)
         h = sq - t.s[idx]
+        w = 1.0 - sq
+        lim = w < S_COMPLEMENT_MIN           # s -> 1: H = G / (1 - s) at its limit -dG/ds
+        w = np.where(lim, 1.0, w)
         out = []
-        for f in (lambda p: p[0].real, lambda p: p[0].imag, lambda p: p[1], lambda p: p[2]):
+        for i, f in enumerate((lambda p: p[0].real, lambda p: p[0].imag, lambda p: p[1],
+                               lambda p: p[2])):
             y = np.stack([f(p).ravel() for p in per])
-            c = CubicHermiteSpline(t.s, y, _s_slopes(t.s, y, axis=0), axis=0).c
-            out.append((((c[0, idx, q] * h + c[1, idx, q]) * h + c[2, idx, q]) * h
-                        + c[3, idx, q]).reshape(eps.shape))
+            if i < 2:   # the force outputs as (1 - s) H (`_node_data`), dG/ds(1) = -H(1)
+                yh = y
+                y = y * (1.0 - t.s)[:, None]
+                sl = _s_slopes(t.s, y, axis=0)
+                sl[-1] = -yh[-1]
+            else:
+                sl = _s_slopes(t.s, y, axis=0)
+            c = CubicHermiteSpline(t.s, y, sl, axis=0).c
+            v = ((c[0, idx, q] * h + c[1, idx, q]) * h + c[2, idx, q]) * h + c[3, idx, q]
+            if i < 2:
+                dv = (3.0 * c[0, idx, q] * h + 2.0 * c[1, idx, q]) * h + c[2, idx, q]
+                v = np.where(lim, -dv, v / w)
+            out.append(v.reshape(eps.shape))
         if fill:
             return out[0] + 1j * out[1], out[2], out[3]
         return out[0] + 1j * out[1], out[2]
