@@ -19,6 +19,7 @@
 | `reynolds`        | finite-length film: the Reynolds equation, direct (reference) solver    |
 | `reynolds_table`  | its interpolation tables (build, cache, numpy twin): every analysis'    |
 |                   | fast path                                                               |
+| `_reynolds_table_file` | a table's disk cache file (read, atomic write)                      |
 | `reynolds_fields` | per-film pressure fields at the static equilibrium                      |
 | `reynolds_transient` | the mass-conserving film with its fill as a state, along a motion |
 | `_reynolds_grid`  | the finite-volume grid shared by the solver and the tables              |

@@ -75,6 +75,7 @@ from ._reynolds_jfo_band import (JFO_Z_REG, _hermite_values, _spline_data,  # no
                                  jfo_node_data)
 from ._reynolds_layout import FED_TABULATED_CAVITATION as FED_CAVITATION
 from ._reynolds_layout import S_COMPLEMENT_MIN
+from ._reynolds_table_file import read_table_file, write_table_file
 from ._reynolds_layout import (TABULATED_CAVITATION, TB_CHI0, TB_DATA, TB_DU, TB_EMIN,  # noqa: F401
                                TB_FILL, TB_HALF, TB_KAPPA, TB_M, TB_NOUT, TB_NS, TB_NTH, TB_NU,
                                TB_NVAL, TB_SINC, TB_U0)
@@ -380,37 +381,12 @@ def reynolds_table(l_over_d: float, cavitation: str, mesh=(96, 32), feed=None
 
 
 def _read(path: Path, key: str):
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            if str(z["key"]) != key:
-                return None
-            s_nodes = z["s"] if z["s"].size else None
-            cav = str(z["cavitation"])
-            jfo = cav == "mass_conserving"
-            half = jfo or (cav == "reynolds_swift_stieber" and s_nodes is not None)
-            return ReynoldsTable(float(z["l_over_d"]), cav,
-                                 tuple(int(v) for v in z["mesh"]), z["u"], z["theta"], z["g"],
-                                 z["kj"], float(z["sinc"]), float(z["m"]), 0.0, s_nodes,
-                                 str(z["feed"]), z["q"] if z["q"].size else None,
-                                 z["kjf"] if jfo else None, float(z["kappa"]) if jfo else 0.0,
-                                 half)
-    except (OSError, KeyError, ValueError, EOFError):
-        return None
+    fields = read_table_file(path, key)
+    return None if fields is None else ReynoldsTable(*fields)
 
 
 def _write(path: Path, key: str, t: ReynoldsTable) -> None:
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-        extra = {} if t.kjf is None else {"kjf": t.kjf, "kappa": t.kappa}
-        np.savez(tmp, key=key, l_over_d=t.l_over_d, cavitation=t.cavitation,
-                 mesh=np.array(t.mesh), u=t.u, theta=t.theta, g=t.g, kj=t.kj, sinc=t.sinc,
-                 m=t.m, s=np.zeros(0) if t.s is None else t.s, feed=t.feed,
-                 q=np.zeros(0) if t.q is None else t.q, **extra)
-        os.replace(tmp, path)
-    except OSError as exc:
-        log.warning("could not write the Reynolds film table cache %s (%s): kept in memory only",
-                    path, exc)
+    write_table_file(path, key, t)
 
 
 # --- packing for compiled code, and the numpy twin of the evaluation -----------------------
