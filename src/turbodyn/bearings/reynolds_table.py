@@ -74,11 +74,10 @@ from ._reynolds_jfo import _pdas_banded, nodes_mass_conserving
 from ._reynolds_jfo_band import (JFO_Z_REG, _hermite_values, _spline_data,  # noqa: F401
                                  jfo_node_data)
 from ._reynolds_layout import FED_TABULATED_CAVITATION as FED_CAVITATION
-from ._reynolds_layout import S_COMPLEMENT_MIN
+from ._reynolds_layout import (S_COMPLEMENT_MIN, TABULATED_CAVITATION, TB_CHI0,  # noqa: F401
+                               TB_DATA, TB_DU, TB_EMIN, TB_FILL, TB_HALF, TB_KAPPA, TB_M,
+                               TB_NOUT, TB_NS, TB_NTH, TB_NU, TB_NVAL, TB_SINC, TB_U0)
 from ._reynolds_table_file import read_table_file, write_table_file
-from ._reynolds_layout import (TABULATED_CAVITATION, TB_CHI0, TB_DATA, TB_DU, TB_EMIN,  # noqa: F401
-                               TB_FILL, TB_HALF, TB_KAPPA, TB_M, TB_NOUT, TB_NS, TB_NTH, TB_NU,
-                               TB_NVAL, TB_SINC, TB_U0)
 
 __all__ = ["TABULATED_CAVITATION", "N_U", "N_THETA", "EPS_MAX", "M_REGULAR", "JFO_Z_REG",
            "ReynoldsTable", "build_table", "reynolds_table", "reynolds_block", "cache_dir",
