@@ -75,6 +75,12 @@ def main() -> None:
         print(f"z {z[k]:.2f} eps {eps[k]:.3f}: transient {abs(F[k]):.4g} N, quasi-static "
               f"{abs(Q[k]):.4g} N ({100 * abs(Q[k] - F[k]) / abs(F[k]):.0f} % off), table "
               f"{abs(Tb[k]):.4g} N ({100 * abs(Tb[k] - F[k]) / abs(F[k]):.0f} % off)")
+    for z0 in (0.25, 0.4, 0.5):
+        above = z > z0
+        print(f"z > {z0}: table within "
+              f"{100 * np.max(np.abs(Tb - Q)[above] / np.abs(Q[above])):.1f} % of the "
+              f"quasi-static film, quasi-static within "
+              f"{100 * np.max(np.abs(Q - F)[above] / np.abs(F[above])):.2g} % of the transient")
     print(out)
 
 
