@@ -59,6 +59,32 @@ def test_the_reynolds_solver_names_a_bad_state_argument(arg):
             td.solve_reynolds(*(st[a] for a in ARGS), film, mesh=(16, 4), **kw)
 
 
+TRANSIENT_ARGS = ("time_s", "x_m", "y_m", "vx_m_s", "vy_m_s", "omega_inner_rad_s",
+                  "omega_outer_rad_s")
+
+
+@pytest.mark.parametrize("arg", TRANSIENT_ARGS + ("supply_pressure_pa", "feed_angle_rad"))
+def test_the_transient_film_names_a_bad_motion_argument(arg):
+    """`film_transient`'s motion (one value per time), supply pressure and feed angle (a
+    number or one per time) under the pool of hostile values (and a series of the wrong
+    length): an AnalysisInputError that names the argument."""
+    from turbodyn.bearings.reynolds_transient import film_transient
+    film = FilmGeometry(5.5e-3, 6.5e-3, 34e-6, 6.4e-3)
+    motion = dict(time_s=[0.0, 1e-5, 2e-5], x_m=[3e-6] * 3, y_m=[0.0] * 3, vx_m_s=[0.0] * 3,
+                  vy_m_s=[0.0] * 3, omega_inner_rad_s=[1e3] * 3, omega_outer_rad_s=[0.0] * 3)
+    for v in BAD_NUMBERS + ([0.0, 1.0],):
+        kw = {}
+        mo = dict(motion)
+        if arg in mo:
+            mo[arg] = v
+        else:
+            kw[arg] = v
+        # a time_s of another length than the motion: the first motion argument is named
+        names = f"({arg}|x_m)" if arg == "time_s" else arg
+        with pytest.raises(AnalysisInputError, match=rf"^{names}: "):
+            film_transient(film, *(mo[a] for a in TRANSIENT_ARGS), mesh=(16, 4), **kw)
+
+
 RUNUP_BAD = (math.nan, math.inf, "x", [], [[1.0]], {"a": 1.0})
 
 

@@ -33,7 +33,11 @@ MAX_HALVINGS = 5
 
 
 def _motion(name: str, v, n: int | None) -> np.ndarray:
+    """v as a float array of n values (at least 2 where n is None), finite; else an
+    AnalysisInputError that names the argument."""
     try:
+        if np.asarray(v).dtype == bool:
+            raise TypeError
         a = np.asarray(v, dtype=float)
     except (TypeError, ValueError):
         raise AnalysisInputError(f"{name}: got {v!r}, must be an array of numbers") from None
@@ -50,6 +54,8 @@ def _motion(name: str, v, n: int | None) -> np.ndarray:
 def _series(name: str, v, n: int) -> np.ndarray:
     """A number, or an array of one per time, as an array of n."""
     if np.ndim(v) == 0:
+        if isinstance(v, (bool, np.bool_)):
+            raise AnalysisInputError(f"{name}: got {v!r}, must be a number")
         return _motion(name, [v, v], None)[0] * np.ones(n)
     return _motion(name, v, n)
 
