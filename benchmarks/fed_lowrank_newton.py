@@ -9,7 +9,8 @@ both solvers on them, alternated, with the largest relative difference of their 
     python benchmarks/fed_lowrank_newton.py holes 16,28 24
     python benchmarks/fed_lowrank_newton.py holes 16,28 4
 
-Arguments: feed (holes: 4 of 1 mm; groove: 1 mm), table rows, k_max.
+Arguments: feed (holes: 4 of 1 mm
+groove: 1 mm), table rows, k_max.
 """
 import math
 import sys
@@ -29,7 +30,9 @@ def substitute_from(W, piv, ext, x, k_first):
     for k in range(k_first, n):
         p = piv[k]
         if p != k:
-            t = x[k]; x[k] = x[p]; x[p] = t
+            t = x[k]
+            x[k] = x[p]
+            x[p] = t
         xk = x[k]
         if xk != 0.0:
             for i in range(k + 1, min(k + bw, n - 1) + 1):
@@ -44,22 +47,28 @@ def substitute_from(W, piv, ext, x, k_first):
 def dense_solve(A, b, k):
     # Gaussian elimination with partial pivoting on A[:k,:k] (overwritten), b[:k] in place
     for c in range(k):
-        p = c; big = abs(A[c, c])
+        p = c
+        big = abs(A[c, c])
         for i in range(c + 1, k):
             if abs(A[i, c]) > big:
-                big = abs(A[i, c]); p = i
+                big = abs(A[i, c])
+                p = i
         if big == 0.0:
             return False
         if p != c:
             for j in range(k):
-                t = A[c, j]; A[c, j] = A[p, j]; A[p, j] = t
-            t = b[c]; b[c] = b[p]; b[p] = t
+                t = A[c, j]
+                A[c, j] = A[p, j]
+                A[p, j] = t
+            t = b[c]
+            b[c] = b[p]
+            b[p] = t
         for i in range(c + 1, k):
-            l = A[i, c] / A[c, c]
-            if l != 0.0:
+            ml = A[i, c] / A[c, c]
+            if ml != 0.0:
                 for j in range(c + 1, k):
-                    A[i, j] -= l * A[c, j]
-                b[i] -= l * b[c]
+                    A[i, j] -= ml * A[c, j]
+                b[i] -= ml * b[c]
     for i in range(k - 1, -1, -1):
         s = b[i]
         for j in range(i + 1, k):
@@ -68,15 +77,21 @@ def dense_solve(A, b, k):
     return True
 
 @njit(cache=True, nogil=True)
-def newton_lowrank(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext, Z, slot, kmax, stats):
+def newton_lowrank(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext, Z, slot, kmax,
+                   stats):
+    """`jfo_newton_banded` with the later steps of a node solved by the first factor and a
+    rank-k correction (Woodbury; at most kmax changed columns, else refactored with the
+    restart). stats: factorisations, correction columns, first-factor solves, rows refactored."""
     n = u.size
-    r = vec[0]; du = vec[1]
+    r = vec[0]
+    du = vec[1]
     bw = (D.shape[1] - 1) // 2
     K = checkpoint_interval(bw)
     n_fact = 0
     nz = 0                      # Z columns in use
     cols = np.empty(kmax, np.int64)
-    C = np.empty((kmax, kmax)); w = np.empty(kmax)
+    C = np.empty((kmax, kmax))
+    w = np.empty(kmax)
     S = np.empty(kmax, np.int64)
     for j in range(n):
         slot[j] = -1
@@ -99,7 +114,8 @@ def newton_lowrank(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext,
                     if k == kmax:
                         over = True
                         break
-                    S[k] = j; k += 1
+                    S[k] = j
+                    k += 1
             if not over:
                 ok = True
                 for m in range(k):
@@ -113,13 +129,16 @@ def newton_lowrank(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext,
                             z[i] = 0.0
                         # column difference new - old: new pattern = not pat[j]
                         sg = 1.0 if pat[j] == 0 else -1.0   # pat 0 (E) -> new D: D - E
-                        lo = max(0, j - bw); hi = min(n - 1, j + bw)
+                        lo = max(0, j - bw)
+                        hi = min(n - 1, j + bw)
                         for i in range(lo, hi + 1):
                             kk = j - i + bw
                             z[i] = sg * (D[i, kk] - E[i, kk])
                         substitute_from(W, piv, ext, z, max(0, lo - bw))
                         stats[1] += 1
-                        slot[j] = nz; cols[nz] = j; nz += 1
+                        slot[j] = nz
+                        cols[nz] = j
+                        nz += 1
                 if ok:
                     # y = J_b^-1 r
                     for i in range(n):
@@ -158,51 +177,91 @@ def newton_lowrank(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext,
         norm = rj._residual(D, E, c, u, r)
     return -1
 
-from turbodyn.bearings import _reynolds_fed as rf, _reynolds_fed_nodes as fn, _reynolds_jfo as rj
-from turbodyn.bearings import reynolds_table as rt
-from turbodyn.model.components import Feed
-R, L = 0.0055, 0.0065; ld = L/(2*R); nt, nz = 96, 32
-feed = Feed("holes", 0.0, None, 4, 1.0e-3, 0.0) if sys.argv[1] == "holes" else Feed("groove", 0.0, 1e-3)
-f = rt.nondimensional_feed(feed, R)
-n_theta = rt.N_THETA//2+1
-sig = math.pi*(np.arange(n_theta)-n_theta//2)/(n_theta-1); sig[n_theta//2]=0
-s_nodes = rf.s_nodes_cav(rf.N_S_CAV)
-uu = np.linspace(math.log(math.acos(rt.EPS_MAX)), math.log(0.5*math.pi), rt.N_U)
-rec = []; newton = fn.FedFoldedJFO._newton; cnt = [0]
-def counting(self, E, c, u0, tol, mi):
-    if cnt[0] % 3 == 0 and len(rec) < 400:
-        rec.append((self, E.copy(), c.copy(), u0.copy(), tol, mi))
-    cnt[0] += 1
-    return newton(self, E, c, u0, tol, mi)
-fn.FedFoldedJFO._newton = counting
-for i in [int(a) for a in sys.argv[2].split(",")]:
-    eps = math.cos(math.exp(uu[i]))
-    cap = 0.5*math.pi - rt.JFO_Z_MIN*max(eps, rt.JFO_EPS_MIN)
-    th = np.clip(rt.jfo_theta_of_sigma(eps, sig), -cap, cap); th[n_theta//2] = 0
-    rf._fed_row((ld, eps, nt, nz, th, s_nodes, f, "mass_conserving", rf.N_HOLE_AVG_CAV))
-fn.FedFoldedJFO._newton = newton
-print(len(rec), "recorded")
-kmax = int(sys.argv[3]) if len(sys.argv) > 3 else 24
-def run_ref():
-    t0 = time.perf_counter(); st = 0; outs = []
-    for fo, E, c, u0, tol, mi in rec:
-        w = fo.lu; u = u0.copy(); sc = max(float(np.max(np.abs(c))), 1e-300)
-        st += rj.jfo_newton_banded(fo.D, E, c, u, tol*sc, mi, w.W, w.piv, w.ext, fo.vec, w.pat, w.ck, w.ck_ext)
-        outs.append(u)
-    return time.perf_counter() - t0, st, outs
-Zs = {}
-def run_lr():
-    t0 = time.perf_counter(); st = 0; outs = []; stats = np.zeros(4, np.int64)
-    for fo, E, c, u0, tol, mi in rec:
-        w = fo.lu; u = u0.copy(); sc = max(float(np.max(np.abs(c))), 1e-300)
-        if id(fo) not in Zs:
-            Zs[id(fo)] = (np.empty((kmax, fo.nh)), np.empty(fo.nh, np.int64))
-        Z, slot = Zs[id(fo)]
-        st += newton_lowrank(fo.D, E, c, u, tol*sc, mi, w.W, w.piv, w.ext, fo.vec, w.pat, w.ck, w.ck_ext, Z, slot, kmax, stats)
-        outs.append(u)
-    return time.perf_counter() - t0, st, outs, stats
-run_ref(); run_lr()
-for rep in range(3):
-    a = run_ref(); b = run_lr()
-    dif = max(float(np.max(np.abs(x - y)) / max(np.max(np.abs(x)), 1e-300)) for x, y in zip(a[2], b[2]))
-    print(f"restart {a[0]*1e3:.0f} ms ({a[1]} steps)  lowrank {b[0]*1e3:.0f} ms ({b[1]} steps) {a[0]/b[0]:.2f}x  facts {b[3][0]} zcols {b[3][1]} ysolves {b[3][2]} maxreldiff {dif:.1e}")
+
+def record(feed_kind: str, rows: list[int]) -> list:
+    """Every third Newton solve (up to 400) of the given rows of the seed FRB1 inner film's
+    fed mass-conserving table (96 x 32): (film operators, E, c, start, tol, max_iter)."""
+    from turbodyn.bearings import _reynolds_fed as rf
+    from turbodyn.bearings import _reynolds_fed_nodes as fn
+    from turbodyn.bearings import reynolds_table as rt
+    from turbodyn.model.components import Feed
+
+    R, L = 0.0055, 0.0065
+    ld, nt, nz = L / (2 * R), 96, 32
+    feed = (Feed("holes", 0.0, None, 4, 1.0e-3, 0.0) if feed_kind == "holes"
+            else Feed("groove", 0.0, 1e-3))
+    f = rt.nondimensional_feed(feed, R)
+    n_theta = rt.N_THETA // 2 + 1
+    sig = math.pi * (np.arange(n_theta) - n_theta // 2) / (n_theta - 1)
+    sig[n_theta // 2] = 0.0
+    s_nodes = rf.s_nodes_cav(rf.N_S_CAV)
+    uu = np.linspace(math.log(math.acos(rt.EPS_MAX)), math.log(0.5 * math.pi), rt.N_U)
+    rec, count = [], [0]
+    newton = fn.FedFoldedJFO._newton
+
+    def counting(self, E, c, u0, tol, mi):
+        if count[0] % 3 == 0 and len(rec) < 400:
+            rec.append((self, E.copy(), c.copy(), u0.copy(), tol, mi))
+        count[0] += 1
+        return newton(self, E, c, u0, tol, mi)
+
+    fn.FedFoldedJFO._newton = counting
+    try:
+        for i in rows:
+            eps = math.cos(math.exp(uu[i]))
+            cap = 0.5 * math.pi - rt.JFO_Z_MIN * max(eps, rt.JFO_EPS_MIN)
+            th = np.clip(rt.jfo_theta_of_sigma(eps, sig), -cap, cap)
+            th[n_theta // 2] = 0.0
+            rf._fed_row((ld, eps, nt, nz, th, s_nodes, f, "mass_conserving",
+                         rf.N_HOLE_AVG_CAV))
+    finally:
+        fn.FedFoldedJFO._newton = newton
+    return rec
+
+
+def main() -> None:
+    feed_kind = sys.argv[1] if len(sys.argv) > 1 else "holes"
+    rows = [int(a) for a in (sys.argv[2] if len(sys.argv) > 2 else "16,28").split(",")]
+    kmax = int(sys.argv[3]) if len(sys.argv) > 3 else 24
+    rec = record(feed_kind, rows)
+    print(len(rec), "recorded Newton solves")
+    work = {}
+
+    def run_restart():
+        t0, steps, outs = time.perf_counter(), 0, []
+        for fo, E, c, u0, tol, mi in rec:
+            w, u = fo.lu, u0.copy()
+            sc = max(float(np.max(np.abs(c))), 1e-300)
+            steps += rj.jfo_newton_banded(fo.D, E, c, u, tol * sc, mi, w.W, w.piv, w.ext,
+                                          fo.vec, w.pat, w.ck, w.ck_ext)
+            outs.append(u)
+        return time.perf_counter() - t0, steps, outs
+
+    def run_lowrank():
+        t0, steps, outs = time.perf_counter(), 0, []
+        stats = np.zeros(4, np.int64)
+        for fo, E, c, u0, tol, mi in rec:
+            w, u = fo.lu, u0.copy()
+            sc = max(float(np.max(np.abs(c))), 1e-300)
+            if id(fo) not in work:
+                work[id(fo)] = (np.empty((kmax, fo.nh)), np.empty(fo.nh, np.int64))
+            Z, slot = work[id(fo)]
+            steps += newton_lowrank(fo.D, E, c, u, tol * sc, mi, w.W, w.piv, w.ext, fo.vec,
+                                    w.pat, w.ck, w.ck_ext, Z, slot, kmax, stats)
+            outs.append(u)
+        return time.perf_counter() - t0, steps, outs, stats
+
+    run_restart()
+    run_lowrank()
+    for _ in range(3):
+        a, b = run_restart(), run_lowrank()
+        dif = max(float(np.max(np.abs(x - y)) / max(np.max(np.abs(x)), 1e-300))
+                  for x, y in zip(a[2], b[2]))
+        print(f"restart {a[0] * 1e3:.0f} ms ({a[1]} steps), low-rank {b[0] * 1e3:.0f} ms "
+              f"({b[1]} steps): {a[0] / b[0]:.2f}x; factorisations {b[3][0]}, correction "
+              f"columns {b[3][1]}, first-factor solves {b[3][2]}; largest relative difference "
+              f"{dif:.1e}")
+
+
+if __name__ == "__main__":
+    main()

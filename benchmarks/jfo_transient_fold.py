@@ -11,7 +11,8 @@ At film states every `--every-ms` from 4 ms on, the table's force (`film_model_f
 and the quasi-static direct solver's (`solve_reynolds`) are compared, and at the states in the
 layer about pure squeeze (|a| < 5 eps |b|, docs 7.11) on its receding side with |z| < 1 (where
 the quasi-static film folds), at a few on its approaching side and a few outside it also the
-transient film's: from the quasi-static film `--window-ms` before, one implicit Euler step per sample
+transient film's: from the quasi-static film `--window-ms` before, one implicit Euler step per
+sample
 (`--step-us`). Prints one line per state (differences relative to the quasi-static
 force) and a summary. Takes about ten minutes.
 """
@@ -78,8 +79,10 @@ def main() -> None:
         wo = mo[5]
         # the feed: its pressure (a turning ring's inner film: less the centrifugal drop) and
         # angle (holes through a ring turn with it: the ring angle from its speed, 0 at t = 0)
-        feed = dict(feed=f.feed, supply_pressure_pa=np.asarray(f.supply_pressure_at(wo)) * np.ones(t.size),
-                    feed_angle_rad=(np.concatenate([[0.0], np.cumsum(0.5 * (wo[1:] + wo[:-1]) * np.diff(t))])
+        ring_angle = np.concatenate([[0.0], np.cumsum(0.5 * (wo[1:] + wo[:-1]) * np.diff(t))])
+        feed = dict(feed=f.feed,
+                    supply_pressure_pa=np.asarray(f.supply_pressure_at(wo)) * np.ones(t.size),
+                    feed_angle_rad=(ring_angle
                                     if f.centrifugal_head_kg_m > 0.0 else np.zeros(t.size)))
         fx, fy, _, _ = film_model_forces_reference(f, *(a[picks] for a in mo))
         for j, k in enumerate(picks):
@@ -89,7 +92,8 @@ def main() -> None:
             vr, vt = (x * vx + y * vy) / e, (x * vy - y * vx) / e
             a = eps * (wi + wo) - 2 * vt / f.clearance_m
             b = 2 * vr / f.clearance_m
-            rows.append(dict(film=f"{f.bearing}.{f.film}", k=int(k), eps=eps, z=a / (eps * abs(b)) if b else math.inf,
+            rows.append(dict(film=f"{f.bearing}.{f.film}", k=int(k), eps=eps,
+                             z=a / (eps * abs(b)) if b else math.inf,
                              receding=b < 0, layer=abs(a) < 5 * eps * abs(b),
                              table=complex(fx[j], fy[j]), mo=mo, g=g, feed=feed))
     for row in rows:
@@ -100,7 +104,9 @@ def main() -> None:
                            feed_angle_rad=float(fd["feed_angle_rad"][k]))
         row["qs"] = complex(d.fx_n, d.fy_n)
     def spread(sel, n):
-        return [sel[i] for i in np.unique(np.linspace(0, len(sel) - 1, n).astype(int))] if sel else []
+        if not sel:
+            return []
+        return [sel[i] for i in np.unique(np.linspace(0, len(sel) - 1, n).astype(int))]
 
     near = [r_ for r_ in rows if r_["layer"] and r_["receding"] and abs(r_["z"]) < 1.0]
     approach = spread([r_ for r_ in rows if r_["layer"] and not r_["receding"]], args.controls)
@@ -133,16 +139,19 @@ def main() -> None:
               f"{'receding ' if row['receding'] else 'approach.'}  "
               f"{100 * rel(row['table'], row['qs'], row['qs']):7.1f} % "
               f"{100 * rel(row['table'], row['tr'], row['qs']):7.1f} % "
-              f"{100 * rel(row['qs'], row['tr'], row['qs']):6.1f} %  {abs(row['tr']) / abs(row['qs']):7.3f}")
+              f"{100 * rel(row['qs'], row['tr'], row['qs']):6.1f} %  "
+              f"{abs(row['tr']) / abs(row['qs']):7.3f}")
     for name, sel in (("layer, receding", [r_ for r_ in chosen if r_["layer"] and r_["receding"]]),
-                      ("layer, approaching", [r_ for r_ in chosen if r_["layer"] and not r_["receding"]]),
+                      ("layer, approaching",
+                       [r_ for r_ in chosen if r_["layer"] and not r_["receding"]]),
                       ("outside the layer", [r_ for r_ in chosen if not r_["layer"]])):
         sel = [r_ for r_ in sel if "tr" in r_ and np.isfinite(r_["tr"])]
         if sel:
             tq = [rel(r_["table"], r_["qs"], r_["qs"]) for r_ in sel]
             tt = [rel(r_["table"], r_["tr"], r_["qs"]) for r_ in sel]
             qt = [rel(r_["qs"], r_["tr"], r_["qs"]) for r_ in sel]
-            print(f"{name}: {len(sel)} states; largest table vs quasi-static {100 * max(tq):.1f} %, "
+            print(f"{name}: {len(sel)} states; largest table vs quasi-static "
+                  f"{100 * max(tq):.1f} %, "
                   f"table vs transient {100 * max(tt):.1f} %, quasi-static vs transient "
                   f"{100 * max(qt):.1f} % (medians {100 * np.median(tq):.2f} / "
                   f"{100 * np.median(tt):.2f} / {100 * np.median(qt):.2f} %)")

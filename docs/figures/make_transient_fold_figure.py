@@ -46,8 +46,10 @@ def main() -> None:
                                             FILM.length_m, C, FILM.viscosity_pa_s)
     fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), sharex=True)
     for ax, (name, tr, qs, tb) in zip(axes, (
-            ("radial force $F_r$ (along the line of centres, outwards > 0)", ds.force_x_n, ds.quasi_static_force_x_n, tfx),
-            ("tangential force $F_t$ (in the direction of rotation > 0)", ds.force_y_n, ds.quasi_static_force_y_n, tfy))):
+            ("radial force $F_r$ (along the line of centres, outwards > 0)", ds.force_x_n,
+             ds.quasi_static_force_x_n, tfx),
+            ("tangential force $F_t$ (in the direction of rotation > 0)", ds.force_y_n,
+             ds.quasi_static_force_y_n, tfy))):
         ax.plot(z, tr, color="#D55E00", lw=3.2, alpha=0.8, label="transient (fill as a state)")
         ax.plot(z, qs, color="#0072B2", lw=1.4, label="quasi-static (direct solver)")
         ax.plot(z, tb, color="#009E73", lw=1.4, ls="--", label="quasi-static table (64 x 16)")

@@ -94,7 +94,8 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
         ``torque_outer_n_m``, ``cavitated_fraction``, ``oil_volume_m3`` (sum of f h over the
         cells), ``supply_flow_m3_s``, ``side_leakage_m3_s``, ``newton_steps`` (of the last
         step into each time; -1 at the first), with ``quasi_static_force_x_n`` and ``_y_n``
-        on request (NaN where the quasi-static solver does not converge); ``fill`` and ``pressure_pa`` of the last solved time on
+        on request (NaN where the quasi-static solver does not converge); ``fill`` and
+        ``pressure_pa`` of the last solved time on
         (``angle_from_line_of_centres_deg``, ``z_mm``). Attributes: ``status``
         ("completed", or "failed at t = ...: reason", everything before kept and NaN after)
         and ``solved_until_s``.
@@ -137,7 +138,8 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
 
     def record(k, s: ReynoldsSolution):
         nt, nz = s.fill.shape
-        vol = float(np.sum(s.fill * s.film_thickness_m[:, None])) * R * (2 * math.pi / nt) * (L / nz)
+        cell = R * (2 * math.pi / nt) * (L / nz)               # cell area [m^2]
+        vol = float(np.sum(s.fill * s.film_thickness_m[:, None])) * cell
         for nm, v in zip(names, (s.fx_n, s.fy_n, s.torque_inner_n_m, s.torque_outer_n_m,
                                  s.cavitated_fraction, vol, s.supply_flow_m3_s,
                                  s.side_leakage_m3_s)):
