@@ -17,54 +17,8 @@ on 64 x 16.
 from __future__ import annotations
 
 import argparse
-import math
 
 import numpy as np
-
-
-def branches(ld: float, eps: float, nt: int, nz: int, zs: np.ndarray):
-    """(Psi from the Swift-Stieber start, Psi by continuation) at the receding drives zs."""
-    from turbodyn.bearings import _reynolds_jfo as rj
-    from turbodyn.bearings._reynolds_grid import _forces
-
-    fo = rj.FoldedJFO(ld, eps, nt, nz)
-    nh, bw = fo.nh, fo.bw
-    ab = np.zeros((nh, bw + 1))            # lower band of D, as nodes_mass_conserving
-    ab[:, 0] = fo.D[:, bw]
-    for k in range(1, bw + 1):
-        ab[:nh - k, k] = fo.D[k:, bw - k]
-    work, lam = np.empty_like(ab), np.empty(nh)
-    fact = np.zeros(nh + 1, dtype=np.int64)
-    active, p_ss = np.zeros(nh, dtype=bool), np.empty(nh)
-
-    def psi(u):
-        return _forces(fo.g, (fo.P @ np.maximum(u, 0.0))[None, :], ld)[0][0]
-
-    def from_swift_stieber(beta):
-        _, c = fo.operators(beta)
-        active[:] = False
-        if rj._pdas_banded(ab, -c, active, p_ss, work, fact, lam, rj._MAX_ITER) < 0:
-            raise RuntimeError("Swift-Stieber active set did not settle")
-        u = p_ss.copy()
-        if fo.solve(beta, u) < 0:
-            u = p_ss.copy()
-            fo.solve_pseudo_time(beta, u)
-        return u
-
-    ss, cont = [], []
-    u_c = None
-    for z in zs:
-        beta = math.atan2(-1.0, z * eps)   # a = z eps |b|, b < 0
-        u_s = from_swift_stieber(beta)
-        if u_c is None:
-            u_c = u_s.copy()
-        else:
-            trial = u_c.copy()
-            if fo.solve(beta, trial) >= 0:
-                u_c = trial
-        ss.append(psi(u_s))
-        cont.append(psi(u_c))
-    return np.array(ss), np.array(cont)
 
 
 def main() -> None:
@@ -73,11 +27,13 @@ def main() -> None:
     ap.add_argument("--eps", default="0.02,0.134,0.5,0.95")
     ap.add_argument("--ld", type=float, default=0.59)
     args = ap.parse_args()
+    from turbodyn.bearings._reynolds_jfo import receding_branches
+
     nt, nz = (int(v) for v in args.mesh.split("x"))
     zs = np.concatenate([np.linspace(2.0, 0.5, 16), np.linspace(0.49, 0.0, 50)])
     print(f"L/D {args.ld}, mesh {nt} x {nz}; receding squeeze, z = a / (eps |b|) from 2 to 0")
     for eps in (float(e) for e in args.eps.split(",")):
-        ss, cont = branches(args.ld, eps, nt, nz, zs)
+        ss, cont = receding_branches(args.ld, eps, nt, nz, zs)
         d = np.abs(ss - cont) / np.abs(cont)
         k = int(np.argmax(d > 0.01)) if (d > 0.01).any() else None
         if k is None:

@@ -164,3 +164,35 @@ def test_a_run_that_fails_keeps_what_it_has(monkeypatch):
     assert ds.attrs["solved_until_s"] == pytest.approx(4e-5)
     fx = ds.oil_volume_m3.values
     assert np.isfinite(fx[:3]).all() and np.isnan(fx[3:]).all()
+
+
+def test_through_the_fold_the_transient_film_follows_the_continued_branch():
+    """The journal moves straight towards the centre (eps 0.35 -> 0.10 in 1 ms) while its
+    speed falls so that z = a / (eps |b|) goes from 1 to 0.02 (docs/film_model.md 7.12, the
+    figure). Below the fold of the quasi-static film (z about 0.24) the transient film is the
+    quasi-static film's other, continued branch, solved by another code (the compiled folded
+    node solver continued in z, `_reynolds_jfo.receding_branches`): within 1 % at z 0.2 and
+    0.1 (measured 0.00 % and 0.75 %), while the quasi-static direct solver is the branch
+    reached from the Swift-Stieber film (to 1e-6) and 30 % or more away from it."""
+    from turbodyn.bearings._reynolds_jfo import receding_branches
+    C, nt = FILM.clearance_m, MESH[0]
+    sd = math.sin(math.pi / nt) / (math.pi / nt)
+    t = np.linspace(0.0, 1e-3, 201)
+    eps, z = 0.35 - 0.25 * t / 1e-3, 1.0 - 0.98 * t / 1e-3
+    rate = -0.25 / 1e-3                                   # d eps / dt [1/s]
+    w = 2 * z * abs(rate) / sd                            # a = sd eps w = z eps |b|
+    x, vx, zero = eps * C, np.full_like(t, rate * C), np.zeros_like(t)
+    ds = film_transient(FILM, t, x, zero, vx, zero, w, zero, mesh=MESH, quasi_static=True)
+    assert ds.attrs["status"] == "completed"
+    kf = FILM.viscosity_pa_s * FILM.radius_m * FILM.length_m ** 3 / (2 * C ** 2)
+    for zz in (0.2, 0.1):
+        k = int(np.argmin(np.abs(z - zz)))
+        d = math.hypot(sd * eps[k] * w[k], 2 * vx[k] / C)
+        tr = complex(ds.force_x_n.values[k], ds.force_y_n.values[k]) / (kf * d)
+        qs = complex(ds.quasi_static_force_x_n.values[k],
+                     ds.quasi_static_force_y_n.values[k]) / (kf * d)
+        zs = np.concatenate([np.linspace(2.0, 0.5, 16), np.linspace(0.49, z[k], 40)])
+        model, cont = receding_branches(FILM.length_m / (2 * FILM.radius_m), eps[k], *MESH, zs)
+        assert abs(tr - cont[-1]) < 0.01 * abs(cont[-1]), (zz, tr, cont[-1])
+        assert abs(qs - model[-1]) < 1e-6 * abs(model[-1]), (zz, qs, model[-1])
+        assert abs(qs - tr) > 0.3 * abs(tr), (zz, qs, tr)

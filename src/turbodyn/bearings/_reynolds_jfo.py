@@ -19,8 +19,13 @@ table nodes, faster:
   included); generalised Jacobian column j = D[:, j] where u_j > 0, E[:, j] elsewhere; each
   Newton step (full steps) one banded LU with partial pivoting (`_reynolds_band_lu`, numba,
   nogil), after the first step of a node restarted from the last checkpoint before the
-  first switched cell (the same factor, bit for bit); where that does not converge in FULL_STEPS steps, pseudo-transient continuation
-  (`FoldedJFO.solve_pseudo_time`), as the reference.
+  first switched cell (the same factor, bit for bit); where that does not converge in
+  FULL_STEPS steps, pseudo-transient continuation (`FoldedJFO.solve_pseudo_time`), as the
+  reference.
+
+`receding_branches`: the film's two quasi-static branches near pure receding squeeze (the
+model's, from the Swift-Stieber film, and the continued one), for benchmarks/jfo_branches.py
+and the transient film's test.
 
 numpy, scipy.sparse and numba; imported by `reynolds_table` only.
 """
@@ -40,7 +45,7 @@ from ._reynolds_grid import (JFO_EPS_MIN, _forces, _grid, jfo_sigma,  # noqa: F4
 from ._reynolds_grid import JFO_FULL_STEPS as FULL_STEPS
 from ._reynolds_grid import jfo_pseudo_time_sigmas as pseudo_time_sigmas
 
-__all__ = ["FoldedJFO", "jfo_newton_banded", "nodes_mass_conserving"]
+__all__ = ["FoldedJFO", "jfo_newton_banded", "nodes_mass_conserving", "receding_branches"]
 
 _MAX_ITER = 200
 
@@ -373,3 +378,52 @@ def nodes_mass_conserving(l_over_d, eps, nt, nz, theta):
     L = 2.0 * l_over_d
     jf = (F.reshape(n, nt, nz) / fo.g.hc[None, :, None]).sum(axis=(1, 2)) * fo.g.dt * fo.g.dz / L
     return phi, jp, jf
+
+
+def receding_branches(l_over_d: float, eps: float, nt: int, nz: int, zs):
+    """The two quasi-static branches of the unfed mass-conserving film near pure receding
+    squeeze (docs/film_model.md section 7.11): Phi (line-of-centres frame, unit drive, the
+    `_forces` scaling) at the receding drives z = a / (eps |b|) in `zs` (descending), (1) the
+    model's, Newton from the Swift-Stieber film at every z (as the direct solver and the
+    tables), (2) by continuation in z, each z started from the previous one's solution (the
+    first from its Swift-Stieber film): what a film whose Couette part falls slowly follows.
+    Returns (Phi_model, Phi_continued), complex arrays like zs."""
+    fo = FoldedJFO(l_over_d, max(eps, JFO_EPS_MIN), nt, nz)
+    nh, bw = fo.nh, fo.bw
+    ab = np.zeros((nh, bw + 1))            # lower band of D, as nodes_mass_conserving
+    ab[:, 0] = fo.D[:, bw]
+    for k in range(1, bw + 1):
+        ab[:nh - k, k] = fo.D[k:, bw - k]
+    work, lam = np.empty_like(ab), np.empty(nh)
+    fact = np.zeros(nh + 1, dtype=np.int64)
+    active, p_ss = np.zeros(nh, dtype=bool), np.empty(nh)
+
+    def phi(u):
+        return _forces(fo.g, (fo.P @ np.maximum(u, 0.0))[None, :], l_over_d)[0][0]
+
+    def from_swift_stieber(beta):
+        _, c = fo.operators(beta)
+        active[:] = False
+        if _pdas_banded(ab, -c, active, p_ss, work, fact, lam, _MAX_ITER) < 0:
+            raise AnalysisInputError("receding_branches: the Swift-Stieber active set did not "
+                                     "settle")
+        u = p_ss.copy()
+        if fo.solve(beta, u) < 0:
+            u = p_ss.copy()
+            fo.solve_pseudo_time(beta, u)
+        return u
+
+    model, cont = [], []
+    u_c = None
+    for z in zs:
+        beta = math.atan2(-1.0, z * max(eps, JFO_EPS_MIN))   # a = z eps |b|, b < 0
+        u_s = from_swift_stieber(beta)
+        if u_c is None:
+            u_c = u_s.copy()
+        else:
+            trial = u_c.copy()
+            if fo.solve(beta, trial) >= 0:
+                u_c = trial
+        model.append(phi(u_s))
+        cont.append(phi(u_c))
+    return np.array(model), np.array(cont)
