@@ -400,9 +400,10 @@ def _node_data(t: ReynoldsTable) -> np.ndarray:
     table: `jfo_node_data` (its band about pure squeeze regularised)."""
     if t.s is not None:
         # the force outputs as G = (1 - s) H: below the kink s* (where the supply first keeps
-        # the film full) the drive part H grows like 1 / (1 - s), and where s* lies close to 1
-        # (large eps) the cubic in s through H overshot by several times H between the last
-        # nodes; G stays bounded (0 at s = 1). The kernels divide by 1 - s (`_drive_part`).
+        # the film full) the drive part H grows like 1 / (1 - s) up to the full film's H(1),
+        # and where s* lies close to 1 (large eps: H 10, 32, 362 at s 0.92, 0.98, 1) the cubic
+        # in s through H overshot to forces of the wrong sign between the last nodes; G stays
+        # bounded (0 at s = 1). The kernels divide by 1 - s (`_drive_part`).
         gs = t.g * (1.0 - t.s)[None, None, :]
         outs = [gs.real, gs.imag, t.kj] + ([] if t.kjf is None else [t.kjf])
         ds = _s_slopes(t.s, np.stack(outs, axis=-1), axis=2)
