@@ -74,7 +74,7 @@ def test_fed_table_near_full_supply_at_large_eccentricity_keeps_the_sign_of_the_
     """A groove-fed mass-conserving film at large eps, a supply ratio s = 0.93 just below the
     kink s* (where the supply first keeps the film full: close to 1 at large eps), receding
     squeeze in the layer (z = a / (eps |b|) = 0.3, 1, 3): the drive part H of the force grows
-    like 1 / (1 - s) below the kink and falls to the full film's at it, and a cubic in s
+    like 1 / (1 - s) below the kink up to the full film's H(1), and a cubic in s
     through H overshot between the last nodes, giving forces of the wrong sign (218-500 % off
     on 64 x 16, at states a fed run-up visited; on this 32 x 8 table up to 105 % at s 0.93 and
     482 % at s 0.96). Interpolated as G = (1 - s) H (bounded), the table is within 4 % of the
