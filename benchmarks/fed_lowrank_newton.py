@@ -20,6 +20,7 @@ import numpy as np
 from numba import njit
 
 from turbodyn.bearings import _reynolds_jfo as rj
+from turbodyn.numerics.lu import lu_factor, lu_solve
 from turbodyn.bearings._reynolds_band_lu import (band_lu_factor, band_lu_substitute,
                                                  checkpoint_interval, restart_step)
 
@@ -44,39 +45,6 @@ def substitute_from(W, piv, ext, x, k_first):
         x[i] = s / W[i, bw]
 
 @njit(cache=True, nogil=True)
-def dense_solve(A, b, k):
-    # Gaussian elimination with partial pivoting on A[:k,:k] (overwritten), b[:k] in place
-    for c in range(k):
-        p = c
-        big = abs(A[c, c])
-        for i in range(c + 1, k):
-            if abs(A[i, c]) > big:
-                big = abs(A[i, c])
-                p = i
-        if big == 0.0:
-            return False
-        if p != c:
-            for j in range(k):
-                t = A[c, j]
-                A[c, j] = A[p, j]
-                A[p, j] = t
-            t = b[c]
-            b[c] = b[p]
-            b[p] = t
-        for i in range(c + 1, k):
-            ml = A[i, c] / A[c, c]
-            if ml != 0.0:
-                for j in range(c + 1, k):
-                    A[i, j] -= ml * A[c, j]
-                b[i] -= ml * b[c]
-    for i in range(k - 1, -1, -1):
-        s = b[i]
-        for j in range(i + 1, k):
-            s -= A[i, j] * b[j]
-        b[i] = s / A[i, i]
-    return True
-
-@njit(cache=True, nogil=True)
 def newton_lowrank(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext, Z, slot, kmax,
                    stats):
     """`jfo_newton_banded` with the later steps of a node solved by the first factor and a
@@ -91,6 +59,7 @@ def newton_lowrank(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext,
     nz = 0                      # Z columns in use
     cols = np.empty(kmax, np.int64)
     C = np.empty((kmax, kmax))
+    cpiv = np.empty(kmax, dtype=np.int64)
     w = np.empty(kmax)
     S = np.empty(kmax, np.int64)
     for j in range(n):
@@ -151,7 +120,8 @@ def newton_lowrank(D, E, c, u, tol, max_iter, W, piv, ext, vec, pat, ck, ck_ext,
                                 C[a, b] = Z[slot[S[b]], S[a]]
                             C[a, a] += 1.0
                             w[a] = du[S[a]]
-                        if dense_solve(C, w, k):
+                        if lu_factor(C[:k, :k], cpiv[:k]):
+                            lu_solve(C[:k, :k], cpiv[:k], w[:k])
                             for b in range(k):
                                 z = Z[slot[S[b]]]
                                 wb = w[b]

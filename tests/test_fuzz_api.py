@@ -44,19 +44,25 @@ def test_bad_speeds_are_input_errors_naming_the_speeds(seed, name):
 ARGS = ("x", "y", "vx", "vy", "omega_inner", "omega_outer")
 
 
+def _with_bad(arg, names, good, values):
+    """(positional arguments in the order `names`, keywords) of a call with `arg` set to each
+    hostile value in turn: a positional one where `arg` is among `names`, else a keyword."""
+    for v in values:
+        pos, kw = dict(good), {}
+        if arg in pos:
+            pos[arg] = v
+        else:
+            kw[arg] = v
+        yield tuple(pos[a] for a in names), kw
+
+
 @pytest.mark.parametrize("arg", ARGS + ("supply_pressure_pa", "feed_angle_rad"))
 def test_the_reynolds_solver_names_a_bad_state_argument(arg):
     film = FilmGeometry(5.5e-3, 6.5e-3, 34e-6, 6.4e-3)
     state = dict(x=3e-6, y=1e-6, vx=0.0, vy=0.0, omega_inner=1.0e3, omega_outer=300.0)
-    for v in BAD_NUMBERS:
-        kw = {}
-        st = dict(state)
-        if arg in st:
-            st[arg] = v
-        else:
-            kw[arg] = v
+    for pos, kw in _with_bad(arg, ARGS, state, BAD_NUMBERS):
         with pytest.raises(AnalysisInputError, match=rf"^{arg}: got .*must be a finite number"):
-            td.solve_reynolds(*(st[a] for a in ARGS), film, mesh=(16, 4), **kw)
+            td.solve_reynolds(*pos, film, mesh=(16, 4), **kw)
 
 
 TRANSIENT_ARGS = ("time_s", "x_m", "y_m", "vx_m_s", "vy_m_s", "omega_inner_rad_s",
@@ -72,17 +78,11 @@ def test_the_transient_film_names_a_bad_motion_argument(arg):
     film = FilmGeometry(5.5e-3, 6.5e-3, 34e-6, 6.4e-3)
     motion = dict(time_s=[0.0, 1e-5, 2e-5], x_m=[3e-6] * 3, y_m=[0.0] * 3, vx_m_s=[0.0] * 3,
                   vy_m_s=[0.0] * 3, omega_inner_rad_s=[1e3] * 3, omega_outer_rad_s=[0.0] * 3)
-    for v in BAD_NUMBERS + ([0.0, 1.0],):
-        kw = {}
-        mo = dict(motion)
-        if arg in mo:
-            mo[arg] = v
-        else:
-            kw[arg] = v
-        # a time_s of another length than the motion: the first motion argument is named
-        names = f"({arg}|x_m)" if arg == "time_s" else arg
+    # a time_s of another length than the motion: the first motion argument is named
+    names = f"({arg}|x_m)" if arg == "time_s" else arg
+    for pos, kw in _with_bad(arg, TRANSIENT_ARGS, motion, BAD_NUMBERS + ([0.0, 1.0],)):
         with pytest.raises(AnalysisInputError, match=rf"^{names}: "):
-            film_transient(film, *(mo[a] for a in TRANSIENT_ARGS), mesh=(16, 4), **kw)
+            film_transient(film, *pos, mesh=(16, 4), **kw)
 
 
 RUNUP_BAD = (math.nan, math.inf, "x", [], [[1.0]], {"a": 1.0})
