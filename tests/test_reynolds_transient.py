@@ -130,6 +130,11 @@ def test_bad_transient_input_names_the_argument():
         film_transient(FILM, t, z, z, z, z, w, z, mesh=MESH, feed_angle_rad=[0.0, 1.0])
     with pytest.raises(AnalysisInputError, match="initial: got"):
         film_transient(FILM, t, z, z, z, z, w, z, mesh=MESH, initial="full")
+    s0 = solve_reynolds(0.0, 0.0, 0.0, 0.0, W, 0.0, FILM, mesh=MESH)
+    with pytest.raises(AnalysisInputError, match="mesh: got 'fine'"):
+        film_transient(FILM, t, z, z, z, z, w, z, mesh="fine", initial=s0)
+    with pytest.raises(AnalysisInputError, match=r"initial: its mesh \(48, 8\) is not mesh"):
+        film_transient(FILM, t, z, z, z, z, w, z, mesh=(24, 8), initial=s0)
     s = solve_reynolds(0.0, 0.0, 0.0, 0.0, W, 0.0, FILM, mesh=MESH)
     with pytest.raises(AnalysisInputError, match="fill_step: only a mass_conserving"):
         solve_reynolds(0.0, 0.0, 0.0, 0.0, W, 0.0, FILM, mesh=MESH,

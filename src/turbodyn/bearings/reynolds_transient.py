@@ -147,9 +147,13 @@ def film_transient(film: FilmGeometry, time_s, x_m, y_m, vx_m_s, vy_m_s, omega_i
 
     prev = initial if initial is not None else solve_reynolds(
         *mot[:, 0], film, feed_angle_rad=ang[0], supply_pressure_pa=sup[0], **kw)
-    if prev.fill.shape != tuple(int(v) for v in mesh):
-        raise AnalysisInputError(f"initial: its mesh {prev.fill.shape} is not mesh "
-                                 f"{tuple(mesh)}")
+    try:
+        want = tuple(int(v) for v in mesh)
+    except (TypeError, ValueError):
+        raise AnalysisInputError(f"mesh: got {mesh!r}, must be (n_circumferential, "
+                                 "n_axial)") from None
+    if prev.fill.shape != want:
+        raise AnalysisInputError(f"initial: its mesh {prev.fill.shape} is not mesh {want}")
     record(0, prev)
     status, until = "completed", float(t[-1])
     for k in range(n):
