@@ -370,22 +370,14 @@ def reynolds_table(l_over_d: float, cavitation: str, mesh=(96, 32), feed=None
         if key in _MEMORY:
             return _MEMORY[key]
         path = cache_dir() / (hashlib.sha1(key.encode()).hexdigest()[:20] + ".npz")
-        table = _read(path, key)
+        fields = read_table_file(path, key)
+        table = None if fields is None else ReynoldsTable(*fields)
         if table is None:
             table = build_table(l_over_d, cavitation, mesh, feed=feed)
             log.info("Reynolds film table %s built in %.1f s", key, table.build_s)
-            _write(path, key, table)
+            write_table_file(path, key, table)
         _MEMORY[key] = table
         return table
-
-
-def _read(path: Path, key: str):
-    fields = read_table_file(path, key)
-    return None if fields is None else ReynoldsTable(*fields)
-
-
-def _write(path: Path, key: str, t: ReynoldsTable) -> None:
-    write_table_file(path, key, t)
 
 
 # --- packing for compiled code, and the numpy twin of the evaluation -----------------------

@@ -56,7 +56,7 @@ def _series(name: str, v, n: int) -> np.ndarray:
     if np.ndim(v) == 0:
         if isinstance(v, (bool, np.bool_)):
             raise AnalysisInputError(f"{name}: got {v!r}, must be a number")
-        return _motion(name, [v, v], None)[0] * np.ones(n)
+        return np.full(n, _motion(name, [v, v], None)[0])
     return _motion(name, v, n)
 
 
